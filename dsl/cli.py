@@ -1,0 +1,162 @@
+"""The `teamplay` command line. Every user error is one clear line and exit 2, never a traceback."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from teamplay.engine.errors import TeamplayError
+
+EXIT_OK, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # argparse's own usage errors: exit 2 with one line
+        self.print_usage(sys.stderr)
+        raise _UsageError(message)
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be more than 0 seconds, got {text}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    value = _seed(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError("must be 1 or more")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="teamplay", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    match = commands.add_parser("match", help="play one match and print the score")
+    match.add_argument("home", help="strategy file or shipped team name; plays west, kicks off")
+    match.add_argument("away", help="strategy file or shipped team name; plays east")
+    match.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
+    match.add_argument("--duration", type=_seconds, help="match length in seconds (default 600)")
+    match.add_argument("--rules", metavar="FILE", help="match file: rule overrides and faults")
+    match.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    match.add_argument("--replay", metavar="PATH", help="write a replay (.jsonl, or .jsonl.gz)")
+    match.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    render = commands.add_parser("render", help="draw a replay as an animated GIF or PNG frames")
+    render.add_argument("replay", help="replay file written by `teamplay match --replay`")
+    out = render.add_mutually_exclusive_group(required=True)
+    out.add_argument("--gif", metavar="OUT", help="write an animated GIF")
+    out.add_argument("--png", metavar="FOLDER", help="write one PNG per frame into FOLDER")
+    render.add_argument("--every", type=_positive_int, default=10, help="keep every Nth step")
+    render.add_argument("--fps", type=_positive_int, default=20, help="GIF frames per second")
+    render.add_argument("--scale", type=_positive_int, default=200, help="pixels per metre")
+    render.add_argument("--start", type=float, default=0.0, help="first second to draw")
+    render.add_argument("--end", type=float, default=None, help="last second to draw")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except _UsageError as exc:
+        print(f"teamplay: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except SystemExit as exc:  # --help
+        return int(exc.code or 0)
+    try:
+        return COMMANDS[args.command](args)
+    except TeamplayError as exc:
+        print(f"teamplay: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("teamplay: interrupted", file=sys.stderr)
+        return 130
+
+
+def _match(args: argparse.Namespace) -> int:
+    from teamplay.engine.match import Match
+    from teamplay.engine.replay import ReplayWriter
+    from teamplay.engine.rules import MatchSetup, load_match_file
+
+    from .teams import resolve_team
+
+    setup = load_match_file(args.rules) if args.rules else MatchSetup()
+    rules = setup.rules
+    if args.duration is not None:
+        rules = rules.replace(duration=args.duration)
+    home = resolve_team(args.home)
+    away = resolve_team(args.away)
+    recorder = ReplayWriter(args.replay) if args.replay else None
+    match = Match(home, away, rules=rules, seed=args.seed, faults=setup.faults, recorder=recorder)
+    started = time.perf_counter()
+    if args.quiet or args.json:
+        result = match.run()
+    else:
+        from tqdm import tqdm
+
+        with tqdm(total=rules.steps, unit="step", desc=f"{home.name} v {away.name}",
+                  file=sys.stderr, leave=False) as bar:
+            result = match.run(progress=lambda done, total: bar.update(done - bar.n))
+    wall = time.perf_counter() - started
+    if args.json:
+        print(json.dumps(result.as_dict()))
+        return EXIT_OK
+    width = max(len(result.home), len(result.away))
+    print(f"west  {result.home:<{width}}  {result.home_goals}")
+    print(f"east  {result.away:<{width}}  {result.away_goals}")
+    counts = ", ".join(f"{result.count(k)} {k.replace('_', ' ')}s"
+                       for k in ("goal", "kick", "pass", "free_ball"))
+    print(f"{result.steps} steps, {result.sim_seconds:.1f} s of play in {wall:.2f} s; {counts}")
+    if args.replay:
+        print(f"replay written to {args.replay}")
+    return EXIT_OK
+
+
+def _render(args: argparse.Namespace) -> int:
+    from teamplay.engine.render import save_gif, save_pngs
+    from teamplay.engine.replay import read_replay
+
+    replay = read_replay(args.replay)
+    if args.gif:
+        out = Path(args.gif)
+        if not out.parent.exists():
+            raise TeamplayError(f"folder {str(out.parent)!r} does not exist")
+        count = save_gif(replay, out, every=args.every, fps=args.fps, scale=args.scale,
+                         start=args.start, end=args.end)
+        print(f"wrote {count} frames to {out}")
+    else:
+        count = save_pngs(replay, args.png, every=args.every, scale=args.scale,
+                          start=args.start, end=args.end)
+        print(f"wrote {count} PNG frames to {args.png}")
+    return EXIT_OK
+
+
+COMMANDS = {"match": _match, "render": _render}
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

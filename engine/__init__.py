@@ -1,0 +1,1 @@
+"""The match engine: SoccerBots rules on pymunk. Never imports the language."""

@@ -1,0 +1,263 @@
+"""The rules of a match: every SoccerBots constant in one frozen dataclass, and match files.
+
+Defaults are TeamBots 2.0e SoccerBots as the paper modified it (Gaussian sensing noise, free ball
+to the quarter centre on deadlock). Units are metres, seconds and radians. Nothing else in the
+project hard-codes a field size, a speed or a time step: it asks a `Rules`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .errors import MatchFileError, Place
+from .source import YamlList, YamlMap, load_yaml_file
+
+SIDES = ("west", "east")
+
+# Kick-off and receiving formations for the east team, by player number (0 is the goalie);
+# the west team uses the same spots with x negated.
+KICKOFF_POSITIONS = ((1.20, 0.00), (0.50, 0.00), (0.15, 0.50), (0.15, 0.00), (0.15, -0.50))
+RECEIVING_POSITIONS = ((1.20, 0.00), (0.50, 0.25), (0.15, 0.50), (0.50, -0.25), (0.15, -0.50))
+
+
+@dataclass(frozen=True, slots=True)
+class Rules:
+    """Every constant of a match. `Rules()` is SoccerBots; a match file overrides any field."""
+
+    field_length: float = 2.74
+    field_width: float = 1.525
+    goal_width: float = 0.50
+    goal_depth: float = 0.10
+    corner_centre: tuple[float, float] = (2.047, 1.4396)
+    corner_radius: float = 1.0
+    robot_radius: float = 0.06
+    ball_radius: float = 0.02
+    robot_speed: float = 0.30
+    robot_turn_rate: float = 2 * math.pi
+    kick_speed: float = 0.50
+    kick_spot_radius: float = 0.02
+    kick_noise: float = 0.05
+    ball_braking: float = 0.10
+    step: float = 0.05
+    duration: float = 600.0
+    noise: float = 0.01
+    message_loss: float = 0.0
+    free_ball_time: float = 2.0
+    free_ball_distance: float = 0.05
+    shot_clock: float = 60.0
+    first_kickoff: str = "west"
+    kickoff_positions: tuple[tuple[float, float], ...] = KICKOFF_POSITIONS
+    receiving_positions: tuple[tuple[float, float], ...] = RECEIVING_POSITIONS
+
+    @property
+    def team_size(self) -> int:
+        return len(self.kickoff_positions)
+
+    @property
+    def steps(self) -> int:
+        """Steps in a match: the clock runs from 0 to `duration` inclusive (12 001 for 10 min)."""
+        return math.floor(self.duration / self.step + 1e-9) + 1
+
+    @property
+    def half_length(self) -> float:
+        return self.field_length / 2
+
+    @property
+    def half_width(self) -> float:
+        return self.field_width / 2
+
+    @property
+    def kick_spot_distance(self) -> float:
+        """How far ahead of a robot's centre the kick spot is: the ball touching its front."""
+        return self.robot_radius + self.ball_radius
+
+    def goal_point(self, side: str) -> tuple[float, float]:
+        """The centre of the goal mouth that `side` defends."""
+        return (-self.half_length, 0.0) if side == "west" else (self.half_length, 0.0)
+
+    def quarter_centre(self, x: float, y: float) -> tuple[float, float]:
+        """The centre of the field quarter that holds (x, y): where a free ball is placed."""
+        return (
+            math.copysign(self.field_length / 4, x or 1.0),
+            math.copysign(self.field_width / 4, y or 1.0),
+        )
+
+    def formation(self, side: str, kicking_off: bool) -> tuple[tuple[float, float], ...]:
+        spots = self.kickoff_positions if kicking_off else self.receiving_positions
+        sign = -1.0 if side == "west" else 1.0
+        return tuple((sign * x, y) for x, y in spots)
+
+    def replace(self, **changes: Any) -> Rules:
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> dict[str, Any]:
+        out = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, tuple):
+                value = _listify(value)
+            out[f.name] = value
+        return out
+
+
+def _listify(value: Any) -> Any:
+    return [_listify(v) for v in value] if isinstance(value, tuple) else value
+
+
+@dataclass(frozen=True, slots=True)
+class Fault:
+    """A robot that fails during a match: `stop` halts it for good, `mute` silences its radio."""
+
+    team: str  # "home" or "away"
+    player: int
+    at: float
+    kind: str = "stop"
+
+
+@dataclass(frozen=True, slots=True)
+class MatchSetup:
+    """What a match file says: the rules and the faults to inject."""
+
+    rules: Rules = field(default_factory=Rules)
+    faults: tuple[Fault, ...] = ()
+
+
+_RULE_FIELDS = {f.name: f for f in dataclasses.fields(Rules)}
+_NON_NEGATIVE = {"noise", "message_loss", "kick_noise", "ball_braking", "shot_clock", "goal_depth"}
+_PROBABILITIES = {"message_loss"}
+FAULT_KINDS = ("stop", "mute")
+
+
+def validate_rules(rules: Rules, where: dict[str, Place] | None = None) -> None:
+    """Refuse rule values that cannot make a match; `where` gives the place of each value."""
+    where = where or {}
+
+    def fail(name: str, message: str) -> None:
+        raise MatchFileError(f"rule `{name}`: {message}", where.get(name))
+
+    for name in _RULE_FIELDS:
+        value = getattr(rules, name)
+        if isinstance(value, float) and not math.isfinite(value):
+            fail(name, "must be a finite number")
+        if isinstance(value, float) and name not in _NON_NEGATIVE and value <= 0:
+            fail(name, f"must be greater than 0, got {value:g}")
+        if isinstance(value, float) and value < 0:
+            fail(name, f"must not be negative, got {value:g}")
+    for name in _PROBABILITIES:
+        if getattr(rules, name) > 1:
+            fail(name, f"is a probability, between 0 and 1; got {getattr(rules, name):g}")
+    if rules.first_kickoff not in SIDES:
+        fail("first_kickoff", f"must be `west` or `east`, got {rules.first_kickoff!r}")
+    if len(rules.kickoff_positions) != len(rules.receiving_positions):
+        fail("receiving_positions", "must list as many robots as `kickoff_positions`")
+    if not 1 <= rules.team_size <= 11:
+        fail("kickoff_positions", "must list between 1 and 11 robots")
+    if rules.goal_width >= rules.field_width:
+        fail("goal_width", "must be narrower than the field")
+    if rules.step > 1.0:
+        fail("step", "must be at most 1 s; the physics is not stable with longer steps")
+    for name in ("kickoff_positions", "receiving_positions"):
+        for x, y in getattr(rules, name):
+            inside_x = abs(x) <= rules.half_length - rules.robot_radius
+            if not (inside_x and abs(y) <= rules.half_width - rules.robot_radius):
+                fail(name, f"spot ({x:g}, {y:g}) puts a robot outside the field")
+
+
+def load_match_file(path: str | Path) -> MatchSetup:
+    """Read a match file: top-level rule overrides and an optional `faults` list."""
+    data = load_yaml_file(path)
+    name = str(path)
+    if data is None:
+        return MatchSetup()
+    if not isinstance(data, YamlMap):
+        raise MatchFileError("a match file must be a mapping of rule names to values", Place(name))
+    changes: dict[str, Any] = {}
+    where: dict[str, Place] = {}
+    faults: list[tuple[Fault, Place]] = []
+    for key, value in data.items():
+        if key == "faults":
+            faults = _faults(value, data.value_place(key))
+            continue
+        if key not in _RULE_FIELDS:
+            import difflib
+
+            close = difflib.get_close_matches(str(key), [*_RULE_FIELDS, "faults"], n=1)
+            hint = f"; did you mean `{close[0]}`?" if close else ""
+            raise MatchFileError(f"unknown rule `{key}`{hint}", data.key_place(key))
+        changes[key] = _coerce(key, value, data.value_place(key))
+        where[key] = data.value_place(key)
+    rules = Rules().replace(**changes)
+    validate_rules(rules, where)
+    for fault, player_place in faults:
+        if not 0 <= fault.player < rules.team_size:
+            raise MatchFileError(
+                f"fault names player {fault.player}; players are 0 to {rules.team_size - 1}",
+                player_place,
+            )
+    return MatchSetup(rules=rules, faults=tuple(fault for fault, _ in faults))
+
+
+def _coerce(name: str, value: Any, place: Place) -> Any:
+    default = getattr(Rules(), name)
+    if isinstance(default, str):
+        if not isinstance(value, str):
+            raise MatchFileError(f"rule `{name}` takes a name, got {value!r}", place)
+        return value
+    if isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise MatchFileError(f"rule `{name}` takes a number, got {value!r}", place)
+        return float(value)
+    if name == "corner_centre":
+        return _point(name, value, place)
+    if not isinstance(value, list) or not value:
+        raise MatchFileError(f"rule `{name}` takes a list of [x, y] spots", place)
+    return tuple(_point(name, v, place) for v in value)
+
+
+def _point(name: str, value: Any, place: Place) -> tuple[float, float]:
+    ok = isinstance(value, list) and len(value) == 2
+    if ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+        return (float(value[0]), float(value[1]))
+    raise MatchFileError(f"rule `{name}` takes [x, y] points, got {value!r}", place)
+
+
+def _faults(value: Any, place: Place) -> list[tuple[Fault, Place]]:
+    if not isinstance(value, YamlList):
+        raise MatchFileError("`faults` takes a list of {team, player, at, kind}", place)
+    out = []
+    for index, item in enumerate(value):
+        item_place = value.item_place(index)
+        if not isinstance(item, YamlMap):
+            raise MatchFileError("each fault is a mapping {team, player, at, kind}", item_place)
+        unknown = set(item) - {"team", "player", "at", "kind"}
+        if unknown:
+            key = sorted(unknown, key=str)[0]
+            raise MatchFileError(
+                f"unknown fault field `{key}`; a fault has team, player, at, kind",
+                item.key_place(key),
+            )
+        team = item.get("team")
+        if team not in ("home", "away"):
+            raise MatchFileError("fault `team` must be `home` or `away`", item.value_place("team"))
+        player = item.get("player")
+        if isinstance(player, bool) or not isinstance(player, int):
+            raise MatchFileError(
+                "fault `player` must be a player number", item.value_place("player")
+            )
+        at = item.get("at", 0.0)
+        if isinstance(at, bool) or not isinstance(at, int | float) or at < 0:
+            raise MatchFileError(
+                "fault `at` must be a time in seconds, 0 or more", item.value_place("at")
+            )
+        kind = item.get("kind", "stop")
+        if kind not in FAULT_KINDS:
+            raise MatchFileError(
+                f"fault `kind` must be one of {', '.join(FAULT_KINDS)}", item.value_place("kind")
+            )
+        fault = Fault(team=team, player=player, at=float(at), kind=kind)
+        out.append((fault, item.value_place("player")))
+    return out

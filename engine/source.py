@@ -1,0 +1,194 @@
+"""Safe YAML loading that keeps the line and column of every key and value.
+
+Both match files (engine) and strategy files (language) are read here, so that every message about
+a user's file can point at the place. Only plain YAML is accepted: no tags, no merge keys, no
+duplicate keys, and limits on size, nesting depth and alias expansion so that no file can make the
+loader hang or exhaust memory.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import Place, SourceError
+
+MAX_BYTES = 1 << 20
+MAX_DEPTH = 64
+MAX_NODES = 200_000
+
+_PLAIN_TAGS = {
+    "tag:yaml.org,2002:str",
+    "tag:yaml.org,2002:int",
+    "tag:yaml.org,2002:float",
+    "tag:yaml.org,2002:bool",
+    "tag:yaml.org,2002:null",
+    "tag:yaml.org,2002:map",
+    "tag:yaml.org,2002:seq",
+}
+
+
+class YamlMap(dict):
+    """A YAML mapping that remembers where it, each key and each value stand in the file."""
+
+    place: Place
+    key_places: dict[Any, Place]
+    value_places: dict[Any, Place]
+
+    def key_place(self, key: Any) -> Place:
+        return self.key_places.get(key, self.place)
+
+    def value_place(self, key: Any) -> Place:
+        return self.value_places.get(key, self.place)
+
+
+class YamlList(list):
+    """A YAML sequence that remembers where it and each item stand in the file."""
+
+    place: Place
+    item_places: list[Place]
+
+    def item_place(self, index: int) -> Place:
+        return self.item_places[index] if 0 <= index < len(self.item_places) else self.place
+
+
+def place_of(path: str, mark: yaml.Mark | None) -> Place:
+    if mark is None:
+        return Place(path)
+    return Place(path, mark.line + 1, mark.column + 1)
+
+
+def read_text(path: str | Path) -> str:
+    """Read a user's file as UTF-8 text, with a clear error for missing, binary or huge files."""
+    name = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise SourceError("no such file", Place(name)) from None
+    except IsADirectoryError:
+        raise SourceError("is a folder, not a file", Place(name)) from None
+    except OSError as exc:
+        raise SourceError(f"cannot read: {exc.strerror}", Place(name)) from None
+    return decode(raw, name)
+
+
+def decode(raw: bytes, name: str) -> str:
+    if len(raw) > MAX_BYTES:
+        raise SourceError(f"file is {len(raw)} bytes; the limit is {MAX_BYTES}", Place(name))
+    if b"\x00" in raw:
+        raise SourceError("binary file (contains NUL bytes), expected YAML text", Place(name))
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = raw[: exc.start]
+        line = before.count(b"\n") + 1
+        column = exc.start - (before.rfind(b"\n") + 1) + 1
+        raise SourceError(
+            f"invalid UTF-8 (byte 0x{raw[exc.start]:02x}); save the file as UTF-8",
+            Place(name, line, column),
+        ) from None
+    return text.removeprefix("\ufeff")
+
+
+def load_yaml(text: str, path: str) -> Any:
+    """Parse YAML text into plain values, `YamlMap` and `YamlList`; None for an empty document."""
+    _check_shape(text, path)
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        raise _yaml_error(exc, path) from None
+    except yaml.YAMLError as exc:  # pragma: no cover - every PyYAML error we know is marked
+        raise SourceError(f"not valid YAML: {exc}", Place(path)) from None
+    if node is None:
+        return None
+    return _Builder(path).build(node, 0)
+
+
+def load_yaml_file(path: str | Path) -> Any:
+    return load_yaml(read_text(path), str(path))
+
+
+def _check_shape(text: str, path: str) -> None:
+    """Refuse deep nesting before composing: PyYAML's composer recurses once per level."""
+    depth = 0
+    try:
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(event, yaml.CollectionStartEvent):
+                depth += 1
+                if depth > MAX_DEPTH:
+                    raise SourceError(
+                        f"nesting deeper than {MAX_DEPTH} levels",
+                        place_of(path, event.start_mark),
+                    )
+            elif isinstance(event, yaml.CollectionEndEvent):
+                depth -= 1
+    except yaml.MarkedYAMLError as exc:
+        raise _yaml_error(exc, path) from None
+
+
+def _yaml_error(exc: yaml.MarkedYAMLError, path: str) -> SourceError:
+    mark = exc.problem_mark or exc.context_mark
+    problem = exc.problem or exc.context or "not valid YAML"
+    if "'\\t'" in problem or "\\t" in problem:
+        problem = "a tab character cannot indent YAML; use spaces"
+    elif problem.startswith("found character"):
+        problem = problem.replace("found character", "unexpected character")
+    return SourceError(f"YAML syntax: {problem}", place_of(path, mark))
+
+
+class _Builder:
+    """Turns composed YAML nodes into values with places, refusing anything but plain YAML."""
+
+    def __init__(self, path: str):
+        self.path = path
+        self.nodes = 0
+        self.constructor = yaml.constructor.SafeConstructor()
+
+    def build(self, node: yaml.Node, depth: int) -> Any:
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            raise SourceError(
+                f"the document expands to more than {MAX_NODES} values (alias bomb?)",
+                place_of(self.path, node.start_mark),
+            )
+        place = place_of(self.path, node.start_mark)
+        if node.tag not in _PLAIN_TAGS:
+            raise SourceError(f"YAML tag {node.tag!r} is not allowed; write plain values", place)
+        if isinstance(node, yaml.MappingNode):
+            return self._mapping(node, place, depth)
+        if isinstance(node, yaml.SequenceNode):
+            out = YamlList()
+            out.place = place
+            out.item_places = []
+            for item in node.value:
+                out.item_places.append(place_of(self.path, item.start_mark))
+                out.append(self.build(item, depth + 1))
+            return out
+        try:
+            return self.constructor.construct_object(node)
+        except yaml.constructor.ConstructorError as exc:
+            raise SourceError(f"YAML value: {exc.problem}", place) from None
+
+    def _mapping(self, node: yaml.MappingNode, place: Place, depth: int) -> YamlMap:
+        out = YamlMap()
+        out.place = place
+        out.key_places = {}
+        out.value_places = {}
+        for key_node, value_node in node.value:
+            key_place = place_of(self.path, key_node.start_mark)
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                raise SourceError("merge keys (<<) are not supported; use `extends`", key_place)
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise SourceError("a key must be a plain name, not a list or mapping", key_place)
+            key = self.build(key_node, depth + 1)
+            if key in out:
+                first = out.key_places[key]
+                raise SourceError(
+                    f"duplicate key {key!r} (first given at line {first.line})", key_place
+                )
+            out.key_places[key] = key_place
+            out.value_places[key] = place_of(self.path, value_node.start_mark)
+            out[key] = self.build(value_node, depth + 1)
+        return out

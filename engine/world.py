@@ -1,0 +1,307 @@
+"""The physical world: a pymunk space with walls, corner panels, goal boxes, ten robots and a ball.
+
+Robots move by the SoccerBots kinematics (turn at most `robot_turn_rate`, speed at most
+`robot_speed`, walls clamp each axis, a step that would overlap another robot or a corner panel is
+cancelled), computed here so that those limits hold exactly. They are kinematic pymunk bodies, so
+pymunk's contact solver pushes the ball with them; the ball is the one dynamic body, bouncing
+elastically off walls and corners and braking linearly. See docs/engine.md for every choice.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+
+from .rules import SIDES, Rules
+
+TWO_PI = 2 * math.pi
+
+
+class _Bodies:
+    """Sets and reads body state through chipmunk's C functions when pymunk exposes them.
+
+    pymunk 7 routes every property assignment through a Python-level ``__setattr__``; on the hot
+    path (30 assignments a step) that doubles the engine's cost. The C calls below are the ones
+    pymunk's own property setters make, so behaviour is identical; without them we fall back to
+    the public properties.
+    """
+
+    def __init__(self) -> None:
+        try:
+            from pymunk._chipmunk_cffi import lib
+        except ImportError:  # pragma: no cover - depends on pymunk's build
+            lib = None
+        self.lib = lib
+
+    def set_velocity(self, body: pymunk.Body, vx: float, vy: float) -> None:
+        if self.lib is not None:
+            self.lib.cpBodySetVelocity(body._body, (vx, vy))
+        else:  # pragma: no cover
+            body.velocity = (vx, vy)
+
+    def set_position(self, body: pymunk.Body, x: float, y: float) -> None:
+        if self.lib is not None:
+            self.lib.cpBodySetPosition(body._body, (x, y))
+        else:  # pragma: no cover
+            body.position = (x, y)
+
+    def state(self, body: pymunk.Body) -> tuple[float, float, float, float]:
+        if self.lib is not None:
+            p = self.lib.cpBodyGetPosition(body._body)
+            v = self.lib.cpBodyGetVelocity(body._body)
+            return p.x, p.y, v.x, v.y
+        p, v = body.position, body.velocity  # pragma: no cover
+        return p.x, p.y, v.x, v.y  # pragma: no cover
+
+
+_bodies = _Bodies()
+
+
+def wrap_angle(angle: float) -> float:
+    """Wrap to (-pi, pi]."""
+    angle = math.fmod(angle + math.pi, TWO_PI)
+    if angle <= 0:
+        angle += TWO_PI
+    return angle - math.pi
+
+
+class World:
+    """Positions, headings and the ball; `advance` moves everything by one step."""
+
+    def __init__(self, rules: Rules):
+        self.rules = rules
+        self.team_size = rules.team_size
+        self.count = 2 * self.team_size
+        # Robot i is side SIDES[i // team_size], player i % team_size: west first.
+        self.x = [0.0] * self.count
+        self.y = [0.0] * self.count
+        self.heading = [0.0] * self.count
+        self.speed = [0.0] * self.count
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.space.iterations = 10
+        self._build_field()
+        self.robot_bodies = []
+        for _ in range(self.count):
+            body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            shape = pymunk.Circle(body, rules.robot_radius)
+            shape.elasticity = 0.0
+            shape.friction = 0.0
+            self.space.add(body, shape)
+            self.robot_bodies.append(body)
+        mass = 0.046
+        self.ball = pymunk.Body(mass, pymunk.moment_for_circle(mass, 0, rules.ball_radius))
+        ball_shape = pymunk.Circle(self.ball, rules.ball_radius)
+        ball_shape.elasticity = 1.0
+        ball_shape.friction = 0.0
+        self.space.add(self.ball, ball_shape)
+        self.ball_x = 0.0
+        self.ball_y = 0.0
+        self.ball_vx = 0.0
+        self.ball_vy = 0.0
+        corner_x, corner_y = rules.corner_centre
+        self._corners = [(sx * corner_x, sy * corner_y) for sx in (-1, 1) for sy in (-1, 1)]
+        self._x_limit = rules.half_length - rules.robot_radius
+        self._y_limit = rules.half_width - rules.robot_radius
+
+    def _build_field(self) -> None:
+        """Walls are thick segments laid outside the lines, so a fast ball cannot tunnel."""
+        r = self.rules
+        hl, hw, hg, depth = r.half_length, r.half_width, r.goal_width / 2, r.goal_depth
+        thick = 0.05
+        static = self.space.static_body
+        segments = [
+            ((-hl - depth, hw + thick), (hl + depth, hw + thick)),  # north
+            ((-hl - depth, -hw - thick), (hl + depth, -hw - thick)),  # south
+        ]
+        for sign in (-1.0, 1.0):
+            line = sign * (hl + thick)
+            back = sign * (hl + depth + thick)
+            segments += [
+                ((line, hg + thick), (line, hw + thick)),  # end line beside the mouth
+                ((line, -hg - thick), (line, -hw - thick)),
+                ((sign * hl, hg + thick), (back, hg + thick)),  # goal box sides
+                ((sign * hl, -hg - thick), (back, -hg - thick)),
+                ((back, -hg - thick), (back, hg + thick)),  # goal box back
+            ]
+        for a, b in segments:
+            wall = pymunk.Segment(static, a, b, thick)
+            wall.elasticity = 1.0
+            wall.friction = 0.0
+            self.space.add(wall)
+        cx, cy = r.corner_centre
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                corner = pymunk.Circle(static, r.corner_radius, (sx * cx, sy * cy))
+                corner.elasticity = 1.0
+                corner.friction = 0.0
+                self.space.add(corner)
+
+    # ----------------------------------------------------------------- placing
+
+    def place_formation(self, kicking_side: str) -> None:
+        """Robots to their kick-off or receiving spots, facing the opponents' goal."""
+        for s, side in enumerate(SIDES):
+            spots = self.rules.formation(side, kicking_off=(side == kicking_side))
+            facing = 0.0 if side == "west" else math.pi
+            for player, (x, y) in enumerate(spots):
+                i = s * self.team_size + player
+                self.x[i], self.y[i], self.heading[i], self.speed[i] = x, y, facing, 0.0
+                body = self.robot_bodies[i]
+                body.position = (x, y)
+                body.velocity = (0.0, 0.0)
+        self.place_ball(0.0, 0.0)
+
+    def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
+        self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = x, y, vx, vy
+        self.ball.position = (x, y)
+        self.ball.velocity = (vx, vy)
+        self.ball.angular_velocity = 0.0
+
+    def place_robot(self, side: str, player: int, x: float, y: float, heading: float = 0.0) -> None:
+        """Put a robot somewhere (scenarios, tests); the caller keeps robots apart."""
+        i = SIDES.index(side) * self.team_size + player
+        self.x[i], self.y[i], self.heading[i], self.speed[i] = x, y, wrap_angle(heading), 0.0
+        self.robot_bodies[i].position = (x, y)
+        self.robot_bodies[i].velocity = (0.0, 0.0)
+
+    def robot_index(self, side: str, player: int) -> int:
+        return SIDES.index(side) * self.team_size + player
+
+    def kick_ball(self, direction: float) -> None:
+        speed = self.rules.kick_speed
+        self.ball_vx = speed * math.cos(direction)
+        self.ball_vy = speed * math.sin(direction)
+        self.ball.velocity = (self.ball_vx, self.ball_vy)
+
+    # ----------------------------------------------------------------- queries
+
+    def can_kick(self, i: int) -> bool:
+        """The ball's centre is within `kick_spot_radius` of the spot just ahead of robot i."""
+        r = self.rules
+        h = self.heading[i]
+        spot_x = self.x[i] + r.kick_spot_distance * math.cos(h)
+        spot_y = self.y[i] + r.kick_spot_distance * math.sin(h)
+        dx = self.ball_x - spot_x
+        dy = self.ball_y - spot_y
+        return dx * dx + dy * dy <= r.kick_spot_radius * r.kick_spot_radius
+
+    # ----------------------------------------------------------------- stepping
+
+    def move_robots(self, headings: list[float], speeds: list[float]) -> None:
+        """Turn and move every robot in order (west 0..n, then east), SoccerBots style."""
+        r = self.rules
+        dt = r.step
+        max_turn = r.robot_turn_rate * dt
+        step_length = r.robot_speed * dt
+        x_limit, y_limit = self._x_limit, self._y_limit
+        min_gap2 = (2 * r.robot_radius) ** 2
+        corner_gap2 = (r.corner_radius + r.robot_radius) ** 2
+        corners = self._corners
+        xs, ys, hs, moved = self.x, self.y, self.heading, self.speed
+        count = self.count
+        pi, two_pi, fmod, cos, sin = math.pi, TWO_PI, math.fmod, math.cos, math.sin
+        set_velocity = _bodies.set_velocity
+        # A robot farther than 2 radii + 2 step lengths from every other cannot touch one this
+        # step: only the rest need the sequential pairwise test.
+        points = np.array((xs, ys))
+        gap = 2 * r.robot_radius + 2 * step_length + 1e-9
+        d2 = ((points[:, :, None] - points[:, None, :]) ** 2).sum(axis=0)
+        crowded = ((d2 < gap * gap).sum(axis=1) > 1).tolist()
+        for i in range(count):
+            h0 = hs[i]
+            turn = fmod(headings[i] - h0 + pi, two_pi)  # wrap the turn to (-pi, pi]
+            if turn <= 0.0:
+                turn += two_pi
+            turn -= pi
+            if turn > max_turn:
+                turn = max_turn
+            elif turn < -max_turn:
+                turn = -max_turn
+            h = h0 + turn
+            if h > pi:
+                h -= two_pi
+            elif h <= -pi:
+                h += two_pi
+            hs[i] = h
+            x0, y0 = xs[i], ys[i]
+            length = speeds[i] * step_length
+            if length == 0.0:
+                moved[i] = 0.0
+                set_velocity(self.robot_bodies[i], 0.0, 0.0)
+                continue
+            nx = x0 + length * cos(h)
+            ny = y0 + length * sin(h)
+            if nx > x_limit:
+                nx = x_limit
+            elif nx < -x_limit:
+                nx = -x_limit
+            if ny > y_limit:
+                ny = y_limit
+            elif ny < -y_limit:
+                ny = -y_limit
+            blocked = False
+            for cx, cy in corners:
+                if (nx - cx) ** 2 + (ny - cy) ** 2 < corner_gap2:
+                    blocked = True
+                    break
+            if not blocked and crowded[i]:
+                for j in range(count):
+                    dx = nx - xs[j]
+                    if -0.5 < dx < 0.5 and j != i and dx * dx + (ny - ys[j]) ** 2 < min_gap2:
+                        blocked = True
+                        break
+            if blocked:
+                moved[i] = 0.0
+                set_velocity(self.robot_bodies[i], 0.0, 0.0)
+                continue
+            xs[i], ys[i] = nx, ny
+            moved[i] = math.hypot(nx - x0, ny - y0) / dt
+            set_velocity(self.robot_bodies[i], (nx - x0) / dt, (ny - y0) / dt)
+
+    def advance(self) -> None:
+        """Brake the ball, let pymunk move it against walls, corners and robots, then settle."""
+        r = self.rules
+        dt = r.step
+        vx, vy = self.ball_vx, self.ball_vy
+        speed = math.hypot(vx, vy)
+        if speed > 0.0:
+            slower = speed - r.ball_braking * dt
+            scale = slower / speed if slower > 0.0 else 0.0
+            _bodies.set_velocity(self.ball, vx * scale, vy * scale)
+        self.space.step(dt)
+        set_position = _bodies.set_position
+        xs, ys = self.x, self.y
+        for i, body in enumerate(self.robot_bodies):
+            # Our kinematics is the truth; overwrite pymunk's integration rounding.
+            set_position(body, xs[i], ys[i])
+        bx, by, vx, vy = _bodies.state(self.ball)
+        bx, by, vx, vy = self._keep_ball_inside(bx, by, vx, vy)
+        self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = bx, by, vx, vy
+
+    def _keep_ball_inside(self, bx: float, by: float, vx: float, vy: float):
+        """A ball squeezed between a robot and a wall can be forced through it: put it back."""
+        r = self.rules
+        limit_y = r.half_width - r.ball_radius
+        limit_x = r.half_length - r.ball_radius
+        in_mouth = abs(by) < r.goal_width / 2
+        changed = False
+        if by > limit_y:
+            by, vy, changed = limit_y, -abs(vy), True
+        elif by < -limit_y:
+            by, vy, changed = -limit_y, abs(vy), True
+        if not in_mouth:
+            if bx > limit_x:
+                bx, vx, changed = limit_x, -abs(vx), True
+            elif bx < -limit_x:
+                bx, vx, changed = -limit_x, abs(vx), True
+        else:
+            back = r.half_length + r.goal_depth
+            if abs(bx) > back:
+                bx, vx, changed = math.copysign(back - r.ball_radius, bx), 0.0, True
+        if changed:
+            self.ball.position = (bx, by)
+            self.ball.velocity = (vx, vy)
+        return bx, by, vx, vy

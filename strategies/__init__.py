@@ -1,0 +1,1 @@
+"""Shipped team strategy files."""

@@ -1,0 +1,132 @@
+"""Goals, kick-offs, free balls, faults."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from teamplay.engine.match import Match
+from teamplay.engine.protocol import Command
+from teamplay.engine.rules import Fault, Rules
+from tests.pyteams import FrameLog, chasers, scripted, still
+
+QUIET = Rules(duration=4, noise=0.0, kick_noise=0.0)
+
+
+def _roll(x, y, vx, vy):
+    def scenario(world):
+        world.place_ball(x, y, vx, vy)
+
+    return scenario
+
+
+@pytest.mark.parametrize("y", [0.0, 0.2, -0.2])
+def test_ball_crossing_the_line_inside_the_mouth_scores(y):
+    log = FrameLog()
+    result = Match(still("w"), still("e"), rules=QUIET, recorder=log,
+                   scenario=_roll(1.25, y, 0.5, 0.0)).run()
+    goals = [e for e in result.events if e.kind == "goal"]
+    assert [g.side for g in goals] == ["west"]
+    assert (result.home_goals, result.away_goals) == (1, 0)
+    assert goals[0].step < 10
+
+
+@pytest.mark.parametrize("y", [0.3, -0.4, 0.6])
+def test_ball_hitting_the_end_wall_outside_the_mouth_does_not_score(y):
+    log = FrameLog()
+    result = Match(still("w"), still("e"), rules=QUIET, recorder=log,
+                   scenario=_roll(1.2, y, 0.5, 0.0)).run()
+    assert result.count("goal") == 0
+    assert max(f["ball"][0] for f in log.frames) <= QUIET.half_length - QUIET.ball_radius + 1e-9
+    assert log.frames[20]["ball_v"][0] < 0  # bounced back
+
+
+@pytest.mark.parametrize("scorer, kicker", [("west", "east"), ("east", "west")])
+def test_after_a_goal_robots_stand_in_formation_and_the_scored_on_team_kicks_off(scorer, kicker):
+    log = FrameLog()
+    x, vx = (1.25, 0.5) if scorer == "west" else (-1.25, -0.5)
+    result = Match(still("w"), still("e"), rules=QUIET, recorder=log,
+                   scenario=_roll(x, 0.0, vx, 0.0)).run()
+    goal = next(e for e in result.events if e.kind == "goal")
+    kickoff = [e for e in result.events if e.kind == "kickoff"][-1]
+    assert goal.side == scorer and kickoff.side == kicker and kickoff.step == goal.step
+    after = log.frames[goal.step]
+    for s, side in enumerate(("west", "east")):
+        spots = QUIET.formation(side, kicking_off=(side == kicker))
+        for player, (sx, sy) in enumerate(spots):
+            i = s * 5 + player
+            assert (after["x"][i], after["y"][i]) == (sx, sy)
+            assert after["heading"][i] == (0.0 if side == "west" else math.pi)
+    assert after["ball"] == (0.0, 0.0)
+
+
+def test_just_scored_is_seen_by_both_teams_for_one_step():
+    seen = {"w": [], "e": []}
+
+    def watcher(tag):
+        def script(player, p, inbox):
+            if player == 0 and p.just_scored:
+                seen[tag].append((p.step, p.just_scored, p.goals_for, p.goals_against))
+            return Command(p.heading, 0.0)
+
+        return scripted(tag, script)
+
+    result = Match(watcher("w"), watcher("e"), rules=QUIET,
+                   scenario=_roll(1.25, 0.0, 0.5, 0.0)).run()
+    goal = next(e for e in result.events if e.kind == "goal")
+    assert seen["w"] == [(goal.step + 1, 1, 1, 0)]
+    assert seen["e"] == [(goal.step + 1, -1, 0, 1)]
+
+
+@pytest.mark.parametrize(
+    "x, y, quarter",
+    [(-0.9, -0.45, (-0.685, -0.38125)), (0.9, 0.62, (0.685, 0.38125)), (-0.4, 0.3, (-0.685, 0.38125))],
+)
+def test_a_stopped_ball_is_freed_to_the_centre_of_its_quarter(x, y, quarter):
+    rules = QUIET.replace(duration=5)
+    result = Match(still("w"), still("e"), rules=rules, scenario=_roll(x, y, 0.0, 0.0)).run()
+    free = [e for e in result.events if e.kind == "free_ball"]
+    assert free, "the ball never moved but was not freed"
+    assert free[0].time == pytest.approx(rules.free_ball_time, abs=rules.step)
+    assert free[0].data["to"] == pytest.approx(list(quarter))
+
+
+def test_a_ball_pinned_against_the_wall_is_freed():
+    """West player 2 drives north into the ball on the north wall and keeps pushing."""
+
+    def pusher(player, p, inbox):
+        if player != 2:
+            return Command(p.heading, 0.0)
+        return Command(math.pi / 2, 1.0)
+
+    def scenario(world):
+        world.place_robot("west", 2, -0.3, 0.55, math.pi / 2)
+        world.place_ball(-0.3, 0.7425)
+
+    log = FrameLog()
+    rules = QUIET.replace(duration=6)
+    result = Match(scripted("p", pusher), still(), rules=rules, recorder=log,
+                   scenario=scenario).run()
+    free = [e for e in result.events if e.kind == "free_ball"]
+    assert free and free[0].data["to"] == pytest.approx([-0.685, 0.38125])
+    assert free[0].time < 3.0
+
+
+def test_a_stopped_robot_stays_stopped():
+    log = FrameLog()
+    fault_at = 5.0
+    result = Match(chasers("a"), chasers("b"), rules=Rules(duration=20, noise=0.0), seed=3,
+                   faults=[Fault("home", 3, fault_at)], recorder=log).run()
+    i = 3
+    fault = [e for e in result.events if e.kind == "fault"]
+    assert [(e.side, e.player, e.time) for e in fault] == [("west", 3, fault_at)]
+    resets = {f["step"] for f in log.frames if any(e.kind == "kickoff" for e in f["events"])}
+    start = round(fault_at / 0.05)
+    moved_before = any(log.frames[k]["x"][i] != log.frames[k - 1]["x"][i] for k in range(1, start))
+    assert moved_before
+    for k in range(start, len(log.frames)):
+        if k in resets:
+            continue  # the referee carries every robot to the kick-off formation
+        assert (log.frames[k]["x"][i], log.frames[k]["y"][i]) == (
+            log.frames[k - 1]["x"][i], log.frames[k - 1]["y"][i])

@@ -1,0 +1,105 @@
+"""Replay files: reproducible to the byte, readable back, drawable."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from teamplay.engine.errors import ReplayError
+from teamplay.engine.match import Match
+from teamplay.engine.replay import ReplayWriter, read_replay
+from teamplay.engine.rules import Rules
+from tests.pyteams import chasers
+
+RULES = Rules(duration=20)
+
+
+def _record(path, seed):
+    return Match(chasers("a"), chasers("b"), rules=RULES, seed=seed,
+                 recorder=ReplayWriter(path)).run()
+
+
+@pytest.mark.parametrize("name", ["m.jsonl", "m.jsonl.gz"])
+def test_same_seed_gives_a_bit_identical_replay_and_another_seed_a_different_one(tmp_path, name):
+    first, again, other = tmp_path / f"1{name}", tmp_path / f"2{name}", tmp_path / f"3{name}"
+    _record(first, 4)
+    _record(again, 4)
+    _record(other, 5)
+    assert first.read_bytes() == again.read_bytes()
+    assert first.read_bytes() != other.read_bytes()
+
+
+def test_replay_holds_every_step_and_the_result(tmp_path):
+    path = tmp_path / "m.jsonl"
+    result = _record(path, 2)
+    replay = read_replay(path)
+    assert replay.header["format"] == "teamplay-replay"
+    assert [r["player"] for r in replay.robots] == [0, 1, 2, 3, 4] * 2
+    assert [r["side"] for r in replay.robots] == ["west"] * 5 + ["east"] * 5
+    assert len(replay.frames) == RULES.steps
+    assert [f["step"] for f in replay.frames] == list(range(RULES.steps))
+    assert replay.result["home"]["goals"] == result.home_goals
+    replay_goals = [e for f in replay.frames for e in f["events"] if e["kind"] == "goal"]
+    assert len(replay_goals) == result.count("goal")
+    assert replay.frames[-1]["score"] == [result.home_goals, result.away_goals]
+    assert replay.rules["field_length"] == 2.74
+
+
+def test_interrupted_match_leaves_no_replay(tmp_path):
+    path = tmp_path / "m.jsonl"
+
+    class Boom:
+        name = "boom"
+
+        def controllers(self, side, rules, rng):
+            class C:
+                def step(self, p, inbox):
+                    if p.step == 50:
+                        raise KeyboardInterrupt
+                    from teamplay.engine.protocol import Command
+
+                    return Command(0.0, 0.0)
+
+            return [C() for _ in range(5)]
+
+    with pytest.raises(KeyboardInterrupt):
+        Match(Boom(), chasers(), rules=RULES, recorder=ReplayWriter(path)).run()
+    assert not path.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "content, expected",
+    [
+        (b"", "empty file"),
+        (b"hello\n", "not JSON"),
+        (json.dumps({"format": "other"}).encode() + b"\n", "not a teamplay-replay file"),
+        (json.dumps({"format": "teamplay-replay", "version": 99}).encode(), "version 99"),
+    ],
+)
+def test_bad_replays_are_refused_with_a_reason(tmp_path, content, expected):
+    path = tmp_path / "bad.jsonl"
+    path.write_bytes(content)
+    with pytest.raises(ReplayError, match=expected):
+        read_replay(path)
+
+
+def test_render_gif_and_pngs(tmp_path):
+    pytest.importorskip("PIL")
+    from PIL import Image
+
+    from teamplay.engine.render import save_gif, save_pngs
+
+    path = tmp_path / "m.jsonl"
+    _record(path, 1)
+    replay = read_replay(path)
+    gif = tmp_path / "m.gif"
+    frames = save_gif(replay, gif, every=20, scale=100)
+    assert frames == len(range(0, RULES.steps, 20))
+    with Image.open(gif) as image:
+        assert image.n_frames == frames
+        assert image.size == (round((2.74 + 0.24) * 100), round((1.525 + 0.24) * 100) + 18)
+    count = save_pngs(replay, tmp_path / "png", every=10, start=5, end=10)
+    assert count == 11
+    assert sorted(p.name for p in (tmp_path / "png").iterdir())[0] == "frame-000100.png"
