@@ -75,6 +75,12 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--scale", type=_positive_int, default=200, help="pixels per metre")
     render.add_argument("--start", type=float, default=0.0, help="first second to draw")
     render.add_argument("--end", type=float, default=None, help="last second to draw")
+    lint = commands.add_parser("lint", help="check strategy files and report every problem")
+    lint.add_argument("paths", nargs="+", metavar="PATH", help="strategy files or folders")
+    lint.add_argument("--format", choices=("text", "json"), default="text")
+    lint.add_argument("--no-warnings", action="store_true", help="report errors only")
+
+    commands.add_parser("schema", help="print the JSON Schema of strategy files")
     return parser
 
 
@@ -155,7 +161,69 @@ def _render(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"match": _match, "render": _render}
+def _lint_targets(paths: Sequence[str]) -> list[Path]:
+    files: list[Path] = []
+    for spec in paths:
+        path = Path(spec)
+        if path.is_dir():
+            found = sorted(p for p in path.rglob("*.y*ml") if p.suffix in (".yaml", ".yml"))
+            files.extend(found)
+        elif path.exists():
+            files.append(path)
+        else:
+            from .teams import find_strategy
+
+            files.append(find_strategy(spec))
+    return files
+
+
+def _lint(args: argparse.Namespace) -> int:
+    from .diagnostics import ERROR, render
+    from .teams import check_file
+
+    files = _lint_targets(args.paths)
+    if not files:
+        raise TeamplayError(f"no strategy files (*.yaml) under {' '.join(args.paths)}")
+    results = []
+    unreadable = False
+    for path in files:
+        checked = check_file(path)
+        diagnostics = [d for d in checked.diagnostics
+                       if not (args.no_warnings and d.severity != ERROR)]
+        unreadable |= any(d.code == "TP001" for d in diagnostics)
+        results.append((path, checked, diagnostics))
+    errors = sum(d.severity == ERROR for _, _, ds in results for d in ds)
+    warnings = sum(d.severity != ERROR for _, _, ds in results for d in ds)
+    if args.format == "json":
+        print(json.dumps({
+            "files": [str(p) for p, _, _ in results],
+            "errors": errors,
+            "warnings": warnings,
+            "diagnostics": [d.as_dict() for _, _, ds in results for d in ds],
+        }, indent=2))
+    else:
+        for _, checked, diagnostics in results:
+            for d in diagnostics:
+                print(render(d, checked.strategy.sources))
+        files_text = f"{len(results)} file{'s' if len(results) != 1 else ''}"
+        if errors or warnings:
+            print(f"{files_text}: {errors} error{'s' if errors != 1 else ''}, "
+                  f"{warnings} warning{'s' if warnings != 1 else ''}")
+        else:
+            print(f"{files_text} checked: no problems")
+    if unreadable and errors == sum(d.code == "TP001" for _, _, ds in results for d in ds):
+        return EXIT_USAGE  # nothing but unreadable input
+    return EXIT_FINDINGS if errors else EXIT_OK
+
+
+def _schema(args: argparse.Namespace) -> int:
+    from .schema import SCHEMA
+
+    print(json.dumps(SCHEMA, indent=2))
+    return EXIT_OK
+
+
+COMMANDS = {"match": _match, "render": _render, "lint": _lint, "schema": _schema}
 
 
 if __name__ == "__main__":  # pragma: no cover

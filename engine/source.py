@@ -31,11 +31,16 @@ _PLAIN_TAGS = {
 
 
 class YamlMap(dict):
-    """A YAML mapping that remembers where it, each key and each value stand in the file."""
+    """A YAML mapping that remembers where it, each key and each value stand in the file.
+
+    `text_origins[key]` is (place of the first character of a string value's text, exact): exact
+    when each character of the value stands at its own column (single-line plain or quoted text).
+    """
 
     place: Place
     key_places: dict[Any, Place]
     value_places: dict[Any, Place]
+    text_origins: dict[Any, tuple[Place, bool]]
 
     def key_place(self, key: Any) -> Place:
         return self.key_places.get(key, self.place)
@@ -49,6 +54,7 @@ class YamlList(list):
 
     place: Place
     item_places: list[Place]
+    text_origins: dict[int, tuple[Place, bool]]
 
     def item_place(self, index: int) -> Place:
         return self.item_places[index] if 0 <= index < len(self.item_places) else self.place
@@ -103,7 +109,7 @@ def load_yaml(text: str, path: str) -> Any:
         raise SourceError(f"not valid YAML: {exc}", Place(path)) from None
     if node is None:
         return None
-    return _Builder(path).build(node, 0)
+    return _Builder(path, text).build(node, 0)
 
 
 def load_yaml_file(path: str | Path) -> Any:
@@ -141,8 +147,9 @@ def _yaml_error(exc: yaml.MarkedYAMLError, path: str) -> SourceError:
 class _Builder:
     """Turns composed YAML nodes into values with places, refusing anything but plain YAML."""
 
-    def __init__(self, path: str):
+    def __init__(self, path: str, text: str):
         self.path = path
+        self.text = text
         self.nodes = 0
         self.constructor = yaml.constructor.SafeConstructor()
 
@@ -162,9 +169,13 @@ class _Builder:
             out = YamlList()
             out.place = place
             out.item_places = []
-            for item in node.value:
+            out.text_origins = {}
+            for index, item in enumerate(node.value):
                 out.item_places.append(place_of(self.path, item.start_mark))
-                out.append(self.build(item, depth + 1))
+                value = self.build(item, depth + 1)
+                if isinstance(value, str):
+                    out.text_origins[index] = self._origin(item, value)
+                out.append(value)
             return out
         try:
             return self.constructor.construct_object(node)
@@ -176,6 +187,7 @@ class _Builder:
         out.place = place
         out.key_places = {}
         out.value_places = {}
+        out.text_origins = {}
         for key_node, value_node in node.value:
             key_place = place_of(self.path, key_node.start_mark)
             if key_node.tag == "tag:yaml.org,2002:merge":
@@ -190,5 +202,18 @@ class _Builder:
                 )
             out.key_places[key] = key_place
             out.value_places[key] = place_of(self.path, value_node.start_mark)
-            out[key] = self.build(value_node, depth + 1)
+            value = self.build(value_node, depth + 1)
+            if isinstance(value, str):
+                out.text_origins[key] = self._origin(value_node, value)
+            out[key] = value
         return out
+
+    def _origin(self, node: yaml.Node, value: str) -> tuple[Place, bool]:
+        start, end = node.start_mark, node.end_mark
+        raw = self.text[start.index : end.index]
+        if node.style in ('"', "'"):
+            inner = raw[1:-1]
+            exact = inner == value and "\n" not in raw
+            return Place(self.path, start.line + 1, start.column + 2), exact
+        exact = node.style is None and raw == value and "\n" not in raw
+        return Place(self.path, start.line + 1, start.column + 1), exact

@@ -1,0 +1,40 @@
+# `make demo` and `make test` work on a fresh machine: they create .venv and install teamplay.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed-stamp
+
+.PHONY: demo test test-slow bench lint docs clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	mkdir -p out
+	$(BIN)/teamplay lint strategies
+	$(BIN)/teamplay match schema-new-hetero go-to-ball --seed 1 --duration 120 --replay out/demo.jsonl.gz
+	$(BIN)/teamplay render out/demo.jsonl.gz --gif out/demo.gif --every 10
+	@echo "demo: wrote out/demo.jsonl.gz (replay) and out/demo.gif (animation)"
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow"
+
+test-slow: $(STAMP)
+	$(BIN)/python -m pytest -q -m slow
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/engine_speed.py
+	$(BIN)/python benchmarks/compile_speed.py
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+docs: $(STAMP)
+	$(BIN)/python -m teamplay.dsl.docgen
+
+clean:
+	rm -rf $(VENV) out .pytest_cache

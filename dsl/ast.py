@@ -1,0 +1,170 @@
+"""The expression AST: frozen, slotted nodes, each with the span of its source text.
+
+The AST is the contract between the parser, the checker, the compiler and the docs; a second
+backend reads the same nodes. `unparse` prints a node back as source the parser reads again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from teamplay.engine.errors import Place
+
+
+@dataclass(frozen=True, slots=True)
+class Span:
+    """Where a node's text stands: file, line and column of its first and last character."""
+
+    path: str
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+
+    @property
+    def place(self) -> Place:
+        return Place(self.path, self.line, self.column)
+
+    @staticmethod
+    def at(place: Place, length: int = 1) -> Span:
+        return Span(place.path, place.line, place.column, place.line, place.column + length)
+
+
+@dataclass(frozen=True, slots=True)
+class Node:
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Number(Node):
+    value: float
+
+
+@dataclass(frozen=True, slots=True)
+class Boolean(Node):
+    value: bool
+
+
+@dataclass(frozen=True, slots=True)
+class Name(Node):
+    name: str
+
+
+@dataclass(frozen=True, slots=True)
+class Attribute(Node):
+    target: Node
+    name: str
+
+
+@dataclass(frozen=True, slots=True)
+class Keyword(Node):
+    name: str
+    value: Node
+
+
+@dataclass(frozen=True, slots=True)
+class Call(Node):
+    function: str
+    function_span: Span
+    args: tuple[Node, ...]
+    keywords: tuple[Keyword, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Vector(Node):
+    x: Node
+    y: Node
+
+
+@dataclass(frozen=True, slots=True)
+class Unary(Node):
+    op: str  # "-", "+", "not"
+    operand: Node
+
+
+@dataclass(frozen=True, slots=True)
+class Binary(Node):
+    op: str  # + - * / % ^ and or < <= > >= == !=
+    left: Node
+    right: Node
+
+
+@dataclass(frozen=True, slots=True)
+class IfElse(Node):
+    condition: Node
+    then: Node
+    otherwise: Node
+
+
+_PRECEDENCE = {
+    "or": 1, "and": 2, "not": 3,
+    "<": 4, "<=": 4, ">": 4, ">=": 4, "==": 4, "!=": 4,
+    "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "^": 8,
+}
+
+
+def unparse(node: Node) -> str:
+    """Source text for a node, fully parenthesised where precedence needs it."""
+    return _unparse(node, 0)
+
+
+def _unparse(node: Node, outer: int) -> str:
+    if isinstance(node, Number):
+        text = repr(node.value)
+        return text if node.value >= 0 else f"({text})"
+    if isinstance(node, Boolean):
+        return "true" if node.value else "false"
+    if isinstance(node, Name):
+        return node.name
+    if isinstance(node, Attribute):
+        return f"{_unparse(node.target, 9)}.{node.name}"
+    if isinstance(node, Call):
+        parts = [_unparse(a, 0) for a in node.args]
+        parts += [f"{k.name}={_unparse(k.value, 0)}" for k in node.keywords]
+        return f"{node.function}({', '.join(parts)})"
+    if isinstance(node, Vector):
+        return f"[{_unparse(node.x, 0)}, {_unparse(node.y, 0)}]"
+    if isinstance(node, IfElse):
+        text = (f"if {_unparse(node.condition, 0)} then {_unparse(node.then, 0)} "
+                f"else {_unparse(node.otherwise, 0)}")
+        return f"({text})" if outer else text
+    if isinstance(node, Unary):
+        level = _PRECEDENCE["not" if node.op == "not" else "neg"]
+        sep = " " if node.op == "not" else ""
+        text = f"{node.op}{sep}{_unparse(node.operand, level)}"
+        return f"({text})" if outer > level else text
+    if isinstance(node, Binary):
+        level = _PRECEDENCE[node.op]
+        if node.op == "^":  # right-associative
+            left, right = _unparse(node.left, level + 1), _unparse(node.right, level)
+        elif level == 4:  # comparisons do not chain
+            left, right = _unparse(node.left, level + 1), _unparse(node.right, level + 1)
+        else:
+            left, right = _unparse(node.left, level), _unparse(node.right, level + 1)
+        text = f"{left} {node.op} {right}"
+        return f"({text})" if outer > level else text
+    raise TypeError(f"not an expression node: {node!r}")  # pragma: no cover
+
+
+def walk(node: Node):
+    """Every node under `node`, itself first."""
+    yield node
+    if isinstance(node, Attribute):
+        yield from walk(node.target)
+    elif isinstance(node, Call):
+        for a in node.args:
+            yield from walk(a)
+        for k in node.keywords:
+            yield from walk(k.value)
+    elif isinstance(node, Vector):
+        yield from walk(node.x)
+        yield from walk(node.y)
+    elif isinstance(node, Unary):
+        yield from walk(node.operand)
+    elif isinstance(node, Binary):
+        yield from walk(node.left)
+        yield from walk(node.right)
+    elif isinstance(node, IfElse):
+        yield from walk(node.condition)
+        yield from walk(node.then)
+        yield from walk(node.otherwise)

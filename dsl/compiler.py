@@ -1,0 +1,586 @@
+"""Compile a checked strategy into controllers for the engine.
+
+The checked AST is translated into a Python *AST* (never text) for one function
+`step(percept, inbox, state)`, compiled once per strategy and rules. No user text reaches `eval`
+or `exec`: names in the generated code are the compiler's own (`L_<let>`, `V_<value>`, runtime
+helpers); user names appear only after the checker has resolved them, numbers only as constants.
+Generated statements carry the strategy file's line numbers, so a failure at run time names the
+file and line of the formula.
+"""
+
+from __future__ import annotations
+
+import ast as py
+import math
+import traceback
+from functools import lru_cache
+
+import numpy as np
+
+from teamplay.engine.errors import TeamplayError
+from teamplay.engine.rules import Rules
+
+from . import ast as tp
+from .checker import Checked
+from .loader import AssignStep, Behaviour
+from .vocabulary import FUNCTIONS, INF, ROBOTS, RUNTIME, VALUES, VECTOR, unit_vector, wrap
+
+
+class StrategyRuntimeError(TeamplayError):
+    """Raised when a compiled formula fails while a match is played (names the file and line)."""
+
+
+class CompileError(TeamplayError):
+    """Raised when a strategy with errors is compiled."""
+
+
+# ------------------------------------------------------------------ runtime helpers
+
+
+def _heard(state, player, name):
+    """A teammate's last broadcast value, or inf when it is unknown or older than `memory`."""
+    entry = state.heard.get(player)
+    if entry is None or state.step - entry[0] > state.memory_steps:
+        return INF
+    return entry[1].get(name, INF)
+
+
+def _assign(me, mates, steps):
+    """Greedy ordered assignment over this robot's view; returns the index of my role.
+
+    `steps` holds (role, players or None, keys or None, count, below): players for static
+    steps; keys aligned with [me, *mates] for cost steps (lowest key wins, ties to the lower
+    player number); `count` winners at most, and only keys below `below`.
+    """
+    everyone = (me, *mates)
+    free = set(everyone)
+    last = 0
+    for role, players, keys, count, below in steps:
+        last = role
+        if players is not None:
+            winners = [q for q in players if q in free]
+        elif keys is None:
+            winners = list(free)
+        else:
+            ranked = sorted((k, q) for k, q in zip(keys, everyone) if q in free and k < below)
+            winners = [q for _, q in ranked[:count]]
+        if me in winners:
+            return role
+        free.difference_update(winners)
+        if not free:
+            break
+    return last
+
+
+def _t_align(v, then, heading, turn_rate):
+    import cmath
+
+    if then is None:
+        return abs(wrap(cmath.phase(v) - heading)) / turn_rate
+    return abs(wrap(cmath.phase(then - v) - cmath.phase(v))) / turn_rate
+
+
+class _State:
+    __slots__ = ("heard", "step", "memory_steps")
+
+    def __init__(self, memory_steps: int):
+        self.heard: dict[int, tuple[int, dict]] = {}
+        self.step = 0
+        self.memory_steps = memory_steps
+
+
+# ------------------------------------------------------------------ code generation
+
+
+def _name(id_: str) -> py.Name:
+    return py.Name(id=id_, ctx=py.Load())
+
+
+def _store(id_: str) -> py.Name:
+    return py.Name(id=id_, ctx=py.Store())
+
+
+def _call(func: str, *args: py.expr, **keywords: py.expr) -> py.Call:
+    return py.Call(func=_name(func), args=list(args),
+                   keywords=[py.keyword(arg=k, value=v) for k, v in keywords.items()])
+
+
+def _const(value) -> py.Constant:
+    return py.Constant(value=value)
+
+
+def _assign_stmt(target: str, value: py.expr, line: int) -> py.Assign:
+    node = py.Assign(targets=[_store(target)], value=value)
+    node.lineno = line
+    return node
+
+
+class _Generator:
+    def __init__(self, checked: Checked, rules: Rules):
+        self.checked = checked
+        self.s = checked.strategy
+        self.rules = rules
+        self.used_values: set[str] = set()
+        self.used_sets: set[str] = set()
+        self.loop_depth = 0
+        self.known = {**self.s.behaviours, **self.s.roles}
+
+    # -------------------------------------------------------------- expressions
+
+    def expr(self, node: tp.Node) -> py.expr:
+        out = self._expr(node)
+        out.lineno = node.span.line
+        out.col_offset = max(0, node.span.column - 1)
+        return out
+
+    def _expr(self, node):
+        if isinstance(node, tp.Number):
+            return _const(float(node.value))
+        if isinstance(node, tp.Boolean):
+            return _const(bool(node.value))
+        if isinstance(node, tp.Name):
+            return self._name(node)
+        if isinstance(node, tp.Attribute):
+            target = self.expr(node.target)
+            if node.name == "x":
+                return py.Attribute(value=target, attr="real", ctx=py.Load())
+            if node.name == "y":
+                return py.Attribute(value=target, attr="imag", ctx=py.Load())
+            player = _name(f"it_pl{self.loop_depth - 1}")
+            if node.name == "player":
+                return _call("float", player)
+            return _call("_heard", _name("S"), player, _const(node.name))
+        if isinstance(node, tp.Vector):
+            return _call("complex", self.expr(node.x), self.expr(node.y))
+        if isinstance(node, tp.Unary):
+            op = py.Not() if node.op == "not" else py.USub()
+            return py.UnaryOp(op=op, operand=self.expr(node.operand))
+        if isinstance(node, tp.Binary):
+            return self._binary(node)
+        if isinstance(node, tp.IfElse):
+            return py.IfExp(test=self.expr(node.condition), body=self.expr(node.then),
+                            orelse=self.expr(node.otherwise))
+        if isinstance(node, tp.Call):
+            return self._call(node)
+        raise TypeError(node)  # pragma: no cover
+
+    def _name(self, node: tp.Name):
+        name = node.name
+        if name == "it":
+            return _name(f"it{self.loop_depth - 1}")
+        if name in self.s.params:
+            return _const(self.s.params[name].value)
+        if name in self.s.lets:
+            return _name(f"L_{name}")
+        value = VALUES[name]
+        kind, _, detail = value.source.partition(":")
+        if kind == "const":
+            return _const(complex(detail) if "j" in detail else float(detail))
+        if kind == "rule":
+            return _const(float(getattr(self.rules, detail)))
+        if value.type == ROBOTS:
+            self.used_sets.add(name)
+            return _name(f"T_{name}")
+        self.used_values.add(name)
+        return _name(f"V_{name}")
+
+    def _binary(self, node: tp.Binary):
+        left, right = self.expr(node.left), self.expr(node.right)
+        op = node.op
+        if op in ("and", "or"):
+            return py.BoolOp(op=py.And() if op == "and" else py.Or(), values=[left, right])
+        compare = {"<": py.Lt, "<=": py.LtE, ">": py.Gt, ">=": py.GtE, "==": py.Eq, "!=": py.NotEq}
+        if op in compare:
+            return py.Compare(left=left, ops=[compare[op]()], comparators=[right])
+        if op == "/":
+            if isinstance(node.right, tp.Number) and node.right.value != 0:
+                return py.BinOp(left=left, op=py.Div(), right=right)
+            return _call("_divide", left, right)
+        if op == "%":
+            return _call("_modulo", left, right)
+        if op == "^":
+            if isinstance(node.right, tp.Number) and node.right.value == 2:
+                return py.BinOp(left=left, op=py.Mult(), right=self.expr(node.left))
+            return _call("_power", left, right)
+        ops = {"+": py.Add, "-": py.Sub, "*": py.Mult}
+        return py.BinOp(left=left, op=ops[op](), right=right)
+
+    def _call(self, node: tp.Call):
+        fn = FUNCTIONS[node.function]
+        if fn.variadic:
+            return _call(fn.name, *[self.expr(a) for a in node.args])
+        bound: dict[str, tp.Node] = dict(zip((p.name for p in fn.params), node.args))
+        bound.update({k.name: k.value for k in node.keywords})
+        if fn.aggregate:
+            return self._aggregate(fn, bound)
+        args: dict[str, py.expr] = {}
+        for param in fn.params:
+            if param.name in bound:
+                args[param.name] = self.expr(bound[param.name])
+            else:
+                args[param.name] = self._default(param.default)
+        r = self.rules
+        a = list(args.values())
+        name = fn.name
+        if name == "spot":
+            self.used_values.add("position")
+            return py.BinOp(left=_call("complex", py.BinOp(left=_name("C_attack"), op=py.Mult(),
+                                                           right=a[0]), a[1]),
+                            op=py.Sub(), right=_name("V_position"))
+        if name == "at":
+            self.used_values.add("position")
+            return py.BinOp(left=_call("complex", a[0], a[1]), op=py.Sub(),
+                            right=_name("V_position"))
+        if name == "field_point":
+            self.used_values.add("position")
+            return py.BinOp(left=_name("V_position"), op=py.Add(), right=a[0])
+        if name == "t_dist":
+            return py.BinOp(left=_call("abs", a[0]), op=py.Div(), right=_const(r.robot_speed))
+        if name == "t_align":
+            self.used_values.add("heading")
+            return _call("_t_align", a[0], a[1], _name("V_heading"), _const(r.robot_turn_rate))
+        if name == "clearance":
+            return _call("_clearance", a[0], a[1], _const(r.robot_radius),
+                         _const(r.field_length))
+        if name == "closest":
+            return _call("_closest", a[0], a[1])
+        if name == "avoid":
+            return _call("_avoid", *a, _const(r.robot_radius))
+        if name == "walls":
+            self.used_values.add("position")
+            return _call("_walls", _name("V_position"), a[0], _const(r.half_length),
+                         _const(r.half_width))
+        if name == "dist":
+            return _call("abs", a[0])
+        return _call(f"F_{name}", *a)
+
+    def _default(self, default):
+        if default == "me":
+            return _const(0j)
+        if default == "none":
+            return _const(None)
+        if default == "true":
+            return _const(True)
+        return _const(float(default))
+
+    def _aggregate(self, fn, bound):
+        robots = bound["robots"]
+        set_name = self.checked.sets[id(robots)]
+        self.used_sets.add(set_name)
+        per_robot = next(p for p in fn.params if p.per_robot)
+        depth = self.loop_depth
+        self.loop_depth += 1
+        inner = (self.expr(bound[per_robot.name]) if per_robot.name in bound
+                 else self._default(per_robot.default))
+        self.loop_depth -= 1
+        loop = py.comprehension(
+            target=py.Tuple(elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()),
+            iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
+            ifs=[], is_async=0)
+        kind = fn.aggregate
+        if kind == "count":
+            loop.ifs = [inner]
+            return _call("sum", py.GeneratorExp(elt=_const(1.0), generators=[loop]),
+                         _const(0.0))
+        generator = py.GeneratorExp(elt=inner, generators=[loop])
+        if kind in ("any", "all"):
+            return _call(kind, generator)
+        if kind == "min":
+            return _call("min", generator, default=_const(INF))
+        if kind == "max":
+            return _call("max", generator, default=_const(-INF))
+        start = _const(0j) if self.checked.types.get(id(bound[per_robot.name])) in (
+            VECTOR, "robot") else _const(0.0)
+        return _call("sum", generator, start)
+
+    # -------------------------------------------------------------- behaviours
+
+    def behaviour(self, b: Behaviour) -> list[py.stmt]:
+        if b.use is not None:
+            return self.behaviour(self.known[b.use.name])
+        if b.select:
+            return self._select(b.select)
+        if b.table_state is not None:
+            line = b.table_state.origin.line
+            index = _call("int", _call("_clamp_index", self.expr(b.table_state.node),
+                                       _const(len(b.table_actions) - 1)))
+            body: list[py.stmt] = [_assign_stmt("IDX", index, line)]
+            chain: list[py.stmt] = self.behaviour(self.known[b.table_actions[-1].name])
+            for i in range(len(b.table_actions) - 2, -1, -1):
+                test = py.Compare(left=_name("IDX"), ops=[py.Eq()], comparators=[_const(i)])
+                chain = [py.If(test=test,
+                               body=self.behaviour(self.known[b.table_actions[i].name]),
+                               orelse=chain)]
+            return body + chain
+        return self._motor(b)
+
+    def _select(self, cases) -> list[py.stmt]:
+        (when, case), rest = cases[0], cases[1:]
+        body = self.behaviour(case)
+        if when is None:
+            return body
+        orelse = self._select(rest) if rest else self._idle()
+        node = py.If(test=self.expr(when.node), body=body, orelse=orelse)
+        node.lineno = when.origin.line
+        return [node]
+
+    def _idle(self) -> list[py.stmt]:
+        self.used_values.add("heading")
+        return [_assign_stmt("H", _name("V_heading"), 1), _assign_stmt("SP", _const(0.0), 1),
+                _assign_stmt("K", _const(False), 1)]
+
+    def _motor(self, b: Behaviour) -> list[py.stmt]:
+        out: list[py.stmt] = []
+        self.used_values.add("heading")
+        if b.move is not None:
+            line = b.move.origin.line
+            out.append(_assign_stmt("M", self.expr(b.move.node), line))
+            out.append(_assign_stmt("H", _call("_heading_of", _name("M"), _name("V_heading")),
+                                    line))
+            speed = (self.expr(b.speed.node) if b.speed is not None
+                     else _call("_speed_of", _name("M")))
+            out.append(_assign_stmt("SP", speed, (b.speed or b.move).origin.line))
+        else:
+            assert b.heading is not None
+            out.append(_assign_stmt("H", self.expr(b.heading.node), b.heading.origin.line))
+            speed = self.expr(b.speed.node) if b.speed is not None else _const(1.0)
+            out.append(_assign_stmt("SP", speed, (b.speed or b.heading).origin.line))
+        kick = self.expr(b.kick.node) if b.kick is not None else _const(False)
+        out.append(_assign_stmt("K", kick, b.kick.origin.line if b.kick else b.place.line))
+        return out
+
+    # -------------------------------------------------------------- assignment
+
+    def assignment(self) -> list[py.stmt]:
+        roles = list(self.s.roles)
+        if len(roles) == 1:
+            return []  # one role: nothing to decide
+        steps: list[py.expr] = []
+        body: list[py.stmt] = []
+        for k, step in enumerate(self.s.assign):
+            steps.append(self._step(k, step, roles.index(step.role.name), body))
+        call = _call("_assign", _name("V_player_int"), _name("P_teammates"),
+                     py.Tuple(elts=steps, ctx=py.Load()))
+        body.append(_assign_stmt("ROLE", call, self.s.assign[0].place.line))
+        return body
+
+    def _step(self, k: int, step: AssignStep, role: int, body: list[py.stmt]) -> py.expr:
+        line = step.place.line
+        count = _const(step.count if step.count is not None else
+                       (1 if step.mode in ("closest", "lowest") else 10**6))
+        below = self.expr(step.below.node) if step.below is not None else _const(INF)
+        players = keys = _const(None)
+        if step.mode == "player":
+            players = py.Tuple(elts=[_const(q) for q in step.players], ctx=py.Load())
+        elif step.mode == "closest":
+            self.used_sets.add("teammates")
+            body.append(_assign_stmt(f"E{k}", self.expr(step.key.node), line))
+            mates = py.ListComp(
+                elt=_call("abs", py.BinOp(left=_name(f"E{k}"), op=py.Sub(), right=_name("m"))),
+                generators=[py.comprehension(target=_store("m"), iter=_name("T_teammates"),
+                                             ifs=[], is_async=0)])
+            keys = py.BinOp(left=py.List(elts=[_call("abs", _name(f"E{k}"))], ctx=py.Load()),
+                            op=py.Add(), right=mates)
+        elif step.mode == "lowest":
+            name = step.lowest.name
+            mates = py.ListComp(
+                elt=_call("_heard", _name("S"), _name("q"), _const(name)),
+                generators=[py.comprehension(target=_store("q"), iter=_name("P_teammates"),
+                                             ifs=[], is_async=0)])
+            keys = py.BinOp(left=py.List(elts=[_name(f"L_{name}")], ctx=py.Load()),
+                            op=py.Add(), right=mates)
+        return py.Tuple(elts=[_const(role), players, keys, count, below], ctx=py.Load())
+
+    # -------------------------------------------------------------- the function
+
+    def function(self) -> py.Module:
+        s = self.s
+        lets: list[py.stmt] = []
+        for name in self.checked.let_order:
+            let = s.lets[name]
+            lets.append(_assign_stmt(f"L_{name}", self.expr(let.formula.node),
+                                     let.formula.origin.line))
+        assign = self.assignment()
+        roles = list(s.roles.values())
+        dispatch: list[py.stmt] = self.behaviour(roles[-1])
+        for i in range(len(roles) - 2, -1, -1):
+            test = py.Compare(left=_name("ROLE"), ops=[py.Eq()], comparators=[_const(i)])
+            dispatch = [py.If(test=test, body=self.behaviour(roles[i]), orelse=dispatch)]
+        message: py.expr = _const(None)
+        if s.broadcast:
+            message = py.Dict(keys=[_const(b.name) for b in s.broadcast],
+                              values=[_name(f"L_{b.name}") for b in s.broadcast])
+        ret = py.Return(value=py.Tuple(elts=[_name("H"), _name("SP"), _name("K"), message],
+                                       ctx=py.Load()))
+        prologue: list[py.stmt] = [
+            _assign_stmt("_", _call("_listen", _name("S"), _name("p"), _name("inbox")), 1)
+        ]
+        self.used_values.add("player")
+        sources = {
+            "ball": "complex(*p.ball)",
+            "own_goal": "complex(*p.own_goal)",
+            "opp_goal": "complex(*p.opp_goal)",
+            "position": "complex(*p.position)",
+        }
+        for name in sorted(self.used_values):
+            if name in sources:
+                field = name
+                value = _call("complex", py.Starred(value=py.Attribute(
+                    value=_name("p"), attr=field, ctx=py.Load()), ctx=py.Load()))
+            elif name in ("heading", "time", "can_kick"):
+                value = py.Attribute(value=_name("p"), attr=name, ctx=py.Load())
+            elif name == "attack":
+                value = _name("C_attack")
+            elif name == "player":
+                value = _call("float", py.Attribute(value=_name("p"), attr="player",
+                                                    ctx=py.Load()))
+                prologue.append(_assign_stmt("V_player_int", py.Attribute(
+                    value=_name("p"), attr="player", ctx=py.Load()), 1))
+            else:
+                value = _call("float", py.Attribute(value=_name("p"), attr=name, ctx=py.Load()))
+            prologue.append(_assign_stmt(f"V_{name}", value, 1))
+        prologue.append(_assign_stmt("P_teammates", py.Attribute(
+            value=_name("p"), attr="teammate_players", ctx=py.Load()), 1))
+        if "teammates" in self.used_sets:
+            prologue.append(_assign_stmt("T_teammates", _call("_vectors", py.Attribute(
+                value=_name("p"), attr="teammates", ctx=py.Load())), 1))
+        if "opponents" in self.used_sets:
+            prologue.append(_assign_stmt("T_opponents", _call("_vectors", py.Attribute(
+                value=_name("p"), attr="opponents", ctx=py.Load())), 1))
+            prologue.append(_assign_stmt("P_opponents", _const(tuple(
+                range(self.rules.team_size))), 1))
+        fn = py.FunctionDef(
+            name="step",
+            args=py.arguments(posonlyargs=[], args=[py.arg(arg="p"), py.arg(arg="inbox"),
+                                                    py.arg(arg="S"), py.arg(arg="C_attack")],
+                              kwonlyargs=[], kw_defaults=[], defaults=[]),
+            body=[*prologue, *lets, *assign, *dispatch, ret],
+            decorator_list=[], returns=None, type_params=[],
+        )
+        fn.lineno = 1
+        module = py.fix_missing_locations(py.Module(body=[fn], type_ignores=[]))
+        for node in py.walk(module):  # children placed after their parent's start line
+            if hasattr(node, "lineno") and node.end_lineno < node.lineno:
+                node.end_lineno = node.lineno
+            if hasattr(node, "lineno") and node.end_lineno == node.lineno and (
+                    node.end_col_offset < node.col_offset):
+                node.end_col_offset = node.col_offset
+        return module
+
+
+def _listen(state, percept, inbox):
+    state.step = percept.step
+    for player, message in inbox.items():
+        state.heard[player] = (percept.step, message)
+
+
+def _vectors(pairs):
+    return [complex(x, y) for x, y in pairs]
+
+
+def _heading_of(move, heading):
+    return math.atan2(move.imag, move.real) if move else heading
+
+
+def _speed_of(move):
+    length = abs(move)
+    return length if length < 1.0 else 1.0
+
+
+def _clamp_index(value, top):
+    if value != value:
+        return 0
+    return 0 if value < 0 else top if value > top else value
+
+
+_NAMESPACE = {
+    **{f"F_{name}": fn.impl for name, fn in FUNCTIONS.items() if fn.impl is not None},
+    "min": min,
+    "max": max,
+    "_divide": RUNTIME["divide"],
+    "_modulo": RUNTIME["modulo"],
+    "_power": RUNTIME["power"],
+    "_avoid": RUNTIME["avoid"],
+    "_walls": RUNTIME["walls"],
+    "_clearance": RUNTIME["clearance"],
+    "_closest": RUNTIME["closest"],
+    "_heard": _heard,
+    "_assign": _assign,
+    "_t_align": _t_align,
+    "_listen": _listen,
+    "_vectors": _vectors,
+    "_heading_of": _heading_of,
+    "_speed_of": _speed_of,
+    "_clamp_index": _clamp_index,
+    "_unit": unit_vector,
+    "__builtins__": {"complex": complex, "abs": abs, "float": float, "int": int, "sum": sum,
+                     "any": any, "all": all, "zip": zip, "min": min, "max": max},
+}
+
+
+class CompiledController:
+    """One robot's controller: the compiled step function and that robot's memory."""
+
+    __slots__ = ("_fn", "_state", "_attack", "_path")
+
+    def __init__(self, fn, memory_steps: int, attack: float, path: str):
+        self._fn = fn
+        self._state = _State(memory_steps)
+        self._attack = attack
+        self._path = path
+
+    def step(self, percept, inbox):
+        try:
+            return self._fn(percept, inbox, self._state, self._attack)
+        except Exception as exc:
+            raise StrategyRuntimeError(_where(exc, self._path)) from exc
+
+
+def _where(exc: Exception, path: str) -> str:
+    line = None
+    for frame, lineno in traceback.walk_tb(exc.__traceback__):
+        if frame.f_code.co_filename == path:
+            line = lineno
+    text = f"{type(exc).__name__}: {exc}"
+    return f"{path}:{line}: {text}" if line else f"{path}: {text}"
+
+
+class CompiledTeam:
+    """A strategy file made playable: the engine's `Team` protocol."""
+
+    def __init__(self, checked: Checked):
+        if not checked.ok:
+            raise CompileError(f"{checked.strategy.path} has errors; run `teamplay lint` on it")
+        self.checked = checked
+        self.name = checked.strategy.team
+        self.path = checked.strategy.path
+
+    def controllers(self, side: str, rules: Rules, rng: np.random.Generator):
+        fn = _compiled(self, rules)
+        memory_steps = round(self.checked.strategy.memory / rules.step)
+        attack = 1.0 if side == "west" else -1.0
+        return [CompiledController(fn, memory_steps, attack, self.path)
+                for _ in range(rules.team_size)]
+
+    def python_ast(self, rules: Rules | None = None) -> py.Module:
+        """The generated code, for inspection (`teamplay compile --show`)."""
+        return _Generator(self.checked, rules or Rules()).function()
+
+
+@lru_cache(maxsize=64)
+def _compiled(team: CompiledTeam, rules: Rules):
+    module = _Generator(team.checked, rules).function()
+    code = compile(module, filename=team.path, mode="exec")
+    namespace = dict(_NAMESPACE)
+    exec(code, namespace)  # the code object was built from our AST above, never from text
+    return namespace["step"]
+
+
+def compile_strategy(checked: Checked) -> CompiledTeam:
+    return CompiledTeam(checked)
+
+
+def source_of(team: CompiledTeam, rules: Rules | None = None) -> str:
+    """The generated function as Python source, for reading (never executed)."""
+    return py.unparse(team.python_ast(rules))
+

@@ -1,0 +1,266 @@
+"""Parse one formula into the AST. The grammar is `grammar.lark`, built once at import."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+
+from lark import Lark, Token, Transformer, v_args
+from lark.exceptions import (
+    UnexpectedCharacters,
+    UnexpectedEOF,
+    UnexpectedInput,
+    UnexpectedToken,
+    VisitError,
+)
+
+from . import ast
+from .ast import Span
+
+MAX_FORMULA = 4000  # characters; a formula is one line of arithmetic, not a program
+MAX_NESTING = 40  # brackets deep; LALR itself is iterative, the AST passes are not
+
+_GRAMMAR = resources.files(__package__).joinpath("grammar.lark").read_text(encoding="utf-8")
+_PARSER = Lark(_GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+
+_TERMINAL_WORDS = {
+    "NAME": "a name",
+    "NUMBER": "a number",
+    "LPAR": "`(`",
+    "RPAR": "`)`",
+    "LSQB": "`[`",
+    "RSQB": "`]`",
+    "COMMA": "`,`",
+    "DOT": "`.`",
+    "EQUAL": "`=`",
+    "ADD_OP": "`+` or `-`",
+    "MINUS": "`-`",
+    "PLUS": "`+`",
+    "MUL_OP": "`*`, `/` or `%`",
+    "CIRCUMFLEX": "`^`",
+    "COMPARE": "a comparison",
+    "IF": "`if`",
+    "THEN": "`then`",
+    "ELSE": "`else`",
+    "AND": "`and`",
+    "OR": "`or`",
+    "NOT": "`not`",
+    "TRUE": "`true`",
+    "FALSE": "`false`",
+    "$END": "the end of the formula",
+}
+_OPERAND = {"NAME", "NUMBER", "LPAR", "LSQB", "MINUS", "PLUS", "NOT", "IF", "TRUE", "FALSE"}
+
+
+@dataclass(frozen=True, slots=True)
+class Origin:
+    """Where a formula's text starts in its file; `exact` is False for folded multi-line text."""
+
+    path: str
+    line: int
+    column: int
+    exact: bool = True
+
+
+class FormulaSyntaxError(Exception):
+    """Raised when a formula does not parse; carries the message and the span for TP100."""
+
+    def __init__(self, message: str, span: Span, hint: str | None = None):
+        super().__init__(message)
+        self.message = message
+        self.span = span
+        self.hint = hint
+
+
+def _span(origin: Origin, line: int, column: int, end_line: int, end_column: int) -> Span:
+    if not origin.exact:
+        return Span(origin.path, origin.line, origin.column, origin.line, origin.column + 1)
+    if line == 1:
+        column += origin.column - 1
+    if end_line == 1:
+        end_column += origin.column - 1
+    return Span(origin.path, origin.line + line - 1, column, origin.line + end_line - 1, end_column)
+
+
+@v_args(meta=True)
+class _ToAst(Transformer):
+    """Turns lark's tree into AST nodes, and does nothing else."""
+
+    def __init__(self, origin: Origin):
+        super().__init__()
+        self.origin = origin
+
+    def _s(self, meta) -> Span:
+        return _span(self.origin, meta.line, meta.column, meta.end_line, meta.end_column)
+
+    def _tok(self, token: Token) -> Span:
+        return _span(self.origin, token.line, token.column, token.end_line, token.end_column)
+
+    def number(self, meta, children):
+        return ast.Number(self._s(meta), float(children[0]))
+
+    def true(self, meta, children):
+        return ast.Boolean(self._s(meta), True)
+
+    def false(self, meta, children):
+        return ast.Boolean(self._s(meta), False)
+
+    def name(self, meta, children):
+        return ast.Name(self._s(meta), str(children[0]))
+
+    def vector(self, meta, children):
+        return ast.Vector(self._s(meta), children[0], children[1])
+
+    def attribute(self, meta, children):
+        return ast.Attribute(self._s(meta), children[0], str(children[1]))
+
+    def keyword(self, meta, children):
+        return ast.Keyword(self._s(meta), str(children[0]), children[1])
+
+    def arguments(self, meta, children):
+        return list(children)
+
+    def call(self, meta, children):
+        target = children[0]
+        args = children[1] if len(children) > 1 else []
+        if not isinstance(target, ast.Name):
+            raise FormulaSyntaxError("only a function name can be called", target.span)
+        positional = tuple(a for a in args if not isinstance(a, ast.Keyword))
+        keywords = tuple(a for a in args if isinstance(a, ast.Keyword))
+        seen_keyword = False
+        for a in args:
+            if isinstance(a, ast.Keyword):
+                seen_keyword = True
+            elif seen_keyword:
+                raise FormulaSyntaxError(
+                    "a positional argument cannot follow a keyword argument", a.span
+                )
+        return ast.Call(self._s(meta), target.name, target.span, positional, keywords)
+
+    def negate(self, meta, children):
+        return ast.Unary(self._s(meta), "-", children[0])
+
+    def plus(self, meta, children):
+        return children[0]
+
+    def not_op(self, meta, children):
+        return ast.Unary(self._s(meta), "not", children[0])
+
+    def binary(self, meta, children):
+        left, op, right = children
+        return ast.Binary(self._s(meta), str(op), left, right)
+
+    def power(self, meta, children):
+        return ast.Binary(self._s(meta), "^", children[0], children[1])
+
+    def compare(self, meta, children):
+        left, op, right = children
+        return ast.Binary(self._s(meta), str(op), left, right)
+
+    def and_op(self, meta, children):
+        return ast.Binary(self._s(meta), "and", children[0], children[1])
+
+    def or_op(self, meta, children):
+        return ast.Binary(self._s(meta), "or", children[0], children[1])
+
+    def if_expr(self, meta, children):
+        return ast.IfElse(self._s(meta), children[0], children[1], children[2])
+
+
+def parse_formula(text: str, origin: Origin) -> ast.Node:
+    """Parse `text`; raise `FormulaSyntaxError` with a message in the language's terms."""
+    if not isinstance(text, str):
+        raise FormulaSyntaxError("expected a formula", _span(origin, 1, 1, 1, 2))
+    if not text.strip():
+        raise FormulaSyntaxError("empty formula", _span(origin, 1, 1, 1, 2))
+    if len(text) > MAX_FORMULA:
+        raise FormulaSyntaxError(
+            f"formula is {len(text)} characters long; the limit is {MAX_FORMULA}",
+            _span(origin, 1, 1, 1, 2),
+        )
+    _check_nesting(text, origin)
+    try:
+        tree = _PARSER.parse(text)
+    except UnexpectedInput as exc:
+        raise _translate(exc, text, origin) from None
+    try:
+        return _ToAst(origin).transform(tree)
+    except VisitError as exc:
+        if isinstance(exc.orig_exc, FormulaSyntaxError):
+            raise exc.orig_exc from None
+        raise
+
+
+def _check_nesting(text: str, origin: Origin) -> None:
+    depth = 0
+    for index, char in enumerate(text):
+        if char in "([":
+            depth += 1
+            if depth > MAX_NESTING:
+                line = text.count("\n", 0, index) + 1
+                column = index - (text.rfind("\n", 0, index) + 1) + 1
+                raise FormulaSyntaxError(
+                    f"brackets nested more than {MAX_NESTING} deep",
+                    _span(origin, line, column, line, column + 1),
+                )
+        elif char in ")]":
+            depth -= 1
+
+
+_OPERATORS = {"ADD_OP", "MUL_OP", "CIRCUMFLEX", "COMPARE", "AND", "OR", "DOT", "LPAR", "EQUAL"}
+
+
+def _words(names) -> str:
+    names = set(names)
+    lead = []
+    if len(names) > 6 and names >= _OPERAND - {"IF", "NOT"}:
+        lead.append("a value (a number, a name, a call, `(`, `[` or `-`)")
+        names -= _OPERAND
+    if {"ADD_OP", "MUL_OP"} <= names:
+        lead.append("an operator")
+        names -= _OPERATORS
+    words = lead + sorted({_TERMINAL_WORDS.get(n, f"`{n.lower()}`") for n in names})
+    if not words:
+        return "something else"
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
+
+
+def _translate(exc: UnexpectedInput, text: str, origin: Origin) -> FormulaSyntaxError:
+    line = getattr(exc, "line", 1) or 1
+    column = getattr(exc, "column", 1) or 1
+    if isinstance(exc, UnexpectedCharacters):
+        char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
+        span = _span(origin, line, column, line, column + 1)
+        hint = None
+        if char in "\"'":
+            hint = "the language has no strings; names are written bare"
+        elif char == "&" or char == "|":
+            hint = "write `and` / `or`"
+        elif char == "!":
+            hint = "write `not x`, or `!=` to compare"
+        elif char == "=":
+            hint = "compare with `==`"
+        return FormulaSyntaxError(f"unexpected character {char!r}", span, hint)
+    if isinstance(exc, UnexpectedEOF) or (
+        isinstance(exc, UnexpectedToken) and exc.token.type == "$END"
+    ):
+        expected = getattr(exc, "expected", None) or getattr(exc, "accepts", None) or set()
+        end_line = text.count("\n") + 1
+        end_column = len(text) - (text.rfind("\n") + 1) + 1
+        span = _span(origin, end_line, end_column, end_line, end_column + 1)
+        return FormulaSyntaxError(f"the formula ends too early: expected {_words(expected)}", span)
+    assert isinstance(exc, UnexpectedToken)
+    token = exc.token
+    expected = exc.accepts or exc.expected
+    span = _span(origin, token.line, token.column, token.end_line or token.line,
+                 token.end_column or token.column + len(str(token)))
+    hint = None
+    if token.type == "EQUAL":
+        hint = "compare with `==`; `name=value` is only for keyword arguments"
+    elif token.type == "NAME" and "COMMA" in expected:
+        hint = "arguments are separated by commas"
+    elif token.type == "COMPARE" and "COMPARE" not in expected:
+        hint = "comparisons do not chain: write `a < b and b < c`"
+    return FormulaSyntaxError(
+        f"expected {_words(expected)}, found `{token}`", span, hint
+    )

@@ -1,0 +1,124 @@
+"""The JSON Schema of strategy files, for editors' YAML plugins (docs/editor.md).
+
+It describes the structure (sections, fields, kinds of value); formulas are strings to it. The
+checker is the authority: a file the schema accepts can still have formula errors.
+"""
+
+from __future__ import annotations
+
+from .loader import ASSIGN_KEYS, BEHAVIOUR_KEYS, PARAM_KEYS, TOP_LEVEL, UNITS
+
+_FORMULA = {"type": ["string", "number", "boolean"], "description": "a formula"}
+_NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
+
+_BEHAVIOUR = {
+    "oneOf": [
+        {"type": "string", "description": "shorthand for {move: <formula>}"},
+        {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                "doc": {"type": "string", "description": BEHAVIOUR_KEYS["doc"]},
+                "move": {**_FORMULA, "description": BEHAVIOUR_KEYS["move"]},
+                "heading": {**_FORMULA, "description": BEHAVIOUR_KEYS["heading"]},
+                "speed": {**_FORMULA, "description": BEHAVIOUR_KEYS["speed"]},
+                "kick": {**_FORMULA, "description": BEHAVIOUR_KEYS["kick"]},
+                "use": {**_NAME, "description": BEHAVIOUR_KEYS["use"]},
+                "when": {**_FORMULA, "description": "in a `select` case: when it runs"},
+                "select": {
+                    "type": "array",
+                    "minItems": 1,
+                    "items": {"$ref": "#/$defs/behaviour"},
+                    "description": BEHAVIOUR_KEYS["select"],
+                },
+                "table": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["state", "actions"],
+                    "properties": {
+                        "state": _FORMULA,
+                        "actions": {"type": "array", "minItems": 1, "items": _NAME},
+                    },
+                    "description": BEHAVIOUR_KEYS["table"],
+                },
+            },
+        },
+    ]
+}
+
+_STEP_MODES = {
+    "player": {"type": "integer", "minimum": 0, "description": "this player number"},
+    "players": {"type": "array", "items": {"type": "integer", "minimum": 0}},
+    "closest": {**_FORMULA, "description": "the robot(s) closest to this point (by sensing)"},
+    "lowest": {**_NAME, "description": "the robot(s) with the lowest broadcast value"},
+    "rest": {"const": True, "description": "every robot not yet assigned"},
+    "count": {"type": "integer", "minimum": 1, "description": "how many robots win"},
+    "below": {**_FORMULA, "description": "only robots whose value is below this"},
+}
+assert set(_STEP_MODES) == ASSIGN_KEYS
+
+SCHEMA = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "$id": "https://teamplay.invalid/strategy.schema.json",
+    "title": "teamplay strategy file",
+    "type": "object",
+    "additionalProperties": False,
+    "properties": {
+        "team": {"type": "string", "description": TOP_LEVEL["team"]},
+        "description": {"type": "string", "description": TOP_LEVEL["description"]},
+        "extends": {
+            "oneOf": [{"type": "string"}, {"type": "array", "items": {"type": "string"}}],
+            "description": TOP_LEVEL["extends"],
+        },
+        "params": {
+            "type": "object",
+            "description": TOP_LEVEL["params"],
+            "propertyNames": _NAME,
+            "additionalProperties": {
+                "oneOf": [
+                    {"type": "number"},
+                    {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["value"],
+                        "properties": {
+                            "value": {"type": "number"},
+                            "range": {"type": "array", "items": {"type": "number"},
+                                      "minItems": 2, "maxItems": 2},
+                            "unit": {"enum": list(UNITS)},
+                            "doc": {"type": "string"},
+                        },
+                    },
+                ]
+            },
+        },
+        "let": {"type": "object", "description": TOP_LEVEL["let"], "propertyNames": _NAME,
+                "additionalProperties": _FORMULA},
+        "broadcast": {"type": "array", "items": _NAME, "description": TOP_LEVEL["broadcast"]},
+        "memory": {"type": "number", "minimum": 0, "description": TOP_LEVEL["memory"]},
+        "behaviours": {"type": "object", "description": TOP_LEVEL["behaviours"],
+                       "propertyNames": _NAME, "additionalProperties": {"$ref": "#/$defs/behaviour"}},
+        "roles": {"type": "object", "description": TOP_LEVEL["roles"], "propertyNames": _NAME,
+                  "additionalProperties": {"$ref": "#/$defs/behaviour"}},
+        "assign": {
+            "type": "array",
+            "description": TOP_LEVEL["assign"],
+            "items": {
+                "type": "object",
+                "minProperties": 1,
+                "maxProperties": 1,
+                "additionalProperties": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "properties": _STEP_MODES,
+                },
+            },
+        },
+    },
+    "$defs": {"behaviour": _BEHAVIOUR},
+}
+assert set(SCHEMA["properties"]) == set(TOP_LEVEL)
+assert set(_BEHAVIOUR["oneOf"][1]["properties"]) == {*BEHAVIOUR_KEYS, "when"}
+assert set(SCHEMA["properties"]["params"]["additionalProperties"]["oneOf"][1]["properties"]) == (
+    PARAM_KEYS
+)

@@ -1,0 +1,79 @@
+"""From a file name or a shipped team's name to a playable team: load → check → compile."""
+
+from __future__ import annotations
+
+import difflib
+from importlib import resources
+from pathlib import Path
+
+from teamplay.engine.errors import Place, TeamplayError
+
+from .checker import Checked, check
+from .compiler import CompiledTeam, compile_strategy
+from .diagnostics import ERROR, render
+from .loader import load_strategy
+
+
+class StrategyError(TeamplayError):
+    """Raised when a strategy file has errors; carries the rendered diagnostics."""
+
+    def __init__(self, message: str, rendered: str):
+        super().__init__(message)
+        self.rendered = rendered
+
+    def __str__(self) -> str:
+        return f"{self.message}\n{self.rendered}"
+
+
+def strategies_folder() -> Path:
+    return Path(str(resources.files("teamplay.strategies")))
+
+
+def shipped_teams() -> dict[str, Path]:
+    """Every shipped team file by name (file stem); files under `base/` are building blocks."""
+    folder = strategies_folder()
+    return {p.stem: p for p in sorted(folder.glob("*.yaml"))}
+
+
+def find_strategy(spec: str) -> Path:
+    """A path to a strategy file, or the name of a shipped one."""
+    path = Path(spec)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        if not path.exists():
+            raise TeamplayError("no such strategy file", Place(spec))
+        return path
+    shipped = shipped_teams()
+    if spec in shipped:
+        return shipped[spec]
+    close = difflib.get_close_matches(spec, shipped, n=1)
+    hint = f"; did you mean `{close[0]}`?" if close else ""
+    raise TeamplayError(
+        f"no strategy file or shipped team named {spec!r}{hint} "
+        f"(shipped: {', '.join(shipped)})"
+    )
+
+
+def check_file(path: str | Path, team_size: int = 5) -> Checked:
+    """Load and check; the result holds every diagnostic, sorted by position."""
+    strategy, diagnostics = load_strategy(path)
+    if any(d.code == "TP001" for d in diagnostics):
+        return Checked(strategy, sorted(diagnostics, key=lambda d: d.sort_key()))
+    checked = check(strategy, team_size)
+    checked.diagnostics[:0] = diagnostics
+    checked.diagnostics.sort(key=lambda d: d.sort_key())
+    return checked
+
+
+def compile_file(path: str | Path, team_size: int = 5) -> CompiledTeam:
+    """Load, check and compile a strategy file; errors raise `StrategyError`."""
+    checked = check_file(path, team_size)
+    errors = [d for d in checked.diagnostics if d.severity == ERROR]
+    if errors:
+        rendered = "\n".join(render(d, checked.strategy.sources) for d in errors)
+        count = f"{len(errors)} error{'s' if len(errors) != 1 else ''}"
+        raise StrategyError(f"{path}: {count}; fix them or run `teamplay lint {path}`", rendered)
+    return compile_strategy(checked)
+
+
+def resolve_team(spec: str) -> CompiledTeam:
+    return compile_file(find_strategy(spec))
