@@ -51,12 +51,18 @@ def main() -> None:
     match_times = [full_match(seed) for seed in range(args.repeat)]
     physics_times = [bare_pymunk(steps) for _ in range(args.repeat)]
     m, p = statistics.median(match_times), statistics.median(physics_times)
-    print(f"full match, {steps} steps, 10 Python controllers: median {m:.3f} s "
-          f"({steps / m:,.0f} steps/s) over {args.repeat} runs")
-    print(f"bare pymunk, same 11 bodies, {steps} steps:      median {p:.3f} s "
-          f"({steps / p:,.0f} steps/s)")
-    print(f"ratio match / bare pymunk: {m / p:.1f}x; target full match < 1.5 s: "
-          f"{'met' if m < 1.5 else 'NOT met'}")
+    print(
+        f"full match, {steps} steps, 10 Python controllers: median {m:.3f} s "
+        f"({steps / m:,.0f} steps/s) over {args.repeat} runs"
+    )
+    print(
+        f"bare pymunk, same 11 bodies, {steps} steps:      median {p:.3f} s "
+        f"({steps / p:,.0f} steps/s)"
+    )
+    print(
+        f"ratio match / bare pymunk: {m / p:.1f}x; target full match < 1.5 s: "
+        f"{'met' if m < 1.5 else 'NOT met'}"
+    )
 
 
 if __name__ == "__main__":

@@ -97,9 +97,22 @@ class IfElse(Node):
 
 
 _PRECEDENCE = {
-    "or": 1, "and": 2, "not": 3,
-    "<": 4, "<=": 4, ">": 4, ">=": 4, "==": 4, "!=": 4,
-    "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "^": 8,
+    "or": 1,
+    "and": 2,
+    "not": 3,
+    "<": 4,
+    "<=": 4,
+    ">": 4,
+    ">=": 4,
+    "==": 4,
+    "!=": 4,
+    "+": 5,
+    "-": 5,
+    "*": 6,
+    "/": 6,
+    "%": 6,
+    "neg": 7,
+    "^": 8,
 }
 
 
@@ -125,8 +138,10 @@ def _unparse(node: Node, outer: int) -> str:
     if isinstance(node, Vector):
         return f"[{_unparse(node.x, 0)}, {_unparse(node.y, 0)}]"
     if isinstance(node, IfElse):
-        text = (f"if {_unparse(node.condition, 0)} then {_unparse(node.then, 0)} "
-                f"else {_unparse(node.otherwise, 0)}")
+        text = (
+            f"if {_unparse(node.condition, 0)} then {_unparse(node.then, 0)} "
+            f"else {_unparse(node.otherwise, 0)}"
+        )
         return f"({text})" if outer else text
     if isinstance(node, Unary):
         level = _PRECEDENCE["not" if node.op == "not" else "neg"]

@@ -75,22 +75,28 @@ class _Checker:
         for name, let in s.lets.items():
             self._shadow(name, let.place, "let")
             if name in s.params:
-                self.report("TP002", f"`{name}` is both a param and a let", Span.at(let.place,
-                            len(name)))
+                self.report(
+                    "TP002", f"`{name}` is both a param and a let", Span.at(let.place, len(name))
+                )
         self._lets()
         for b in s.behaviours.values():
             self._behaviour(b)
         for b in s.roles.values():
             self._behaviour(b)
         self._uses()
-        self._assign()
         self._broadcasts()
+        if s.is_base:
+            self.out.sort(key=Diagnostic.sort_key)
+            return self.checked  # a base file is a fragment: whole-team checks wait for a team
+        self._assign()
+        # unused: only what this file itself defines; a base's spare parts are not its fault
         for name, param in s.params.items():
-            if name not in self.used:
-                self.report("TP111", f"param `{name}` is never used", Span.at(param.place,
-                            len(name)))
+            if name not in self.used and param.place.path == s.path:
+                self.report(
+                    "TP111", f"param `{name}` is never used", Span.at(param.place, len(name))
+                )
         for name, let in s.lets.items():
-            if name not in self.used:
+            if name not in self.used and let.place.path == s.path:
                 self.report("TP112", f"let `{name}` is never used", Span.at(let.place, len(name)))
         self.out.sort(key=Diagnostic.sort_key)
         return self.checked
@@ -99,16 +105,23 @@ class _Checker:
         if name in VALUES or name in FUNCTIONS or name in KEYWORDS:
             kind = "keyword" if name in KEYWORDS else "built-in"
             code = "TP002" if name in KEYWORDS else "TP114"
-            self.report(code, f"{what} `{name}` hides the {kind} `{name}`",
-                        Span.at(place, len(name)), "choose another name")
+            self.report(
+                code,
+                f"{what} `{name}` hides the {kind} `{name}`",
+                Span.at(place, len(name)),
+                "choose another name",
+            )
 
     def _lets(self):
         lets = self.s.lets
         deps: dict[str, list[str]] = {}
         for name, let in lets.items():
             node = let.formula.node
-            deps[name] = ([n.name for n in ast.walk(node) if isinstance(n, ast.Name)
-                           and n.name in lets] if node is not None else [])
+            deps[name] = (
+                [n.name for n in ast.walk(node) if isinstance(n, ast.Name) and n.name in lets]
+                if node is not None
+                else []
+            )
         order: list[str] = []
         state: dict[str, int] = {}  # 1 visiting, 2 done
 
@@ -116,12 +129,16 @@ class _Checker:
             if state.get(name) == 2:
                 return
             if state.get(name) == 1:
-                cycle = path[path.index(name):] + [name]
+                cycle = path[path.index(name) :] + [name]
                 let = lets[cycle[0]]
-                self.report("TP107", "lets depend on each other in a cycle: "
-                            + " -> ".join(cycle), Span.at(let.place, len(cycle[0])))
+                self.report(
+                    "TP107",
+                    "lets depend on each other in a cycle: " + " -> ".join(cycle),
+                    Span.at(let.place, len(cycle[0])),
+                )
                 for member in cycle:
                     self.let_types[member] = (ANY, None)
+                    self.used.update(deps[member])
                 return
             state[name] = 1
             for dep in deps[name]:
@@ -138,7 +155,9 @@ class _Checker:
         self.checked.let_order = order
         self.checked.let_types = {n: t for n, (t, _) in self.let_types.items()}
 
-    def formula(self, f: Formula | None, want: str | None, what: str = "") -> tuple[str, str | None]:
+    def formula(
+        self, f: Formula | None, want: str | None, what: str = ""
+    ) -> tuple[str, str | None]:
         if f is None or f.node is None:
             return ANY, None
         t, unit = self.expr(f.node, _Env())
@@ -151,8 +170,11 @@ class _Checker:
         if b.heading is not None:
             _, unit = self.formula(b.heading, NUMBER, "`heading`")
             if unit not in (None, "rad"):
-                self.report("TP106", f"`heading` is an angle (rad) but this is in {unit}",
-                            b.heading.node.span)
+                self.report(
+                    "TP106",
+                    f"`heading` is an angle (rad) but this is in {unit}",
+                    b.heading.node.span,
+                )
         self.formula(b.speed, NUMBER, "`speed`")
         self.formula(b.kick, BOOLEAN, "`kick`")
         self.formula(b.table_state, NUMBER, "`state`")
@@ -173,15 +195,22 @@ class _Checker:
         for b in known.values():
             for ref in refs(b):
                 if ref.name not in known:
-                    self.report("TP108", f"no behaviour or role named `{ref.name}`", ref.span,
-                                _did_you_mean(ref.name, known))
+                    self.report(
+                        "TP108",
+                        f"no behaviour or role named `{ref.name}`",
+                        ref.span,
+                        _did_you_mean(ref.name, known),
+                    )
         # `use` chains must end
         for start in known:
             seen, current = [start], known[start]
             while current.use is not None and current.use.name in known:
                 if current.use.name in seen:
-                    self.report("TP108", "`use` loops back: " + " -> ".join(
-                        [*seen, current.use.name]), current.use.span)
+                    self.report(
+                        "TP108",
+                        "`use` loops back: " + " -> ".join([*seen, current.use.name]),
+                        current.use.span,
+                    )
                     break
                 seen.append(current.use.name)
                 current = known[current.use.name]
@@ -189,53 +218,80 @@ class _Checker:
     def _assign(self):
         s = self.s
         if not s.roles:
-            self.report("TP002", "no `roles`: a team needs at least one role",
-                        Span(s.path, 1, 1, 1, 2))
+            self.report(
+                "TP002", "no `roles`: a team needs at least one role", Span(s.path, 1, 1, 1, 2)
+            )
         if not s.assign:
-            self.report("TP002", "no `assign` steps: say which robot takes which role, e.g. "
-                        "`- chase: {rest: true}`", Span(s.path, 1, 1, 1, 2))
+            self.report(
+                "TP002",
+                "no `assign` steps: say which robot takes which role, e.g. `- chase: {rest: true}`",
+                Span(s.path, 1, 1, 1, 2),
+            )
         assigned = set()
         for step in s.assign:
             role = step.role
             if role.name not in s.roles:
-                self.report("TP108", f"no role named `{role.name}`", role.span,
-                            _did_you_mean(role.name, s.roles))
+                self.report(
+                    "TP108",
+                    f"no role named `{role.name}`",
+                    role.span,
+                    _did_you_mean(role.name, s.roles),
+                )
             assigned.add(role.name)
             for number in step.players:
                 if not 0 <= number < self.team_size:
-                    self.report("TP113", f"player {number} does not exist: players are 0 to "
-                                f"{self.team_size - 1}", Span.at(step.place))
+                    self.report(
+                        "TP113",
+                        f"player {number} does not exist: players are 0 to {self.team_size - 1}",
+                        Span.at(step.players_place, len(str(number))),
+                    )
             if step.key is not None:
                 self.formula(step.key, VECTOR, "`closest`")
             if step.lowest is not None:
                 name = step.lowest.name
                 if name not in s.lets:
-                    self.report("TP101", f"`lowest` names `{name}`, which is not a let",
-                                step.lowest.span, _did_you_mean(name, s.lets))
+                    self.report(
+                        "TP101",
+                        f"`lowest` names `{name}`, which is not a let",
+                        step.lowest.span,
+                        _did_you_mean(name, s.lets),
+                    )
                 else:
                     self.used.add(name)
                     if name not in self.broadcast:
-                        self.report("TP110", f"`lowest: {name}` compares teammates' values, so "
-                                    f"`{name}` must be broadcast", step.lowest.span,
-                                    f"add `{name}` to `broadcast`")
+                        self.report(
+                            "TP110",
+                            f"`lowest: {name}` compares teammates' values, so "
+                            f"`{name}` must be broadcast",
+                            step.lowest.span,
+                            f"add `{name}` to `broadcast`",
+                        )
             if step.below is not None:
                 self.formula(step.below, NUMBER, "`below`")
         for name, role in s.roles.items():
             if name not in assigned:
-                self.report("TP109", f"role `{name}` is never assigned",
-                            Span.at(role.place, len(name)))
+                self.report(
+                    "TP109", f"role `{name}` is never assigned", Span.at(role.place, len(name))
+                )
 
     def _broadcasts(self):
         for b in self.s.broadcast:
             if b.name not in self.s.lets:
-                self.report("TP110", f"`broadcast` names `{b.name}`, which is not a let", b.span,
-                            _did_you_mean(b.name, self.s.lets))
+                self.report(
+                    "TP110",
+                    f"`broadcast` names `{b.name}`, which is not a let",
+                    b.span,
+                    _did_you_mean(b.name, self.s.lets),
+                )
                 continue
             self.used.add(b.name)
             t = self.let_types.get(b.name, (ANY, None))[0]
             if t not in (NUMBER, BOOLEAN, ANY):
-                self.report("TP105", f"only numbers and booleans can be broadcast; `{b.name}` "
-                            f"is a {t}", b.span)
+                self.report(
+                    "TP105",
+                    f"only numbers and booleans can be broadcast; `{b.name}` is a {t}",
+                    b.span,
+                )
 
     # ------------------------------------------------------------------ expressions
 
@@ -258,8 +314,7 @@ class _Checker:
             ty, uy = self.expr(node.y, env)
             for part, t in ((node.x, tx), (node.y, ty)):
                 if t not in (NUMBER, ANY):
-                    self.report("TP105", f"a vector's parts must be numbers, not a {t}",
-                                part.span)
+                    self.report("TP105", f"a vector's parts must be numbers, not a {t}", part.span)
                     return ANY, None
             return VECTOR, ux if ux == uy else (ux or uy)
         if isinstance(node, ast.Unary):
@@ -280,8 +335,11 @@ class _Checker:
         if isinstance(node, ast.IfElse):
             tc, _ = self.expr(node.condition, env)
             if tc not in (BOOLEAN, ANY):
-                self.report("TP105", f"the condition after `if` must be a boolean, not a {tc}",
-                            node.condition.span)
+                self.report(
+                    "TP105",
+                    f"the condition after `if` must be a boolean, not a {tc}",
+                    node.condition.span,
+                )
             ta, ua = self.expr(node.then, env)
             tb, ub = self.expr(node.otherwise, env)
             ta = VECTOR if ta == ROBOT else ta
@@ -289,8 +347,9 @@ class _Checker:
             if ANY in (ta, tb):
                 return ANY, None
             if ta != tb:
-                self.report("TP105", f"`then` gives a {ta} but `else` gives a {tb}",
-                            node.otherwise.span)
+                self.report(
+                    "TP105", f"`then` gives a {ta} but `else` gives a {tb}", node.otherwise.span
+                )
                 return ANY, None
             if ua and ub and ua != ub:
                 self.report("TP106", f"`then` is in {ua} but `else` is in {ub}", node.span)
@@ -303,8 +362,12 @@ class _Checker:
         name = node.name
         if name == "it":
             if env.it is None:
-                self.report("TP115", "`it` is only defined inside the per-robot argument of "
-                            "an aggregate, e.g. count(opponents, dist(it) < 0.5)", node.span)
+                self.report(
+                    "TP115",
+                    "`it` is only defined inside the per-robot argument of "
+                    "an aggregate, e.g. count(opponents, dist(it) < 0.5)",
+                    node.span,
+                )
                 return ANY, None
             return ROBOT, "m"
         if name in self.s.params:
@@ -335,22 +398,38 @@ class _Checker:
             return NUMBER, None
         if t == ROBOT:
             if env.it == "opponents":
-                self.report("TP105", f"opponents broadcast nothing: `.{node.name}` is only "
-                            "known of teammates", node.span)
+                self.report(
+                    "TP105",
+                    f"opponents broadcast nothing: `.{node.name}` is only known of teammates",
+                    node.span,
+                )
                 return ANY, None
             if node.name in self.s.lets:
                 self.used.add(node.name)
                 if node.name not in self.broadcast:
-                    self.report("TP110", f"`{node.name}` is not broadcast, so teammates' values "
-                                "are unknown", node.span, f"add `{node.name}` to `broadcast`")
+                    self.report(
+                        "TP110",
+                        f"`{node.name}` is not broadcast, so teammates' values are unknown",
+                        node.span,
+                        f"add `{node.name}` to `broadcast`",
+                    )
                     return ANY, None
                 return self.let_types.get(node.name, (NUMBER, None))
-            self.report("TP101", f"a robot has no `{node.name}`", node.span,
-                        _did_you_mean(node.name, ["x", "y", "player",
-                                                     *(self.broadcast & set(self.s.lets))]))
+            self.report(
+                "TP101",
+                f"a robot has no `{node.name}`",
+                node.span,
+                _did_you_mean(
+                    node.name, ["x", "y", "player", *(self.broadcast & set(self.s.lets))]
+                ),
+            )
             return ANY, None
-        self.report("TP105", f"a {t} has no `.{node.name}`", node.span,
-                    "vectors have .x and .y" if t == NUMBER else None)
+        self.report(
+            "TP105",
+            f"a {t} has no `.{node.name}`",
+            node.span,
+            "vectors have .x and .y" if t == NUMBER else None,
+        )
         return ANY, None
 
     def _binary(self, node: ast.Binary, env: _Env):
@@ -368,8 +447,12 @@ class _Checker:
 
         def units_match(result):
             if ua and ub and ua != ub:
-                self.report("TP106", f"`{op}` of {ua} and {ub}", node.span,
-                            "weight one side to make the units agree")
+                self.report(
+                    "TP106",
+                    f"`{op}` of {ua} and {ub}",
+                    node.span,
+                    "weight one side to make the units agree",
+                )
             return result, ua or ub
 
         if op in ("and", "or"):
@@ -394,8 +477,10 @@ class _Checker:
                 return NUMBER, ua if ub is None else (ub if ua is None else None)
             if {ta, tb} == {NUMBER, VECTOR}:
                 return VECTOR, ua if ub is None else (ub if ua is None else None)
-            return bad(f"cannot multiply a {ta} by a {tb}"
-                       + (" (use dot(a, b))" if ta == tb == VECTOR else ""))
+            return bad(
+                f"cannot multiply a {ta} by a {tb}"
+                + (" (use dot(a, b))" if ta == tb == VECTOR else "")
+            )
         if op == "/":
             if tb == NUMBER and ta in (NUMBER, VECTOR):
                 return ta, ua if ub is None else None
@@ -409,23 +494,35 @@ class _Checker:
     def _call(self, node: ast.Call, env: _Env):
         fn = FUNCTIONS.get(node.function)
         if fn is None:
-            if node.function in VALUES or node.function in self.s.lets or \
-                    node.function in self.s.params:
-                self.report("TP102", f"`{node.function}` is a value, not a function",
-                            node.function_span)
+            if (
+                node.function in VALUES
+                or node.function in self.s.lets
+                or node.function in self.s.params
+            ):
+                self.report(
+                    "TP102", f"`{node.function}` is a value, not a function", node.function_span
+                )
             else:
-                self.report("TP102", f"unknown function `{node.function}`", node.function_span,
-                            _did_you_mean(node.function, FUNCTIONS))
+                self.report(
+                    "TP102",
+                    f"unknown function `{node.function}`",
+                    node.function_span,
+                    _did_you_mean(node.function, FUNCTIONS),
+                )
             for a in [*node.args, *(k.value for k in node.keywords)]:
                 self.expr(a, env)
             return ANY, None
         if fn.variadic:
             if node.keywords:
-                self.report("TP104", f"{fn.name}() takes no keyword arguments",
-                            node.keywords[0].span)
+                self.report(
+                    "TP104", f"{fn.name}() takes no keyword arguments", node.keywords[0].span
+                )
             if len(node.args) < 2:
-                self.report("TP103", f"{fn.name}() takes two or more numbers, got "
-                            f"{len(node.args)}", node.span)
+                self.report(
+                    "TP103",
+                    f"{fn.name}() takes two or more numbers, got {len(node.args)}",
+                    node.span,
+                )
                 return ANY, None
             units = set()
             for a in node.args:
@@ -441,17 +538,25 @@ class _Checker:
         bound: dict[str, ast.Node] = {}
         ok = True
         if len(node.args) > len(fn.params):
-            self.report("TP103", f"{fn.name}() takes at most {len(fn.params)} argument"
-                        f"{'s' if len(fn.params) != 1 else ''}, got {len(node.args)}",
-                        node.args[len(fn.params)].span, f"{fn.name}({_signature(fn)})")
+            self.report(
+                "TP103",
+                f"{fn.name}() takes at most {len(fn.params)} argument"
+                f"{'s' if len(fn.params) != 1 else ''}, got {len(node.args)}",
+                node.args[len(fn.params)].span,
+                f"{fn.name}({_signature(fn)})",
+            )
             ok = False
         for param, arg in zip(fn.params, node.args):
             bound[param.name] = arg
         for kw in node.keywords:
             names = [p.name for p in fn.params]
             if kw.name not in names:
-                self.report("TP104", f"{fn.name}() has no argument `{kw.name}`", kw.span,
-                            _did_you_mean(kw.name, names) or f"{fn.name}({_signature(fn)})")
+                self.report(
+                    "TP104",
+                    f"{fn.name}() has no argument `{kw.name}`",
+                    kw.span,
+                    _did_you_mean(kw.name, names) or f"{fn.name}({_signature(fn)})",
+                )
                 ok = False
                 self.expr(kw.value, env)
                 continue
@@ -462,8 +567,12 @@ class _Checker:
             bound[kw.name] = kw.value
         missing = [p.name for p in fn.params if p.required and p.name not in bound]
         if missing:
-            self.report("TP103", f"{fn.name}() is missing {', '.join(f'`{m}`' for m in missing)}",
-                        node.span, f"{fn.name}({_signature(fn)})")
+            self.report(
+                "TP103",
+                f"{fn.name}() is missing {', '.join(f'`{m}`' for m in missing)}",
+                node.span,
+                f"{fn.name}({_signature(fn)})",
+            )
             ok = False
         robot_set = None
         result_type, result_unit, first_unit = fn.returns, fn.unit, None
@@ -485,8 +594,12 @@ class _Checker:
                 continue
             if param.type == ROBOTS:
                 if t != ROBOTS:
-                    self.report("TP105", f"{fn.name}() needs a robot set (teammates or "
-                                f"opponents) for `{param.name}`, not a {t}", arg.span)
+                    self.report(
+                        "TP105",
+                        f"{fn.name}() needs a robot set (teammates or "
+                        f"opponents) for `{param.name}`, not a {t}",
+                        arg.span,
+                    )
                     ok = False
                     continue
                 robot_set = self.checked.sets.get(id(arg))
@@ -495,8 +608,11 @@ class _Checker:
             if t == ROBOT and VECTOR in allowed:
                 t = VECTOR
             if t not in allowed:
-                self.report("TP105", f"{fn.name}() needs a {' or a '.join(allowed)} for "
-                            f"`{param.name}`, not a {t}", arg.span)
+                self.report(
+                    "TP105",
+                    f"{fn.name}() needs a {' or a '.join(allowed)} for `{param.name}`, not a {t}",
+                    arg.span,
+                )
                 ok = False
                 continue
             if param.per_robot:

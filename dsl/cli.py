@@ -124,8 +124,13 @@ def _match(args: argparse.Namespace) -> int:
     else:
         from tqdm import tqdm
 
-        with tqdm(total=rules.steps, unit="step", desc=f"{home.name} v {away.name}",
-                  file=sys.stderr, leave=False) as bar:
+        with tqdm(
+            total=rules.steps,
+            unit="step",
+            desc=f"{home.name} v {away.name}",
+            file=sys.stderr,
+            leave=False,
+        ) as bar:
             result = match.run(progress=lambda done, total: bar.update(done - bar.n))
     wall = time.perf_counter() - started
     if args.json:
@@ -134,8 +139,9 @@ def _match(args: argparse.Namespace) -> int:
     width = max(len(result.home), len(result.away))
     print(f"west  {result.home:<{width}}  {result.home_goals}")
     print(f"east  {result.away:<{width}}  {result.away_goals}")
-    counts = ", ".join(f"{result.count(k)} {k.replace('_', ' ')}s"
-                       for k in ("goal", "kick", "pass", "free_ball"))
+    counts = ", ".join(
+        f"{result.count(k)} {k.replace('_', ' ')}s" for k in ("goal", "kick", "pass", "free_ball")
+    )
     print(f"{result.steps} steps, {result.sim_seconds:.1f} s of play in {wall:.2f} s; {counts}")
     if args.replay:
         print(f"replay written to {args.replay}")
@@ -151,12 +157,20 @@ def _render(args: argparse.Namespace) -> int:
         out = Path(args.gif)
         if not out.parent.exists():
             raise TeamplayError(f"folder {str(out.parent)!r} does not exist")
-        count = save_gif(replay, out, every=args.every, fps=args.fps, scale=args.scale,
-                         start=args.start, end=args.end)
+        count = save_gif(
+            replay,
+            out,
+            every=args.every,
+            fps=args.fps,
+            scale=args.scale,
+            start=args.start,
+            end=args.end,
+        )
         print(f"wrote {count} frames to {out}")
     else:
-        count = save_pngs(replay, args.png, every=args.every, scale=args.scale,
-                          start=args.start, end=args.end)
+        count = save_pngs(
+            replay, args.png, every=args.every, scale=args.scale, start=args.start, end=args.end
+        )
         print(f"wrote {count} PNG frames to {args.png}")
     return EXIT_OK
 
@@ -188,27 +202,35 @@ def _lint(args: argparse.Namespace) -> int:
     unreadable = False
     for path in files:
         checked = check_file(path)
-        diagnostics = [d for d in checked.diagnostics
-                       if not (args.no_warnings and d.severity != ERROR)]
+        diagnostics = [
+            d for d in checked.diagnostics if not (args.no_warnings and d.severity != ERROR)
+        ]
         unreadable |= any(d.code == "TP001" for d in diagnostics)
         results.append((path, checked, diagnostics))
     errors = sum(d.severity == ERROR for _, _, ds in results for d in ds)
     warnings = sum(d.severity != ERROR for _, _, ds in results for d in ds)
     if args.format == "json":
-        print(json.dumps({
-            "files": [str(p) for p, _, _ in results],
-            "errors": errors,
-            "warnings": warnings,
-            "diagnostics": [d.as_dict() for _, _, ds in results for d in ds],
-        }, indent=2))
+        print(
+            json.dumps(
+                {
+                    "files": [str(p) for p, _, _ in results],
+                    "errors": errors,
+                    "warnings": warnings,
+                    "diagnostics": [d.as_dict() for _, _, ds in results for d in ds],
+                },
+                indent=2,
+            )
+        )
     else:
         for _, checked, diagnostics in results:
             for d in diagnostics:
                 print(render(d, checked.strategy.sources))
         files_text = f"{len(results)} file{'s' if len(results) != 1 else ''}"
         if errors or warnings:
-            print(f"{files_text}: {errors} error{'s' if errors != 1 else ''}, "
-                  f"{warnings} warning{'s' if warnings != 1 else ''}")
+            print(
+                f"{files_text}: {errors} error{'s' if errors != 1 else ''}, "
+                f"{warnings} warning{'s' if warnings != 1 else ''}"
+            )
         else:
             print(f"{files_text} checked: no problems")
     if unreadable and errors == sum(d.code == "TP001" for _, _, ds in results for d in ds):

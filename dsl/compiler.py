@@ -11,7 +11,7 @@ file and line of the formula.
 from __future__ import annotations
 
 import ast as py
-import math
+import cmath
 import traceback
 from functools import lru_cache
 
@@ -81,12 +81,13 @@ def _t_align(v, then, heading, turn_rate):
 
 
 class _State:
-    __slots__ = ("heard", "step", "memory_steps")
+    __slots__ = ("heard", "step", "memory_steps", "role")
 
-    def __init__(self, memory_steps: int):
+    def __init__(self, memory_steps: int, role: int = 0):
         self.heard: dict[int, tuple[int, dict]] = {}
         self.step = 0
         self.memory_steps = memory_steps
+        self.role = role  # the role, when the assignment is fixed by player number
 
 
 # ------------------------------------------------------------------ code generation
@@ -101,8 +102,11 @@ def _store(id_: str) -> py.Name:
 
 
 def _call(func: str, *args: py.expr, **keywords: py.expr) -> py.Call:
-    return py.Call(func=_name(func), args=list(args),
-                   keywords=[py.keyword(arg=k, value=v) for k, v in keywords.items()])
+    return py.Call(
+        func=_name(func),
+        args=list(args),
+        keywords=[py.keyword(arg=k, value=v) for k, v in keywords.items()],
+    )
 
 
 def _const(value) -> py.Constant:
@@ -123,6 +127,9 @@ class _Generator:
         self.used_values: set[str] = set()
         self.used_sets: set[str] = set()
         self.loop_depth = 0
+        self.tables = 0
+        self.listens = False  # whether the code reads teammates' broadcasts
+        self.player_used = False  # whether a formula reads `player`
         self.known = {**self.s.behaviours, **self.s.roles}
 
     # -------------------------------------------------------------- expressions
@@ -149,6 +156,7 @@ class _Generator:
             player = _name(f"it_pl{self.loop_depth - 1}")
             if node.name == "player":
                 return _call("float", player)
+            self.listens = True
             return _call("_heard", _name("S"), player, _const(node.name))
         if isinstance(node, tp.Vector):
             return _call("complex", self.expr(node.x), self.expr(node.y))
@@ -158,8 +166,11 @@ class _Generator:
         if isinstance(node, tp.Binary):
             return self._binary(node)
         if isinstance(node, tp.IfElse):
-            return py.IfExp(test=self.expr(node.condition), body=self.expr(node.then),
-                            orelse=self.expr(node.otherwise))
+            return py.IfExp(
+                test=self.expr(node.condition),
+                body=self.expr(node.then),
+                orelse=self.expr(node.otherwise),
+            )
         if isinstance(node, tp.Call):
             return self._call(node)
         raise TypeError(node)  # pragma: no cover
@@ -173,6 +184,8 @@ class _Generator:
         if name in self.s.lets:
             return _name(f"L_{name}")
         value = VALUES[name]
+        if name == "player":
+            self.player_used = True
         kind, _, detail = value.source.partition(":")
         if kind == "const":
             return _const(complex(detail) if "j" in detail else float(detail))
@@ -224,13 +237,18 @@ class _Generator:
         name = fn.name
         if name == "spot":
             self.used_values.add("position")
-            return py.BinOp(left=_call("complex", py.BinOp(left=_name("C_attack"), op=py.Mult(),
-                                                           right=a[0]), a[1]),
-                            op=py.Sub(), right=_name("V_position"))
+            return py.BinOp(
+                left=_call(
+                    "complex", py.BinOp(left=_name("C_attack"), op=py.Mult(), right=a[0]), a[1]
+                ),
+                op=py.Sub(),
+                right=_name("V_position"),
+            )
         if name == "at":
             self.used_values.add("position")
-            return py.BinOp(left=_call("complex", a[0], a[1]), op=py.Sub(),
-                            right=_name("V_position"))
+            return py.BinOp(
+                left=_call("complex", a[0], a[1]), op=py.Sub(), right=_name("V_position")
+            )
         if name == "field_point":
             self.used_values.add("position")
             return py.BinOp(left=_name("V_position"), op=py.Add(), right=a[0])
@@ -240,16 +258,16 @@ class _Generator:
             self.used_values.add("heading")
             return _call("_t_align", a[0], a[1], _name("V_heading"), _const(r.robot_turn_rate))
         if name == "clearance":
-            return _call("_clearance", a[0], a[1], _const(r.robot_radius),
-                         _const(r.field_length))
+            return _call("_clearance", a[0], a[1], _const(r.robot_radius), _const(r.field_length))
         if name == "closest":
             return _call("_closest", a[0], a[1])
         if name == "avoid":
             return _call("_avoid", *a, _const(r.robot_radius))
         if name == "walls":
             self.used_values.add("position")
-            return _call("_walls", _name("V_position"), a[0], _const(r.half_length),
-                         _const(r.half_width))
+            return _call(
+                "_walls", _name("V_position"), a[0], _const(r.half_length), _const(r.half_width)
+            )
         if name == "dist":
             return _call("abs", a[0])
         return _call(f"F_{name}", *a)
@@ -270,18 +288,22 @@ class _Generator:
         per_robot = next(p for p in fn.params if p.per_robot)
         depth = self.loop_depth
         self.loop_depth += 1
-        inner = (self.expr(bound[per_robot.name]) if per_robot.name in bound
-                 else self._default(per_robot.default))
+        inner = (
+            self.expr(bound[per_robot.name])
+            if per_robot.name in bound
+            else self._default(per_robot.default)
+        )
         self.loop_depth -= 1
         loop = py.comprehension(
             target=py.Tuple(elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()),
             iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
-            ifs=[], is_async=0)
+            ifs=[],
+            is_async=0,
+        )
         kind = fn.aggregate
         if kind == "count":
             loop.ifs = [inner]
-            return _call("sum", py.GeneratorExp(elt=_const(1.0), generators=[loop]),
-                         _const(0.0))
+            return _call("sum", py.GeneratorExp(elt=_const(1.0), generators=[loop]), _const(0.0))
         generator = py.GeneratorExp(elt=inner, generators=[loop])
         if kind in ("any", "all"):
             return _call(kind, generator)
@@ -289,30 +311,48 @@ class _Generator:
             return _call("min", generator, default=_const(INF))
         if kind == "max":
             return _call("max", generator, default=_const(-INF))
-        start = _const(0j) if self.checked.types.get(id(bound[per_robot.name])) in (
-            VECTOR, "robot") else _const(0.0)
+        start = (
+            _const(0j)
+            if self.checked.types.get(id(bound[per_robot.name])) in (VECTOR, "robot")
+            else _const(0.0)
+        )
         return _call("sum", generator, start)
 
     # -------------------------------------------------------------- behaviours
 
     def behaviour(self, b: Behaviour) -> list[py.stmt]:
+        if b.use is None and not b.select and b.table_state is None:
+            return self._motor(b)
+        body = self._composite(b)
+        # `speed` and `kick` beside use/select/table override what the chosen behaviour says
+        if b.speed is not None:
+            body.append(_assign_stmt("SP", self.expr(b.speed.node), b.speed.origin.line))
+        if b.kick is not None:
+            body.append(_assign_stmt("K", self.expr(b.kick.node), b.kick.origin.line))
+        return body
+
+    def _composite(self, b: Behaviour) -> list[py.stmt]:
         if b.use is not None:
             return self.behaviour(self.known[b.use.name])
         if b.select:
             return self._select(b.select)
-        if b.table_state is not None:
-            line = b.table_state.origin.line
-            index = _call("int", _call("_clamp_index", self.expr(b.table_state.node),
-                                       _const(len(b.table_actions) - 1)))
-            body: list[py.stmt] = [_assign_stmt("IDX", index, line)]
-            chain: list[py.stmt] = self.behaviour(self.known[b.table_actions[-1].name])
-            for i in range(len(b.table_actions) - 2, -1, -1):
-                test = py.Compare(left=_name("IDX"), ops=[py.Eq()], comparators=[_const(i)])
-                chain = [py.If(test=test,
-                               body=self.behaviour(self.known[b.table_actions[i].name]),
-                               orelse=chain)]
-            return body + chain
-        return self._motor(b)
+        index_name = f"IDX{self.tables}"
+        self.tables += 1
+        line = b.table_state.origin.line
+        index = _call(
+            "_clamp_index", self.expr(b.table_state.node), _const(len(b.table_actions) - 1)
+        )
+        chain: list[py.stmt] = self.behaviour(self.known[b.table_actions[-1].name])
+        for i in range(len(b.table_actions) - 2, -1, -1):
+            test = py.Compare(left=_name(index_name), ops=[py.Eq()], comparators=[_const(i)])
+            chain = [
+                py.If(
+                    test=test,
+                    body=self.behaviour(self.known[b.table_actions[i].name]),
+                    orelse=chain,
+                )
+            ]
+        return [_assign_stmt(index_name, index, line), *chain]
 
     def _select(self, cases) -> list[py.stmt]:
         (when, case), rest = cases[0], cases[1:]
@@ -326,8 +366,11 @@ class _Generator:
 
     def _idle(self) -> list[py.stmt]:
         self.used_values.add("heading")
-        return [_assign_stmt("H", _name("V_heading"), 1), _assign_stmt("SP", _const(0.0), 1),
-                _assign_stmt("K", _const(False), 1)]
+        return [
+            _assign_stmt("H", _name("V_heading"), 1),
+            _assign_stmt("SP", _const(0.0), 1),
+            _assign_stmt("K", _const(False), 1),
+        ]
 
     def _motor(self, b: Behaviour) -> list[py.stmt]:
         out: list[py.stmt] = []
@@ -335,10 +378,15 @@ class _Generator:
         if b.move is not None:
             line = b.move.origin.line
             out.append(_assign_stmt("M", self.expr(b.move.node), line))
-            out.append(_assign_stmt("H", _call("_heading_of", _name("M"), _name("V_heading")),
-                                    line))
-            speed = (self.expr(b.speed.node) if b.speed is not None
-                     else _call("_speed_of", _name("M")))
+            heading = py.IfExp(
+                test=_name("M"), body=_call("_phase", _name("M")), orelse=_name("V_heading")
+            )
+            out.append(_assign_stmt("H", heading, line))
+            speed = (
+                self.expr(b.speed.node)
+                if b.speed is not None
+                else _call("min", _const(1.0), _call("abs", _name("M")))
+            )
             out.append(_assign_stmt("SP", speed, (b.speed or b.move).origin.line))
         else:
             assert b.heading is not None
@@ -351,23 +399,50 @@ class _Generator:
 
     # -------------------------------------------------------------- assignment
 
+    def static_steps(self) -> tuple | None:
+        """The assignment as data when it depends on player numbers alone, else None."""
+        roles = list(self.s.roles)
+        if any(step.mode not in ("player", "rest") for step in self.s.assign):
+            return None
+        return tuple(
+            (
+                roles.index(step.role.name),
+                tuple(step.players) if step.mode == "player" else None,
+                None,
+                step.count or 10**6,
+                INF,
+            )
+            for step in self.s.assign
+        )
+
     def assignment(self) -> list[py.stmt]:
         roles = list(self.s.roles)
         if len(roles) == 1:
             return []  # one role: nothing to decide
+        if self.static_steps() is not None:  # fixed by player number: decided once, at start
+            node = py.Attribute(value=_name("S"), attr="role", ctx=py.Load())
+            return [_assign_stmt("ROLE", node, self.s.assign[0].place.line)]
+        self.used_values.add("player")
         steps: list[py.expr] = []
         body: list[py.stmt] = []
         for k, step in enumerate(self.s.assign):
             steps.append(self._step(k, step, roles.index(step.role.name), body))
-        call = _call("_assign", _name("V_player_int"), _name("P_teammates"),
-                     py.Tuple(elts=steps, ctx=py.Load()))
+        call = _call(
+            "_assign",
+            _name("V_player_int"),
+            _name("P_teammates"),
+            py.Tuple(elts=steps, ctx=py.Load()),
+        )
         body.append(_assign_stmt("ROLE", call, self.s.assign[0].place.line))
         return body
 
     def _step(self, k: int, step: AssignStep, role: int, body: list[py.stmt]) -> py.expr:
         line = step.place.line
-        count = _const(step.count if step.count is not None else
-                       (1 if step.mode in ("closest", "lowest") else 10**6))
+        count = _const(
+            step.count
+            if step.count is not None
+            else (1 if step.mode in ("closest", "lowest") else 10**6)
+        )
         below = self.expr(step.below.node) if step.below is not None else _const(INF)
         players = keys = _const(None)
         if step.mode == "player":
@@ -377,29 +452,50 @@ class _Generator:
             body.append(_assign_stmt(f"E{k}", self.expr(step.key.node), line))
             mates = py.ListComp(
                 elt=_call("abs", py.BinOp(left=_name(f"E{k}"), op=py.Sub(), right=_name("m"))),
-                generators=[py.comprehension(target=_store("m"), iter=_name("T_teammates"),
-                                             ifs=[], is_async=0)])
-            keys = py.BinOp(left=py.List(elts=[_call("abs", _name(f"E{k}"))], ctx=py.Load()),
-                            op=py.Add(), right=mates)
+                generators=[
+                    py.comprehension(
+                        target=_store("m"), iter=_name("T_teammates"), ifs=[], is_async=0
+                    )
+                ],
+            )
+            keys = py.BinOp(
+                left=py.List(elts=[_call("abs", _name(f"E{k}"))], ctx=py.Load()),
+                op=py.Add(),
+                right=mates,
+            )
         elif step.mode == "lowest":
+            self.listens = True
             name = step.lowest.name
             mates = py.ListComp(
                 elt=_call("_heard", _name("S"), _name("q"), _const(name)),
-                generators=[py.comprehension(target=_store("q"), iter=_name("P_teammates"),
-                                             ifs=[], is_async=0)])
-            keys = py.BinOp(left=py.List(elts=[_name(f"L_{name}")], ctx=py.Load()),
-                            op=py.Add(), right=mates)
+                generators=[
+                    py.comprehension(
+                        target=_store("q"), iter=_name("P_teammates"), ifs=[], is_async=0
+                    )
+                ],
+            )
+            keys = py.BinOp(
+                left=py.List(elts=[_name(f"L_{name}")], ctx=py.Load()), op=py.Add(), right=mates
+            )
         return py.Tuple(elts=[_const(role), players, keys, count, below], ctx=py.Load())
 
     # -------------------------------------------------------------- the function
 
-    def function(self) -> py.Module:
+    def function(self, lets_only: bool = False) -> py.Module:
+        """`step(p, inbox, S, C_attack)`: a command; with `lets_only`, a dict of every let."""
         s = self.s
         lets: list[py.stmt] = []
         for name in self.checked.let_order:
             let = s.lets[name]
-            lets.append(_assign_stmt(f"L_{name}", self.expr(let.formula.node),
-                                     let.formula.origin.line))
+            lets.append(
+                _assign_stmt(f"L_{name}", self.expr(let.formula.node), let.formula.origin.line)
+            )
+        if lets_only:
+            values = py.Dict(
+                keys=[_const(n) for n in self.checked.let_order],
+                values=[_name(f"L_{n}") for n in self.checked.let_order],
+            )
+            return self._module(self._prologue(), [*lets, py.Return(value=values)])
         assign = self.assignment()
         roles = list(s.roles.values())
         dispatch: list[py.stmt] = self.behaviour(roles[-1])
@@ -408,14 +504,22 @@ class _Generator:
             dispatch = [py.If(test=test, body=self.behaviour(roles[i]), orelse=dispatch)]
         message: py.expr = _const(None)
         if s.broadcast:
-            message = py.Dict(keys=[_const(b.name) for b in s.broadcast],
-                              values=[_name(f"L_{b.name}") for b in s.broadcast])
-        ret = py.Return(value=py.Tuple(elts=[_name("H"), _name("SP"), _name("K"), message],
-                                       ctx=py.Load()))
-        prologue: list[py.stmt] = [
-            _assign_stmt("_", _call("_listen", _name("S"), _name("p"), _name("inbox")), 1)
-        ]
-        self.used_values.add("player")
+            message = py.Dict(
+                keys=[_const(b.name) for b in s.broadcast],
+                values=[_name(f"L_{b.name}") for b in s.broadcast],
+            )
+        ret = py.Return(
+            value=py.Tuple(elts=[_name("H"), _name("SP"), _name("K"), message], ctx=py.Load())
+        )
+        return self._module(self._prologue(), [*lets, *assign, *dispatch, ret])
+
+    def _prologue(self) -> list[py.stmt]:
+        """Fetch from the percept only what the generated body uses (known once it is built)."""
+        prologue: list[py.stmt] = []
+        if self.listens:
+            prologue.append(
+                _assign_stmt("_", _call("_listen", _name("S"), _name("p"), _name("inbox")), 1)
+            )
         sources = {
             "ball": "complex(*p.ball)",
             "own_goal": "complex(*p.own_goal)",
@@ -425,45 +529,93 @@ class _Generator:
         for name in sorted(self.used_values):
             if name in sources:
                 field = name
-                value = _call("complex", py.Starred(value=py.Attribute(
-                    value=_name("p"), attr=field, ctx=py.Load()), ctx=py.Load()))
+                value = _call(
+                    "complex",
+                    py.Starred(
+                        value=py.Attribute(value=_name("p"), attr=field, ctx=py.Load()),
+                        ctx=py.Load(),
+                    ),
+                )
             elif name in ("heading", "time", "can_kick"):
                 value = py.Attribute(value=_name("p"), attr=name, ctx=py.Load())
             elif name == "attack":
                 value = _name("C_attack")
             elif name == "player":
-                value = _call("float", py.Attribute(value=_name("p"), attr="player",
-                                                    ctx=py.Load()))
-                prologue.append(_assign_stmt("V_player_int", py.Attribute(
-                    value=_name("p"), attr="player", ctx=py.Load()), 1))
+                value = _call("float", py.Attribute(value=_name("p"), attr="player", ctx=py.Load()))
+                prologue.append(
+                    _assign_stmt(
+                        "V_player_int",
+                        py.Attribute(value=_name("p"), attr="player", ctx=py.Load()),
+                        1,
+                    )
+                )
+                if not self.player_used:
+                    continue
             else:
                 value = _call("float", py.Attribute(value=_name("p"), attr=name, ctx=py.Load()))
             prologue.append(_assign_stmt(f"V_{name}", value, 1))
-        prologue.append(_assign_stmt("P_teammates", py.Attribute(
-            value=_name("p"), attr="teammate_players", ctx=py.Load()), 1))
+        prologue.append(
+            _assign_stmt(
+                "P_teammates",
+                py.Attribute(value=_name("p"), attr="teammate_players", ctx=py.Load()),
+                1,
+            )
+        )
         if "teammates" in self.used_sets:
-            prologue.append(_assign_stmt("T_teammates", _call("_vectors", py.Attribute(
-                value=_name("p"), attr="teammates", ctx=py.Load())), 1))
+            prologue.append(
+                _assign_stmt(
+                    "T_teammates",
+                    _call(
+                        "_vectors", py.Attribute(value=_name("p"), attr="teammates", ctx=py.Load())
+                    ),
+                    1,
+                )
+            )
         if "opponents" in self.used_sets:
-            prologue.append(_assign_stmt("T_opponents", _call("_vectors", py.Attribute(
-                value=_name("p"), attr="opponents", ctx=py.Load())), 1))
-            prologue.append(_assign_stmt("P_opponents", _const(tuple(
-                range(self.rules.team_size))), 1))
+            prologue.append(
+                _assign_stmt(
+                    "T_opponents",
+                    _call(
+                        "_vectors", py.Attribute(value=_name("p"), attr="opponents", ctx=py.Load())
+                    ),
+                    1,
+                )
+            )
+            prologue.append(
+                _assign_stmt("P_opponents", _const(tuple(range(self.rules.team_size))), 1)
+            )
+        return prologue
+
+    def _module(self, prologue: list[py.stmt], body: list[py.stmt]) -> py.Module:
         fn = py.FunctionDef(
             name="step",
-            args=py.arguments(posonlyargs=[], args=[py.arg(arg="p"), py.arg(arg="inbox"),
-                                                    py.arg(arg="S"), py.arg(arg="C_attack")],
-                              kwonlyargs=[], kw_defaults=[], defaults=[]),
-            body=[*prologue, *lets, *assign, *dispatch, ret],
-            decorator_list=[], returns=None, type_params=[],
+            args=py.arguments(
+                posonlyargs=[],
+                args=[
+                    py.arg(arg="p"),
+                    py.arg(arg="inbox"),
+                    py.arg(arg="S"),
+                    py.arg(arg="C_attack"),
+                ],
+                kwonlyargs=[],
+                kw_defaults=[],
+                defaults=[],
+            ),
+            body=[*prologue, *body],
+            decorator_list=[],
+            returns=None,
+            type_params=[],
         )
         fn.lineno = 1
         module = py.fix_missing_locations(py.Module(body=[fn], type_ignores=[]))
         for node in py.walk(module):  # children placed after their parent's start line
             if hasattr(node, "lineno") and node.end_lineno < node.lineno:
                 node.end_lineno = node.lineno
-            if hasattr(node, "lineno") and node.end_lineno == node.lineno and (
-                    node.end_col_offset < node.col_offset):
+            if (
+                hasattr(node, "lineno")
+                and node.end_lineno == node.lineno
+                and (node.end_col_offset < node.col_offset)
+            ):
                 node.end_col_offset = node.col_offset
         return module
 
@@ -478,19 +630,11 @@ def _vectors(pairs):
     return [complex(x, y) for x, y in pairs]
 
 
-def _heading_of(move, heading):
-    return math.atan2(move.imag, move.real) if move else heading
-
-
-def _speed_of(move):
-    length = abs(move)
-    return length if length < 1.0 else 1.0
-
-
 def _clamp_index(value, top):
+    """A table index: rounded down, clamped to the table, 0 for nan."""
     if value != value:
         return 0
-    return 0 if value < 0 else top if value > top else value
+    return 0 if value < 0 else top if value >= top else int(value)
 
 
 _NAMESPACE = {
@@ -509,12 +653,21 @@ _NAMESPACE = {
     "_t_align": _t_align,
     "_listen": _listen,
     "_vectors": _vectors,
-    "_heading_of": _heading_of,
-    "_speed_of": _speed_of,
+    "_phase": cmath.phase,
     "_clamp_index": _clamp_index,
     "_unit": unit_vector,
-    "__builtins__": {"complex": complex, "abs": abs, "float": float, "int": int, "sum": sum,
-                     "any": any, "all": all, "zip": zip, "min": min, "max": max},
+    "__builtins__": {
+        "complex": complex,
+        "abs": abs,
+        "float": float,
+        "int": int,
+        "sum": sum,
+        "any": any,
+        "all": all,
+        "zip": zip,
+        "min": min,
+        "max": max,
+    },
 }
 
 
@@ -523,9 +676,9 @@ class CompiledController:
 
     __slots__ = ("_fn", "_state", "_attack", "_path")
 
-    def __init__(self, fn, memory_steps: int, attack: float, path: str):
+    def __init__(self, fn, memory_steps: int, attack: float, path: str, role: int = 0):
         self._fn = fn
-        self._state = _State(memory_steps)
+        self._state = _State(memory_steps, role)
         self._attack = attack
         self._path = path
 
@@ -551,6 +704,11 @@ class CompiledTeam:
     def __init__(self, checked: Checked):
         if not checked.ok:
             raise CompileError(f"{checked.strategy.path} has errors; run `teamplay lint` on it")
+        if checked.strategy.is_base:
+            raise CompileError(
+                f"{checked.strategy.path} is a base file (no `team:`): extend it "
+                "from a team file to play it"
+            )
         self.checked = checked
         self.name = checked.strategy.team
         self.path = checked.strategy.path
@@ -559,8 +717,15 @@ class CompiledTeam:
         fn = _compiled(self, rules)
         memory_steps = round(self.checked.strategy.memory / rules.step)
         attack = 1.0 if side == "west" else -1.0
-        return [CompiledController(fn, memory_steps, attack, self.path)
-                for _ in range(rules.team_size)]
+        static = _Generator(self.checked, rules).static_steps()
+        out = []
+        for player in range(rules.team_size):
+            role = 0
+            if static is not None:
+                mates = tuple(q for q in range(rules.team_size) if q != player)
+                role = _assign(player, mates, static)
+            out.append(CompiledController(fn, memory_steps, attack, self.path, role))
+        return out
 
     def python_ast(self, rules: Rules | None = None) -> py.Module:
         """The generated code, for inspection (`teamplay compile --show`)."""
@@ -576,6 +741,25 @@ def _compiled(team: CompiledTeam, rules: Rules):
     return namespace["step"]
 
 
+def let_function(team: CompiledTeam, rules: Rules | None = None, side: str = "west"):
+    """`values(percept, inbox=None) -> {let: value}`: every let of the team for one percept.
+
+    For testing formulas (a user's pytest, the equivalence tests); vectors come back as complex.
+    """
+    rules = rules or Rules()
+    module = _Generator(team.checked, rules).function(lets_only=True)
+    namespace = dict(_NAMESPACE)
+    exec(compile(module, filename=team.path, mode="exec"), namespace)  # built from our AST
+    fn = namespace["step"]
+    state = _State(round(team.checked.strategy.memory / rules.step))
+    attack = 1.0 if side == "west" else -1.0
+
+    def values(percept, inbox=None):
+        return fn(percept, inbox or {}, state, attack)
+
+    return values
+
+
 def compile_strategy(checked: Checked) -> CompiledTeam:
     return CompiledTeam(checked)
 
@@ -583,4 +767,3 @@ def compile_strategy(checked: Checked) -> CompiledTeam:
 def source_of(team: CompiledTeam, rules: Rules | None = None) -> str:
     """The generated function as Python source, for reading (never executed)."""
     return py.unparse(team.python_ast(rules))
-

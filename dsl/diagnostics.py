@@ -61,92 +61,184 @@ def _rule(code, name, severity, what, why, example):
 
 
 _HEAD = "team: Example\n"
-_rule("TP001", "unreadable-file", ERROR,
-      "The file cannot be read as a YAML mapping: missing, binary, not UTF-8, a YAML syntax "
-      "error, a tag, an alias bomb, nesting too deep, or a duplicate key.",
-      "Nothing else can be checked until the file is plain YAML.",
-      "team: Example\nteam: Twice\n")
-_rule("TP002", "bad-structure", ERROR,
-      "A section or field of the strategy file is unknown, missing or of the wrong kind.",
-      "A misspelt section is silently ignored by most YAML tools; here it is an error.",
-      _HEAD + "rolez:\n  chase: {move: toward(ball)}\n")
-_rule("TP003", "bad-extends", ERROR,
-      "`extends` names a file that does not exist, or the files extend each other in a cycle.",
-      "Reuse must be predictable: a base file is read once, in order, and never loops.",
-      _HEAD + "extends: missing-base.yaml\n")
-_rule("TP100", "syntax", ERROR,
-      "A formula is not valid in the expression language.",
-      "The message says what was expected at that point, in the language's own terms.",
-      _HEAD + "let:\n  near: dist(ball) <\n")
-_rule("TP101", "unknown-name", ERROR,
-      "A formula uses a name that is not a built-in value, a param, a let or `it`.",
-      "A misspelt name would otherwise be a crash in the middle of a match.",
-      _HEAD + "let:\n  near: dist(bal) < 0.3\n")
-_rule("TP102", "unknown-function", ERROR,
-      "A formula calls a function that the vocabulary does not have.",
-      "Only registered functions can run; the list is in docs/vocabulary.md.",
-      _HEAD + "let:\n  d: distance(ball)\n")
-_rule("TP103", "argument-count", ERROR,
-      "A function is called with too few or too many arguments.",
-      "Each function's signature is in docs/vocabulary.md.",
-      _HEAD + "let:\n  d: dist(ball, opp_goal)\n")
-_rule("TP104", "unknown-keyword", ERROR,
-      "A function is called with a keyword argument it does not take, or one given twice.",
-      "Keywords are how motor schemas are tuned; a misspelt one would be ignored.",
-      _HEAD + "let:\n  a: avoid(teammates, sphere=1.0, safty=0.16)\n")
-_rule("TP105", "type-mismatch", ERROR,
-      "A value of one type (number, vector, boolean, robots, robot) is used where another is "
-      "needed: a vector compared with `<`, a number where a condition is expected, and so on.",
-      "Type errors found before the match are type errors that cannot stop it.",
-      _HEAD + "let:\n  bad: ball < 0.3\n")
-_rule("TP106", "unit-mismatch", WARNING,
-      "Two quantities of different units are added, subtracted or compared: metres with "
-      "seconds, seconds with radians.",
-      "Cost functions mix units on purpose only through weights; a bare sum of metres and "
-      "seconds is usually a missing weight or a wrong term.",
-      _HEAD + "let:\n  c: dist(ball) + t_dist(ball)\n")
-_rule("TP107", "let-cycle", ERROR,
-      "Lets depend on each other in a cycle.",
-      "Every let is computed once per step, in dependency order; a cycle has no order.",
-      _HEAD + "let:\n  a: b + 1\n  b: a * 2\n")
-_rule("TP108", "unknown-role", ERROR,
-      "An assignment step, `use` or table names a role or behaviour that is not defined.",
-      "A robot given an undefined role would have nothing to do.",
-      _HEAD + "roles:\n  chase: {move: toward(ball)}\nassign:\n  - chaser: {rest: true}\n")
-_rule("TP109", "role-never-assigned", WARNING,
-      "A role is defined but no assignment step can give it to a robot.",
-      "Dead roles usually mean a misspelt assignment.",
-      _HEAD + "roles:\n  chase: {move: toward(ball)}\n  guard: {move: toward(own_goal)}\n"
-      "assign:\n  - chase: {rest: true}\n")
-_rule("TP110", "bad-broadcast", ERROR,
-      "`broadcast` names something that is not a let, or `lowest:` (or `mate.x`) reads a value "
-      "that is not broadcast.",
-      "Teammates only know what is broadcast; reading anything else would always be missing.",
-      _HEAD + "let:\n  cost: dist(ball)\nbroadcast: [cots]\n")
-_rule("TP111", "unused-param", WARNING,
-      "A param is never used by any formula.",
-      "Tuning a param that nothing reads wastes every trial.",
-      _HEAD + "params:\n  gain: 2.0\nroles:\n  chase: {move: toward(ball)}\n"
-      "assign:\n  - chase: {rest: true}\n")
-_rule("TP112", "unused-let", WARNING,
-      "A let is never used by a formula, a role, an assignment or a broadcast.",
-      "It costs time every step and is usually a leftover.",
-      _HEAD + "let:\n  spare: dist(ball)\nroles:\n  chase: {move: toward(ball)}\n"
-      "assign:\n  - chase: {rest: true}\n")
-_rule("TP113", "bad-value", ERROR,
-      "A setting has a value it cannot take: a negative count, a player number outside the "
-      "team, a param range that does not hold its value.",
-      "Such a setting cannot mean anything sensible at run time.",
-      _HEAD + "roles:\n  keeper: {move: toward(own_goal)}\nassign:\n  - keeper: {player: 7}\n")
-_rule("TP114", "shadowed-name", WARNING,
-      "A param or let has the name of a built-in value, so the built-in cannot be used.",
-      "Shadowing `ball` or `time` changes the meaning of every formula that uses it.",
-      _HEAD + "let:\n  ball: opp_goal\n")
-_rule("TP115", "it-outside-aggregate", ERROR,
-      "`it` (the robot being looked at) is used outside the per-robot argument of an aggregate "
-      "such as `count`, `any` or `min_of`.",
-      "`it` only has a value while an aggregate looks at each robot in turn.",
-      _HEAD + "let:\n  d: dist(it)\n")
+_TAIL = "roles:\n  chase: {move: toward(ball), kick: can_kick}\nassign:\n  - chase: {rest: true}\n"
+
+
+def _uses(let: str, formula: str) -> str:
+    """A complete small team whose one let is `formula`, used by its one role."""
+    return (
+        f"team: Example\nlet:\n  {let}: {formula}\nroles:\n"
+        f"  chase: {{move: toward(ball), speed: {let}}}\nassign:\n  - chase: {{rest: true}}\n"
+    )
+
+
+_rule(
+    "TP001",
+    "unreadable-file",
+    ERROR,
+    "The file cannot be read as a YAML mapping: missing, binary, not UTF-8, a YAML syntax "
+    "error, a tag, an alias bomb, nesting too deep, or a duplicate key.",
+    "Nothing else can be checked until the file is plain YAML.",
+    "team: Example\nteam: Twice\n",
+)
+_rule(
+    "TP002",
+    "bad-structure",
+    ERROR,
+    "A section or field of the strategy file is unknown, missing or of the wrong kind.",
+    "A misspelt section is silently ignored by most YAML tools; here it is an error.",
+    _HEAD + "roles:\n  chase: {move: toward(ball), kik: can_kick}\nassign:\n"
+    "  - chase: {rest: true}\n",
+)
+_rule(
+    "TP003",
+    "bad-extends",
+    ERROR,
+    "`extends` names a file that does not exist, or the files extend each other in a cycle.",
+    "Reuse must be predictable: a base file is read once, in order, and never loops.",
+    _HEAD + "extends: missing-base.yaml\n" + _TAIL,
+)
+_rule(
+    "TP100",
+    "syntax",
+    ERROR,
+    "A formula is not valid in the expression language.",
+    "The message says what was expected at that point, in the language's own terms.",
+    _uses("fast", "if dist(ball) < 0.3 then 1"),
+)
+_rule(
+    "TP101",
+    "unknown-name",
+    ERROR,
+    "A formula uses a name that is not a built-in value, a param, a let or `it`.",
+    "A misspelt name would otherwise be a crash in the middle of a match.",
+    _uses("fast", "dist(bal) / 2"),
+)
+_rule(
+    "TP102",
+    "unknown-function",
+    ERROR,
+    "A formula calls a function that the vocabulary does not have.",
+    "Only registered functions can run; the list is in docs/vocabulary.md.",
+    _uses("fast", "distance(ball)"),
+)
+_rule(
+    "TP103",
+    "argument-count",
+    ERROR,
+    "A function is called with too few or too many arguments.",
+    "Each function's signature is in docs/vocabulary.md.",
+    _uses("fast", "dist(ball, opp_goal)"),
+)
+_rule(
+    "TP104",
+    "unknown-keyword",
+    ERROR,
+    "A function is called with a keyword argument it does not take, or one given twice.",
+    "Keywords are how motor schemas are tuned; a misspelt one would be ignored.",
+    _uses("fast", "dist(avoid(teammates, sphere=1.0, safty=0.16))"),
+)
+_rule(
+    "TP105",
+    "type-mismatch",
+    ERROR,
+    "A value of one type (number, vector, boolean, robots, robot) is used where another is "
+    "needed: a vector compared with `<`, a number where a condition is expected, and so on.",
+    "Type errors found before the match are type errors that cannot stop it.",
+    _uses("fast", "if ball < 0.3 then 1 else 0.5"),
+)
+_rule(
+    "TP106",
+    "unit-mismatch",
+    WARNING,
+    "Two quantities of different units are added, subtracted or compared: metres with "
+    "seconds, seconds with radians.",
+    "Cost functions mix units on purpose only through weights; a bare sum of metres and "
+    "seconds is usually a missing weight or a wrong term.",
+    _uses("fast", "dist(ball) + t_dist(ball)"),
+)
+_rule(
+    "TP107",
+    "let-cycle",
+    ERROR,
+    "Lets depend on each other in a cycle.",
+    "Every let is computed once per step, in dependency order; a cycle has no order.",
+    _HEAD + "let:\n  a: b + 1\n  b: a * 2\nroles:\n  chase: {move: toward(ball), speed: a}\n"
+    "assign:\n  - chase: {rest: true}\n",
+)
+_rule(
+    "TP108",
+    "unknown-role",
+    ERROR,
+    "An assignment step, `use` or table names a role or behaviour that is not defined.",
+    "A robot given an undefined role would have nothing to do.",
+    _HEAD + "roles:\n  chase: {move: toward(ball)}\n  keeper: {use: guard}\nassign:\n"
+    "  - keeper: {player: 0}\n  - chase: {rest: true}\n",
+)
+_rule(
+    "TP109",
+    "role-never-assigned",
+    WARNING,
+    "A role is defined but no assignment step can give it to a robot.",
+    "Dead roles usually mean a misspelt assignment.",
+    _HEAD + "roles:\n  chase: {move: toward(ball)}\n  guard: {move: toward(own_goal)}\n"
+    "assign:\n  - chase: {rest: true}\n",
+)
+_rule(
+    "TP110",
+    "bad-broadcast",
+    ERROR,
+    "`broadcast` names something that is not a let, or `lowest:` (or `mate.x`) reads a value "
+    "that is not broadcast.",
+    "Teammates only know what is broadcast; reading anything else would always be missing.",
+    _HEAD + "let:\n  cost: dist(ball)\nbroadcast: [cots]\nroles:\n  chase: {move: toward(ball)}\n"
+    "  wait: {move: toward(own_goal)}\nassign:\n  - chase: {lowest: cost}\n"
+    "  - wait: {rest: true}\n",
+)
+_rule(
+    "TP111",
+    "unused-param",
+    WARNING,
+    "A param is never used by any formula.",
+    "Tuning a param that nothing reads wastes every trial.",
+    _HEAD + "params:\n  gain: 2.0\n" + _TAIL,
+)
+_rule(
+    "TP112",
+    "unused-let",
+    WARNING,
+    "A let is never used by a formula, a role, an assignment or a broadcast.",
+    "It costs time every step and is usually a leftover.",
+    _HEAD + "let:\n  spare: dist(ball)\n" + _TAIL,
+)
+_rule(
+    "TP113",
+    "bad-value",
+    ERROR,
+    "A setting has a value it cannot take: a negative count, a player number outside the "
+    "team, a param range that does not hold its value.",
+    "Such a setting cannot mean anything sensible at run time.",
+    _HEAD + "roles:\n  keeper: {move: toward(own_goal)}\n  chase: {move: toward(ball)}\n"
+    "assign:\n  - keeper: {player: 7}\n  - chase: {rest: true}\n",
+)
+_rule(
+    "TP114",
+    "shadowed-name",
+    WARNING,
+    "A param or let has the name of a built-in value, so the built-in cannot be used.",
+    "Shadowing `ball` or `time` changes the meaning of every formula that uses it.",
+    _HEAD + "params:\n  time: 3\nroles:\n  chase: {move: toward(ball), speed: time / 3}\n"
+    "assign:\n  - chase: {rest: true}\n",
+)
+_rule(
+    "TP115",
+    "it-outside-aggregate",
+    ERROR,
+    "`it` (the robot being looked at) is used outside the per-robot argument of an aggregate "
+    "such as `count`, `any` or `min_of`.",
+    "`it` only has a value while an aggregate looks at each robot in turn.",
+    _uses("fast", "dist(it)"),
+)
 
 
 def diagnostic(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:

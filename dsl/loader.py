@@ -53,8 +53,13 @@ class Formula:
 
     @property
     def span(self) -> Span:
-        return Span(self.origin.path, self.origin.line, self.origin.column, self.origin.line,
-                    self.origin.column + max(1, len(self.text) if self.origin.exact else 1))
+        return Span(
+            self.origin.path,
+            self.origin.line,
+            self.origin.column,
+            self.origin.line,
+            self.origin.column + max(1, len(self.text) if self.origin.exact else 1),
+        )
 
 
 @dataclass
@@ -114,6 +119,7 @@ class AssignStep:
     mode: str
     place: Place
     players: list[int] = field(default_factory=list)
+    players_place: Place | None = None
     key: Formula | None = None
     lowest: Named | None = None
     count: int | None = None
@@ -134,6 +140,7 @@ class Strategy:
     assign: list[AssignStep] = field(default_factory=list)
     sources: dict[str, str] = field(default_factory=dict)
     files: list[str] = field(default_factory=list)
+    is_base: bool = False  # a file without `team:`: parts for other files to extend
 
     def formulas(self):
         for let in self.lets.values():
@@ -145,6 +152,17 @@ class Strategy:
                 yield step.key
             if step.below is not None:
                 yield step.below
+
+
+_FLOW_HINT = (
+    "inside `{...}` a comma ends the value: quote a formula that has commas "
+    '(move: "min(a, b)") or write the behaviour as an indented block'
+)
+
+
+def _split_formula(key: object) -> bool:
+    """Whether an unknown key looks like the tail of a formula split at a comma by YAML."""
+    return isinstance(key, str) and not key.isidentifier()
 
 
 class _Loader:
@@ -170,7 +188,12 @@ class _Loader:
             data = load_yaml(text, name)
         except SourceError as exc:
             if at is not None and exc.message == "no such file":
-                self.report("TP003", f"`extends` names a file that does not exist: {name}", at)
+                self.report(
+                    "TP003",
+                    f"`extends` names a file that does not exist: {name}",
+                    at,
+                    len(path.name),
+                )
             else:
                 self.report("TP001", exc.message, exc.place or Place(name))
             return None
@@ -178,13 +201,17 @@ class _Loader:
             self.report("TP001", "empty file: a strategy file needs at least `team:`", Place(name))
             return None
         if not isinstance(data, YamlMap):
-            self.report("TP001", "a strategy file must be a YAML mapping (`team: ...` and "
-                        "sections)", getattr(data, "place", Place(name, 1, 1)))
+            self.report(
+                "TP001",
+                "a strategy file must be a YAML mapping (`team: ...` and sections)",
+                getattr(data, "place", Place(name, 1, 1)),
+            )
             return None
         return data
 
-    def load(self, path: Path, strategy: Strategy, chain: tuple[str, ...] = (),
-             at: Place | None = None) -> None:
+    def load(
+        self, path: Path, strategy: Strategy, chain: tuple[str, ...] = (), at: Place | None = None
+    ) -> None:
         data = self.read(path, chain, at)
         if data is None:
             return
@@ -194,8 +221,11 @@ class _Loader:
         if extends is not None:
             bases = extends if isinstance(extends, YamlList) else [extends]
             for index, base in enumerate(bases):
-                place = (extends.item_place(index) if isinstance(extends, YamlList)
-                         else data.value_place("extends"))
+                place = (
+                    extends.item_place(index)
+                    if isinstance(extends, YamlList)
+                    else data.value_place("extends")
+                )
                 if not isinstance(base, str):
                     self.report("TP002", "`extends` takes a file name or a list of them", place)
                     continue
@@ -210,16 +240,22 @@ class _Loader:
         for key in data:
             if key not in TOP_LEVEL:
                 close = difflib.get_close_matches(str(key), TOP_LEVEL, n=1)
-                self.report("TP002", f"unknown section `{key}`", data.key_place(key),
-                            len(str(key)), f"did you mean `{close[0]}`?" if close else
-                            f"sections are: {', '.join(TOP_LEVEL)}")
+                self.report(
+                    "TP002",
+                    f"unknown section `{key}`",
+                    data.key_place(key),
+                    len(str(key)),
+                    f"did you mean `{close[0]}`?"
+                    if close
+                    else f"sections are: {', '.join(TOP_LEVEL)}",
+                )
         if "team" in data:
             if isinstance(data["team"], str) and data["team"].strip():
                 s.team = data["team"].strip()
             else:
                 self.report("TP002", "`team` must be the team's name", data.value_place("team"))
         elif is_root and not s.team:
-            self.report("TP002", "missing `team:` (the team's name)", data.place)
+            s.is_base = True
         if isinstance(data.get("description"), str):
             s.description = data["description"]
         if "params" in data:
@@ -228,7 +264,7 @@ class _Loader:
                 if param is not None:
                     s.params[name] = param
         if "let" in data:
-            for name, value, place, _ in self.entries(data, "let"):
+            for name, _value, place, _ in self.entries(data, "let"):
                 formula = self.formula(data["let"], name, f"let `{name}`")
                 if formula is not None:
                     s.lets.pop(name, None)  # an override moves to the end: after its inputs
@@ -238,15 +274,19 @@ class _Loader:
             if isinstance(value, YamlList) and all(isinstance(v, str) for v in value):
                 s.broadcast = [Named(v, value.item_place(i)) for i, v in enumerate(value)]
             else:
-                self.report("TP002", "`broadcast` takes a list of let names",
-                            data.value_place("broadcast"))
+                self.report(
+                    "TP002", "`broadcast` takes a list of let names", data.value_place("broadcast")
+                )
         if "memory" in data:
             value = data["memory"]
             if isinstance(value, int | float) and not isinstance(value, bool) and value >= 0:
                 s.memory = float(value)
             else:
-                self.report("TP113", "`memory` must be a number of seconds, 0 or more",
-                            data.value_place("memory"))
+                self.report(
+                    "TP113",
+                    "`memory` must be a number of seconds, 0 or more",
+                    data.value_place("memory"),
+                )
         for section, target in (("behaviours", s.behaviours), ("roles", s.roles)):
             if section in data:
                 for name, value, place, _ in self.entries(data, section):
@@ -259,21 +299,31 @@ class _Loader:
     def entries(self, data: YamlMap, section: str):
         value = data[section]
         if not isinstance(value, YamlMap):
-            self.report("TP002", f"`{section}` must be a mapping of names to definitions",
-                        data.value_place(section))
+            self.report(
+                "TP002",
+                f"`{section}` must be a mapping of names to definitions",
+                data.value_place(section),
+            )
             return
         for name, item in value.items():
             place = value.key_place(name)
             if not isinstance(name, str) or not name.isidentifier() or name.startswith("__"):
-                self.report("TP002", f"{section} name {name!r} must be a plain name "
-                            "(letters, digits, _; not starting with a digit)", place)
+                self.report(
+                    "TP002",
+                    f"{section} name {name!r} must be a plain name "
+                    "(letters, digits, _; not starting with a digit)",
+                    place,
+                )
                 continue
             yield name, item, place, value.value_place(name)
 
     def formula(self, container, key, what: str) -> Formula | None:
         value = container[key]
-        place = (container.value_place(key) if isinstance(container, YamlMap)
-                 else container.item_place(key))
+        place = (
+            container.value_place(key)
+            if isinstance(container, YamlMap)
+            else container.item_place(key)
+        )
         if isinstance(value, bool):
             value = "true" if value else "false"
         elif isinstance(value, int | float):
@@ -299,14 +349,19 @@ class _Loader:
         if isinstance(value, int | float) and not isinstance(value, bool):
             return ParamDef(name, float(value), place)
         if not isinstance(value, YamlMap):
-            self.report("TP002", f"param `{name}` must be a number or {{value, range, unit}}",
-                        vplace)
+            self.report(
+                "TP002", f"param `{name}` must be a number or {{value, range, unit}}", vplace
+            )
             return None
         for key in value:
             if key not in PARAM_KEYS:
-                self.report("TP002", f"unknown field `{key}` in param `{name}`",
-                            value.key_place(key), len(str(key)),
-                            f"a param has {', '.join(sorted(PARAM_KEYS))}")
+                self.report(
+                    "TP002",
+                    f"unknown field `{key}` in param `{name}`",
+                    value.key_place(key),
+                    len(str(key)),
+                    f"a param has {', '.join(sorted(PARAM_KEYS))}",
+                )
         number = value.get("value")
         if isinstance(number, bool) or not isinstance(number, int | float):
             self.report("TP002", f"param `{name}` needs a numeric `value`", value.place)
@@ -314,22 +369,35 @@ class _Loader:
         param = ParamDef(name, float(number), place, doc=str(value.get("doc", "")))
         if "range" in value:
             bounds = value["range"]
-            ok = (isinstance(bounds, YamlList) and len(bounds) == 2
-                  and all(isinstance(b, int | float) and not isinstance(b, bool) for b in bounds))
+            ok = (
+                isinstance(bounds, YamlList)
+                and len(bounds) == 2
+                and all(isinstance(b, int | float) and not isinstance(b, bool) for b in bounds)
+            )
             if not ok or bounds[0] > bounds[1]:
-                self.report("TP113", f"param `{name}`: `range` must be [low, high]",
-                            value.value_place("range"))
+                self.report(
+                    "TP113",
+                    f"param `{name}`: `range` must be [low, high]",
+                    value.value_place("range"),
+                )
             elif not bounds[0] <= number <= bounds[1]:
-                self.report("TP113", f"param `{name}`: value {number:g} is outside its range "
-                            f"[{bounds[0]:g}, {bounds[1]:g}]", value.value_place("value"))
+                self.report(
+                    "TP113",
+                    f"param `{name}`: value {number:g} is outside its range "
+                    f"[{bounds[0]:g}, {bounds[1]:g}]",
+                    value.value_place("value"),
+                )
             else:
                 param.range = (float(bounds[0]), float(bounds[1]))
         if "unit" in value:
             if value["unit"] in UNITS:
                 param.unit = value["unit"]
             else:
-                self.report("TP113", f"param `{name}`: unit must be one of {', '.join(UNITS)}",
-                            value.value_place("unit"))
+                self.report(
+                    "TP113",
+                    f"param `{name}`: unit must be one of {', '.join(UNITS)}",
+                    value.value_place("unit"),
+                )
         return param
 
     def behaviour(self, name, value, place, container, key) -> Behaviour | None:
@@ -338,20 +406,36 @@ class _Loader:
             b.move = self.formula(container, key, f"`{name}`")
             return b
         if not isinstance(value, YamlMap):
-            where = (container.value_place(key) if isinstance(container, YamlMap)
-                     else container.item_place(key))
-            self.report("TP002", f"behaviour `{name}` must be a mapping such as "
-                        "{move: toward(ball)}", where)
+            where = (
+                container.value_place(key)
+                if isinstance(container, YamlMap)
+                else container.item_place(key)
+            )
+            self.report(
+                "TP002",
+                f"behaviour `{name}` must be a mapping such as {{move: toward(ball)}}",
+                where,
+            )
             return None
         for k in value:
             if k not in BEHAVIOUR_KEYS and k != "when":
                 import difflib
 
                 close = difflib.get_close_matches(str(k), BEHAVIOUR_KEYS, n=1)
-                self.report("TP002", f"unknown field `{k}` in behaviour `{name}`",
-                            value.key_place(k), len(str(k)),
-                            f"did you mean `{close[0]}`?" if close
-                            else f"a behaviour has {', '.join(BEHAVIOUR_KEYS)}")
+                hint = (
+                    _FLOW_HINT
+                    if _split_formula(k)
+                    else f"did you mean `{close[0]}`?"
+                    if close
+                    else f"a behaviour has {', '.join(BEHAVIOUR_KEYS)}"
+                )
+                self.report(
+                    "TP002",
+                    f"unknown field `{k}` in behaviour `{name}`",
+                    value.key_place(k),
+                    len(str(k)),
+                    hint,
+                )
         for k in ("move", "heading", "speed", "kick"):
             if k in value:
                 setattr(b, k, self.formula(value, k, f"`{k}` of `{name}`"))
@@ -360,14 +444,25 @@ class _Loader:
         kinds = [k for k in ("use", "select", "table") if k in value]
         motor = [k for k in ("move", "heading") if k in value]
         if len(kinds) > 1 or (kinds and motor):
-            self.report("TP002", f"behaviour `{name}` mixes {', '.join(kinds + motor)}: give one "
-                        "of move/heading, use, select or table", value.place)
+            self.report(
+                "TP002",
+                f"behaviour `{name}` mixes {', '.join(kinds + motor)}: give one "
+                "of move/heading, use, select or table",
+                value.place,
+            )
         if "move" in value and "heading" in value:
-            self.report("TP002", f"behaviour `{name}` gives both `move` and `heading`",
-                        value.key_place("heading"))
+            self.report(
+                "TP002",
+                f"behaviour `{name}` gives both `move` and `heading`",
+                value.key_place("heading"),
+            )
         if not kinds and not motor:
-            self.report("TP002", f"behaviour `{name}` does nothing: give `move`, `heading`, "
-                        "`use`, `select` or `table`", value.place)
+            self.report(
+                "TP002",
+                f"behaviour `{name}` does nothing: give `move`, `heading`, "
+                "`use`, `select` or `table`",
+                value.place,
+            )
         if "use" in value:
             if isinstance(value["use"], str):
                 b.use = Named(value["use"], value.value_place("use"))
@@ -376,19 +471,26 @@ class _Loader:
         if "select" in value:
             cases = value["select"]
             if not isinstance(cases, YamlList) or not cases:
-                self.report("TP002", "`select` takes a list of cases {when: ..., move: ...}",
-                            value.value_place("select"))
+                self.report(
+                    "TP002",
+                    "`select` takes a list of cases {when: ..., move: ...}",
+                    value.value_place("select"),
+                )
             else:
                 for index, case in enumerate(cases):
                     label = f"{name}[{index}]"
                     if not isinstance(case, YamlMap):
-                        self.report("TP002", "each `select` case is a mapping {when, ...}",
-                                    cases.item_place(index))
+                        self.report(
+                            "TP002",
+                            "each `select` case is a mapping {when, ...}",
+                            cases.item_place(index),
+                        )
                         continue
                     when = self.formula(case, "when", "`when`") if "when" in case else None
                     if when is None and index < len(cases) - 1 and "when" not in case:
-                        self.report("TP002", "only the last `select` case may omit `when`",
-                                    case.place)
+                        self.report(
+                            "TP002", "only the last `select` case may omit `when`", case.place
+                        )
                     body = YamlMap({k: v for k, v in case.items() if k != "when"})
                     body.place, body.key_places = case.place, case.key_places
                     body.value_places, body.text_origins = case.value_places, case.text_origins
@@ -398,46 +500,75 @@ class _Loader:
         if "table" in value:
             table = value["table"]
             if not isinstance(table, YamlMap) or "state" not in table or "actions" not in table:
-                self.report("TP002", "`table` takes {state: formula, actions: [name, ...]}",
-                            value.value_place("table"))
+                self.report(
+                    "TP002",
+                    "`table` takes {state: formula, actions: [name, ...]}",
+                    value.value_place("table"),
+                )
             else:
                 b.table_state = self.formula(table, "state", "`state`")
                 actions = table["actions"]
-                if isinstance(actions, YamlList) and actions and all(
-                        isinstance(a, str) for a in actions):
-                    b.table_actions = [Named(a, actions.item_place(i))
-                                       for i, a in enumerate(actions)]
+                if (
+                    isinstance(actions, YamlList)
+                    and actions
+                    and all(isinstance(a, str) for a in actions)
+                ):
+                    b.table_actions = [
+                        Named(a, actions.item_place(i)) for i, a in enumerate(actions)
+                    ]
                 else:
-                    self.report("TP002", "`actions` takes a list of behaviour names",
-                                table.value_place("actions"))
+                    self.report(
+                        "TP002",
+                        "`actions` takes a list of behaviour names",
+                        table.value_place("actions"),
+                    )
         return b
 
     def assign(self, data: YamlMap) -> list[AssignStep]:
         steps = data["assign"]
         out: list[AssignStep] = []
         if not isinstance(steps, YamlList):
-            self.report("TP002", "`assign` takes a list of steps such as `- attacker: {closest: "
-                        "ball}`", data.value_place("assign"))
+            self.report(
+                "TP002",
+                "`assign` takes a list of steps such as `- attacker: {closest: ball}`",
+                data.value_place("assign"),
+            )
             return out
         for index, item in enumerate(steps):
             place = steps.item_place(index)
             if not isinstance(item, YamlMap) or len(item) != 1:
                 self.report("TP002", "each assign step is one `role: {how}` pair", place)
                 continue
-            (role, how), = item.items()
+            ((role, how),) = item.items()
             role_named = Named(str(role), item.key_place(role))
             if not isinstance(how, YamlMap):
-                self.report("TP002", f"assign step for `{role}` needs {{player|players|closest|"
-                            "lowest|rest: ...}", item.value_place(role))
+                self.report(
+                    "TP002",
+                    f"assign step for `{role}` needs {{player|players|closest|lowest|rest: ...}}",
+                    item.value_place(role),
+                )
                 continue
             for k in how:
                 if k not in ASSIGN_KEYS:
-                    self.report("TP002", f"unknown field `{k}` in assign step", how.key_place(k),
-                                len(str(k)), f"a step has {', '.join(sorted(ASSIGN_KEYS))}")
+                    hint = (
+                        _FLOW_HINT
+                        if _split_formula(k)
+                        else f"a step has {', '.join(sorted(ASSIGN_KEYS))}"
+                    )
+                    self.report(
+                        "TP002",
+                        f"unknown field `{k}` in assign step",
+                        how.key_place(k),
+                        len(str(k)),
+                        hint,
+                    )
             modes = [m for m in ASSIGN_MODES if m in how]
             if len(modes) != 1:
-                self.report("TP002", f"assign step for `{role}` needs exactly one of "
-                            f"{', '.join(ASSIGN_MODES)}", how.place)
+                self.report(
+                    "TP002",
+                    f"assign step for `{role}` needs exactly one of {', '.join(ASSIGN_MODES)}",
+                    how.place,
+                )
                 continue
             mode = modes[0]
             step = AssignStep(role_named, "player" if mode == "players" else mode, place)
@@ -445,18 +576,25 @@ class _Loader:
                 raw = how[mode]
                 numbers = raw if isinstance(raw, YamlList) else [raw]
                 if not all(isinstance(n, int) and not isinstance(n, bool) for n in numbers):
-                    self.report("TP113", "`player` takes a player number (or `players`, a list)",
-                                how.value_place(mode))
+                    self.report(
+                        "TP113",
+                        "`player` takes a player number (or `players`, a list)",
+                        how.value_place(mode),
+                    )
                     continue
                 step.players = list(numbers)
+                step.players_place = how.value_place(mode)
             elif mode == "closest":
                 step.key = self.formula(how, "closest", "`closest`")
             elif mode == "lowest":
                 if isinstance(how["lowest"], str) and how["lowest"].isidentifier():
                     step.lowest = Named(how["lowest"], how.value_place("lowest"))
                 else:
-                    self.report("TP002", "`lowest` takes the name of a broadcast let",
-                                how.value_place("lowest"))
+                    self.report(
+                        "TP002",
+                        "`lowest` takes the name of a broadcast let",
+                        how.value_place("lowest"),
+                    )
                     continue
             elif how["rest"] is not True:
                 self.report("TP002", "write `rest: true`", how.value_place("rest"))
@@ -464,8 +602,11 @@ class _Loader:
             if "count" in how:
                 count = how["count"]
                 if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-                    self.report("TP113", "`count` must be a whole number, 1 or more",
-                                how.value_place("count"))
+                    self.report(
+                        "TP113",
+                        "`count` must be a whole number, 1 or more",
+                        how.value_place("count"),
+                    )
                 else:
                     step.count = count
             if "below" in how:
@@ -482,4 +623,3 @@ def load_strategy(path: str | Path) -> tuple[Strategy, list[Diagnostic]]:
     loader.load(path, strategy)
     strategy.sources = loader.sources
     return strategy, loader.diagnostics
-

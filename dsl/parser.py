@@ -252,8 +252,13 @@ def _translate(exc: UnexpectedInput, text: str, origin: Origin) -> FormulaSyntax
     assert isinstance(exc, UnexpectedToken)
     token = exc.token
     expected = exc.accepts or exc.expected
-    span = _span(origin, token.line, token.column, token.end_line or token.line,
-                 token.end_column or token.column + len(str(token)))
+    span = _span(
+        origin,
+        token.line,
+        token.column,
+        token.end_line or token.line,
+        token.end_column or token.column + len(str(token)),
+    )
     hint = None
     if token.type == "EQUAL":
         hint = "compare with `==`; `name=value` is only for keyword arguments"
@@ -261,6 +266,4 @@ def _translate(exc: UnexpectedInput, text: str, origin: Origin) -> FormulaSyntax
         hint = "arguments are separated by commas"
     elif token.type == "COMPARE" and "COMPARE" not in expected:
         hint = "comparisons do not chain: write `a < b and b < c`"
-    return FormulaSyntaxError(
-        f"expected {_words(expected)}, found `{token}`", span, hint
-    )
+    return FormulaSyntaxError(f"expected {_words(expected)}, found `{token}`", span, hint)

@@ -83,8 +83,12 @@ SCHEMA = {
                         "required": ["value"],
                         "properties": {
                             "value": {"type": "number"},
-                            "range": {"type": "array", "items": {"type": "number"},
-                                      "minItems": 2, "maxItems": 2},
+                            "range": {
+                                "type": "array",
+                                "items": {"type": "number"},
+                                "minItems": 2,
+                                "maxItems": 2,
+                            },
                             "unit": {"enum": list(UNITS)},
                             "doc": {"type": "string"},
                         },
@@ -92,14 +96,26 @@ SCHEMA = {
                 ]
             },
         },
-        "let": {"type": "object", "description": TOP_LEVEL["let"], "propertyNames": _NAME,
-                "additionalProperties": _FORMULA},
+        "let": {
+            "type": "object",
+            "description": TOP_LEVEL["let"],
+            "propertyNames": _NAME,
+            "additionalProperties": _FORMULA,
+        },
         "broadcast": {"type": "array", "items": _NAME, "description": TOP_LEVEL["broadcast"]},
         "memory": {"type": "number", "minimum": 0, "description": TOP_LEVEL["memory"]},
-        "behaviours": {"type": "object", "description": TOP_LEVEL["behaviours"],
-                       "propertyNames": _NAME, "additionalProperties": {"$ref": "#/$defs/behaviour"}},
-        "roles": {"type": "object", "description": TOP_LEVEL["roles"], "propertyNames": _NAME,
-                  "additionalProperties": {"$ref": "#/$defs/behaviour"}},
+        "behaviours": {
+            "type": "object",
+            "description": TOP_LEVEL["behaviours"],
+            "propertyNames": _NAME,
+            "additionalProperties": {"$ref": "#/$defs/behaviour"},
+        },
+        "roles": {
+            "type": "object",
+            "description": TOP_LEVEL["roles"],
+            "propertyNames": _NAME,
+            "additionalProperties": {"$ref": "#/$defs/behaviour"},
+        },
         "assign": {
             "type": "array",
             "description": TOP_LEVEL["assign"],

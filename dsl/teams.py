@@ -48,8 +48,7 @@ def find_strategy(spec: str) -> Path:
     close = difflib.get_close_matches(spec, shipped, n=1)
     hint = f"; did you mean `{close[0]}`?" if close else ""
     raise TeamplayError(
-        f"no strategy file or shipped team named {spec!r}{hint} "
-        f"(shipped: {', '.join(shipped)})"
+        f"no strategy file or shipped team named {spec!r}{hint} (shipped: {', '.join(shipped)})"
     )
 
 
@@ -70,8 +69,10 @@ def compile_file(path: str | Path, team_size: int = 5) -> CompiledTeam:
     errors = [d for d in checked.diagnostics if d.severity == ERROR]
     if errors:
         rendered = "\n".join(render(d, checked.strategy.sources) for d in errors)
-        count = f"{len(errors)} error{'s' if len(errors) != 1 else ''}"
-        raise StrategyError(f"{path}: {count}; fix them or run `teamplay lint {path}`", rendered)
+        count = "1 error" if len(errors) == 1 else f"{len(errors)} errors"
+        raise StrategyError(
+            f"{path}: {count} (listed below; `teamplay lint {path}` shows warnings too)", rendered
+        )
     return compile_strategy(checked)
 
 

@@ -77,24 +77,46 @@ def _p(name, type_, default=None, doc="", per_robot=False):
 
 # ------------------------------------------------------------------ values
 _value("ball", VECTOR, "m", "percept:ball", "Vector from me to the ball's centre (noisy).")
-_value("me", VECTOR, "m", "const:0j", "The zero vector: where I am, as every other point is "
-       "measured from me.")
+_value(
+    "me",
+    VECTOR,
+    "m",
+    "const:0j",
+    "The zero vector: where I am, as every other point is measured from me.",
+)
 _value("own_goal", VECTOR, "m", "percept:own_goal", "Vector to the centre of the goal I defend.")
 _value("opp_goal", VECTOR, "m", "percept:opp_goal", "Vector to the centre of the goal I attack.")
-_value("position", VECTOR, "m", "percept:position", "My absolute position on the field "
-       "(the only absolute vector; origin at the centre spot, +x east, +y north).")
+_value(
+    "position",
+    VECTOR,
+    "m",
+    "percept:position",
+    "My absolute position on the field "
+    "(the only absolute vector; origin at the centre spot, +x east, +y north).",
+)
 _value("heading", NUMBER, "rad", "percept:heading", "My heading, counter-clockwise from east.")
 _value("teammates", ROBOTS, "m", "percept:teammates", "My teammates (not me), by player number.")
 _value("opponents", ROBOTS, "m", "percept:opponents", "The opponents, by player number.")
 _value("time", NUMBER, "s", "percept:time", "Seconds since the start of the match.")
 _value("player", NUMBER, None, "percept:player", "My player number, 0 (goalie slot) to 4.")
 _value("can_kick", BOOLEAN, None, "percept:can_kick", "True when the ball is in my kick spot.")
-_value("just_scored", NUMBER, None, "percept:just_scored", "+1 the step after we scored, "
-       "-1 after they scored, else 0.")
+_value(
+    "just_scored",
+    NUMBER,
+    None,
+    "percept:just_scored",
+    "+1 the step after we scored, -1 after they scored, else 0.",
+)
 _value("goals_for", NUMBER, None, "percept:goals_for", "Goals my team has scored.")
 _value("goals_against", NUMBER, None, "percept:goals_against", "Goals scored against my team.")
-_value("attack", NUMBER, None, "percept:attack", "+1 when I attack east (west team), -1 "
-       "otherwise: multiply an x by it to write side-independent formulas.")
+_value(
+    "attack",
+    NUMBER,
+    None,
+    "percept:attack",
+    "+1 when I attack east (west team), -1 "
+    "otherwise: multiply an x by it to write side-independent formulas.",
+)
 _value("pi", NUMBER, "rad", "const:3.141592653589793", "π.")
 _value("robot_radius", NUMBER, "m", "rule:robot_radius", "Robot radius (0.06 m).")
 _value("ball_radius", NUMBER, "m", "rule:ball_radius", "Ball radius (0.02 m).")
@@ -195,7 +217,9 @@ def _inverse_square(v: complex, strength: float) -> complex:
 
 def _walls(position: complex, strength: float, half_length: float, half_width: float) -> complex:
     x, y = position.real, position.imag
-    fx = 1.0 / (half_length + x) ** 2 - 1.0 / (half_length - x) ** 2 if abs(x) < half_length else 0.0
+    fx = (
+        1.0 / (half_length + x) ** 2 - 1.0 / (half_length - x) ** 2 if abs(x) < half_length else 0.0
+    )
     fy = 1.0 / (half_width + y) ** 2 - 1.0 / (half_width - y) ** 2 if abs(y) < half_width else 0.0
     return complex(fx, fy) * strength
 
@@ -227,82 +251,227 @@ def _closest(robots: list, to: complex) -> complex:
 N, V, B, R = NUMBER, VECTOR, BOOLEAN, ROBOTS
 _function("dist", [_p("v", V)], N, "m", "Length of a vector: distance from me to a point.", abs)
 _function("angle", [_p("v", V)], N, "rad", "Direction of a vector, in (-π, π].", cmath.phase)
-_function("unit", [_p("v", V)], V, None, "Unit vector along v (the zero vector for zero).",
-          unit_vector)
+_function(
+    "unit", [_p("v", V)], V, None, "Unit vector along v (the zero vector for zero).", unit_vector
+)
 _function("vec", [_p("x", N), _p("y", N)], V, "same", "The vector (x, y).", complex)
-_function("rotate", [_p("v", V), _p("a", N)], V, "same", "v turned counter-clockwise by a.",
-          lambda v, a: v * cmath.exp(1j * a))
-_function("dot", [_p("a", V), _p("b", V)], N, None, "Dot product.",
-          lambda a, b: a.real * b.real + a.imag * b.imag)
+_function(
+    "rotate",
+    [_p("v", V), _p("a", N)],
+    V,
+    "same",
+    "v turned counter-clockwise by a.",
+    lambda v, a: v * cmath.exp(1j * a),
+)
+_function(
+    "dot",
+    [_p("a", V), _p("b", V)],
+    N,
+    None,
+    "Dot product.",
+    lambda a, b: a.real * b.real + a.imag * b.imag,
+)
 _function("abs", [_p("x", N)], N, "same", "Absolute value.", abs)
 _function("min", [_p("x", N)], N, "same", "Smallest of two or more numbers.", min, variadic=True)
 _function("max", [_p("x", N)], N, "same", "Largest of two or more numbers.", max, variadic=True)
-_function("clamp", [_p("x", N), _p("low", N), _p("high", N)], N, "same",
-          "x limited to [low, high].", lambda x, lo, hi: lo if x < lo else hi if x > hi else x)
-_function("sqrt", [_p("x", N)], N, None, "Square root (nan below 0).",
-          lambda x: math.sqrt(x) if x >= 0 else math.nan)
-_function("sin", [_p("a", N)], N, None, "Sine.", math.sin)
-_function("cos", [_p("a", N)], N, None, "Cosine.", math.cos)
+_function(
+    "clamp",
+    [_p("x", N), _p("low", N), _p("high", N)],
+    N,
+    "same",
+    "x limited to [low, high].",
+    lambda x, lo, hi: lo if x < lo else hi if x > hi else x,
+)
+_function(
+    "sqrt",
+    [_p("x", N)],
+    N,
+    None,
+    "Square root (nan below 0).",
+    lambda x: math.sqrt(x) if x >= 0 else math.nan,
+)
+_function(
+    "sin",
+    [_p("a", N)],
+    N,
+    None,
+    "Sine (nan for an infinite angle).",
+    lambda a: math.sin(a) if math.isfinite(a) else math.nan,
+)
+_function(
+    "cos",
+    [_p("a", N)],
+    N,
+    None,
+    "Cosine (nan for an infinite angle).",
+    lambda a: math.cos(a) if math.isfinite(a) else math.nan,
+)
 _function("atan2", [_p("y", N), _p("x", N)], N, "rad", "Angle of (x, y).", math.atan2)
 _function("wrap", [_p("a", N)], N, "rad", "Angle wrapped to (-π, π].", wrap)
-_function("angle_between", [_p("a", V), _p("b", V)], N, "rad",
-          "Unsigned angle between the directions of a and b, in [0, π].",
-          lambda a, b: abs(wrap(cmath.phase(b) - cmath.phase(a))))
-_function("clip", [_p("v", V), _p("length", N)], V, "same",
-          "v shortened to at most `length`.",
-          lambda v, n: v / abs(v) * n if abs(v) > n else v)
-_function("toward", [_p("v", V)], V, None,
-          "Motor schema: unit vector toward a point (TeamBots' to-point schemas).", unit_vector)
-_function("linear_attraction", [_p("v", V), _p("full", N, 0.0), _p("dead", N, 0.0)], V, None,
-          "Motor schema: toward v, 0 inside `dead`, rising linearly to 1 at `full` and beyond.",
-          _linear_attraction)
-_function("avoid", [_p("robots", R), _p("sphere", N, 1.0), _p("safety", N, 0.16)], V, None,
-          "Motor schema: away from each robot whose surface is within `sphere`; strength "
-          "(sphere-d)/(sphere-safety), huge inside `safety`; a sum over 1 is rescaled to the "
-          "largest single strength.", _avoid)
-_function("swirl", [_p("obstacle", V), _p("ref", V), _p("sphere", N, 0.5), _p("safety", N, 0.0)],
-          V, None,
-          "Motor schema: sideways around an obstacle, on the side of `ref`; 1 inside `safety`, "
-          "falling to 0 at `sphere`; 0 when ref points away from the obstacle.", _swirl)
-_function("inverse_square", [_p("v", V), _p("strength", N, 1.0)], V, None,
-          "Field: toward v with magnitude strength/d² (negative strength repels).",
-          _inverse_square)
-_function("walls", [_p("strength", N, 1.0)], V, None,
-          "Field: repulsion 1/d² from all four walls, from my absolute position.", _walls)
-_function("behind", [_p("point", V), _p("target", V), _p("distance", N)], V, "same",
-          "The point `distance` beyond `point` on the far side from `target`: the spot to stand "
-          "on to push `point` toward `target` (TeamBots' sweet spot).",
-          lambda p, t, d: p + d * unit_vector(p - t))
-_function("spot", [_p("x", N), _p("y", N)], V, "m",
-          "Vector to the field point (x, y) written as if attacking east; x is mirrored for the "
-          "team attacking west, so one formula serves both sides.")
-_function("at", [_p("x", N), _p("y", N)], V, "m",
-          "Vector to the absolute field point (x, y), not mirrored.")
+_function(
+    "angle_between",
+    [_p("a", V), _p("b", V)],
+    N,
+    "rad",
+    "Unsigned angle between the directions of a and b, in [0, π].",
+    lambda a, b: abs(wrap(cmath.phase(b) - cmath.phase(a))),
+)
+_function(
+    "clip",
+    [_p("v", V), _p("length", N)],
+    V,
+    "same",
+    "v shortened to at most `length`.",
+    lambda v, n: v / abs(v) * n if abs(v) > n else v,
+)
+_function(
+    "toward",
+    [_p("v", V)],
+    V,
+    None,
+    "Motor schema: unit vector toward a point (TeamBots' to-point schemas).",
+    unit_vector,
+)
+_function(
+    "linear_attraction",
+    [_p("v", V), _p("full", N, 0.0), _p("dead", N, 0.0)],
+    V,
+    None,
+    "Motor schema: toward v, 0 inside `dead`, rising linearly to 1 at `full` and beyond.",
+    _linear_attraction,
+)
+_function(
+    "avoid",
+    [_p("robots", R), _p("sphere", N, 1.0), _p("safety", N, 0.16)],
+    V,
+    None,
+    "Motor schema: away from each robot whose surface is within `sphere`; strength "
+    "(sphere-d)/(sphere-safety), huge inside `safety`; a sum over 1 is rescaled to the "
+    "largest single strength.",
+    _avoid,
+)
+_function(
+    "swirl",
+    [_p("obstacle", V), _p("ref", V), _p("sphere", N, 0.5), _p("safety", N, 0.0)],
+    V,
+    None,
+    "Motor schema: sideways around an obstacle, on the side of `ref`; 1 inside `safety`, "
+    "falling to 0 at `sphere`; 0 when ref points away from the obstacle.",
+    _swirl,
+)
+_function(
+    "inverse_square",
+    [_p("v", V), _p("strength", N, 1.0)],
+    V,
+    None,
+    "Field: toward v with magnitude strength/d² (negative strength repels).",
+    _inverse_square,
+)
+_function(
+    "walls",
+    [_p("strength", N, 1.0)],
+    V,
+    None,
+    "Field: repulsion 1/d² from all four walls, from my absolute position.",
+    _walls,
+)
+_function(
+    "behind",
+    [_p("point", V), _p("target", V), _p("distance", N)],
+    V,
+    "same",
+    "The point `distance` beyond `point` on the far side from `target`: the spot to stand "
+    "on to push `point` toward `target` (TeamBots' sweet spot).",
+    lambda p, t, d: p + d * unit_vector(p - t),
+)
+_function(
+    "spot",
+    [_p("x", N), _p("y", N)],
+    V,
+    "m",
+    "Vector to the field point (x, y) written as if attacking east; x is mirrored for the "
+    "team attacking west, so one formula serves both sides.",
+)
+_function(
+    "at",
+    [_p("x", N), _p("y", N)],
+    V,
+    "m",
+    "Vector to the absolute field point (x, y), not mirrored.",
+)
 _function("field_point", [_p("v", V)], V, "m", "Absolute position of the point v.")
-_function("t_dist", [_p("v", V)], N, "s",
-          "The paper's t_dist: time to drive to v at top speed.")
-_function("t_align", [_p("v", V), _p("then", V, "none")], N, "s",
-          "The paper's t_align: time to turn to face v; with `then`, time to turn from the "
-          "direction of v to the direction from v to `then` (aligning at the ball for a shot).")
-_function("clearance", [_p("v", V), _p("robots", R)], N, "m",
-          "The paper's clearance: the smallest gap between the straight path from me to v and "
-          "any robot of the set (field length when the set is empty).")
-_function("closest", [_p("robots", R), _p("to", V, "me")], V, "m",
-          "The robot of the set closest to `to` (default: to me), as a vector; zero if empty.")
-_function("count", [_p("robots", R), _p("where", B, "true", per_robot=True)], N, None,
-          "How many robots of the set satisfy `where` (all, by default).", aggregate="count")
-_function("any", [_p("robots", R), _p("where", B, per_robot=True)], B, None,
-          "True when some robot of the set satisfies `where`.", aggregate="any")
-_function("all", [_p("robots", R), _p("where", B, per_robot=True)], B, None,
-          "True when every robot of the set satisfies `where` (true for an empty set).",
-          aggregate="all")
-_function("min_of", [_p("robots", R), _p("value", N, per_robot=True)], N, "per_robot",
-          "Smallest `value` over the set (inf when empty).", aggregate="min")
-_function("max_of", [_p("robots", R), _p("value", N, per_robot=True)], N, "per_robot",
-          "Largest `value` over the set (-inf when empty).", aggregate="max")
-_function("sum_of", [_p("robots", R), _p("value", "number|vector", per_robot=True)], "same",
-          "per_robot", "Sum of `value` over the set: numbers, or vectors (fields).",
-          aggregate="sum")
+_function("t_dist", [_p("v", V)], N, "s", "The paper's t_dist: time to drive to v at top speed.")
+_function(
+    "t_align",
+    [_p("v", V), _p("then", V, "none")],
+    N,
+    "s",
+    "The paper's t_align: time to turn to face v; with `then`, time to turn from the "
+    "direction of v to the direction from v to `then` (aligning at the ball for a shot).",
+)
+_function(
+    "clearance",
+    [_p("v", V), _p("robots", R)],
+    N,
+    "m",
+    "The paper's clearance: the smallest gap between the straight path from me to v and "
+    "any robot of the set (field length when the set is empty).",
+)
+_function(
+    "closest",
+    [_p("robots", R), _p("to", V, "me")],
+    V,
+    "m",
+    "The robot of the set closest to `to` (default: to me), as a vector; zero if empty.",
+)
+_function(
+    "count",
+    [_p("robots", R), _p("where", B, "true", per_robot=True)],
+    N,
+    None,
+    "How many robots of the set satisfy `where` (all, by default).",
+    aggregate="count",
+)
+_function(
+    "any",
+    [_p("robots", R), _p("where", B, per_robot=True)],
+    B,
+    None,
+    "True when some robot of the set satisfies `where`.",
+    aggregate="any",
+)
+_function(
+    "all",
+    [_p("robots", R), _p("where", B, per_robot=True)],
+    B,
+    None,
+    "True when every robot of the set satisfies `where` (true for an empty set).",
+    aggregate="all",
+)
+_function(
+    "min_of",
+    [_p("robots", R), _p("value", N, per_robot=True)],
+    N,
+    "per_robot",
+    "Smallest `value` over the set (inf when empty).",
+    aggregate="min",
+)
+_function(
+    "max_of",
+    [_p("robots", R), _p("value", N, per_robot=True)],
+    N,
+    "per_robot",
+    "Largest `value` over the set (-inf when empty).",
+    aggregate="max",
+)
+_function(
+    "sum_of",
+    [_p("robots", R), _p("value", "number|vector", per_robot=True)],
+    "same",
+    "per_robot",
+    "Sum of `value` over the set: numbers, or vectors (fields).",
+    aggregate="sum",
+)
 
 RUNTIME = {
     "unit_vector": unit_vector,

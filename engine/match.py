@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .errors import ControllerError
-from .protocol import Command, Controller, Event, Percept, Team
+from .protocol import Controller, Event, Percept, Team
 from .rules import SIDES, Fault, Rules
 from .world import World
 
@@ -60,7 +60,7 @@ class MatchResult:
 
 
 class Recorder:
-    """Receives every frame of a match; `engine.replay.ReplayWriter` is the one that writes files."""
+    """Receives every frame of a match; `engine.replay.ReplayWriter` writes them to a file."""
 
     def start(self, header: dict[str, Any]) -> None: ...
 
@@ -104,7 +104,9 @@ class Match:
         self.world = World(self.rules)
         self.controllers: list[Controller] = []
         for s, team in enumerate(self.teams):
-            made = list(team.controllers(SIDES[s], self.rules, np.random.default_rng(streams[3 + s])))
+            made = list(
+                team.controllers(SIDES[s], self.rules, np.random.default_rng(streams[3 + s]))
+            )
             if len(made) != n:
                 raise ControllerError(
                     f"team {team.name!r} made {len(made)} controllers; the rules field {n} robots"
@@ -272,8 +274,9 @@ class Match:
                     if last_kicker >= 0 and last_kicker != i:
                         if sides[last_kicker] == sides[i]:
                             step_events.append(
-                                Event(k, t, "pass", sides[i], players[last_kicker],
-                                      {"to": players[i]})
+                                Event(
+                                    k, t, "pass", sides[i], players[last_kicker], {"to": players[i]}
+                                )
                             )
                         last_kicker = -1
                     last_toucher = i
@@ -298,7 +301,9 @@ class Match:
             elif k - anchor_step >= free_steps:
                 qx, qy = rules.quarter_centre(bx, by)
                 world.place_ball(qx, qy)
-                step_events.append(Event(k, t, "free_ball", data={"from": [bx, by], "to": [qx, qy]}))
+                step_events.append(
+                    Event(k, t, "free_ball", data={"from": [bx, by], "to": [qx, qy]})
+                )
                 anchor_x, anchor_y, anchor_step, clock_start = qx, qy, k, k
                 last_kicker = -1
             if clock_steps and k - clock_start >= clock_steps:
@@ -367,4 +372,3 @@ class Match:
 def play(home: Team, away: Team, rules: Rules | None = None, seed: int = 0, **kw) -> MatchResult:
     """Play one match and return its result."""
     return Match(home, away, rules=rules, seed=seed, **kw).run()
-

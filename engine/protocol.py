@@ -109,7 +109,9 @@ class Controller(Protocol):
 class Team(Protocol):
     name: str
 
-    def controllers(self, side: str, rules: Rules, rng: np.random.Generator) -> Sequence[Controller]:
+    def controllers(
+        self, side: str, rules: Rules, rng: np.random.Generator
+    ) -> Sequence[Controller]:
         """One controller per player number, 0 (the goalie slot) first."""
         ...
 

@@ -23,9 +23,7 @@ def _pillow():
     try:
         from PIL import Image, ImageDraw, ImageFont
     except ImportError:
-        raise TeamplayError(
-            "rendering needs Pillow: pip install 'teamplay[render]'"
-        ) from None
+        raise TeamplayError("rendering needs Pillow: pip install 'teamplay[render]'") from None
     return Image, ImageDraw, ImageFont
 
 
@@ -54,8 +52,10 @@ class FieldPainter:
 
     def to_pixels(self, x: float, y: float) -> tuple[float, float]:
         s = self.scale
-        return ((x + self.length / 2 + self.margin) * s,
-                (self.width / 2 + self.margin - y) * s + self.banner)
+        return (
+            (x + self.length / 2 + self.margin) * s,
+            (self.width / 2 + self.margin - y) * s + self.banner,
+        )
 
     def _background(self):
         image = self.Image.new("RGB", self.size, GRASS)
@@ -67,10 +67,13 @@ class FieldPainter:
         cx, cy = self.to_pixels(0, 0)
         draw.ellipse([cx - r, cy - r, cx + r, cy + r], outline=LINE, width=1)
         for sign in (-1, 1):
-            (x0, y0), (x1, y1) = (self.to_pixels(sign * hl, hg),
-                                  self.to_pixels(sign * (hl + self.depth), -hg))
-            draw.rectangle([min(x0, x1), y0, max(x0, x1), y1], outline=LINE, width=2,
-                           fill=(200, 200, 200))
+            (x0, y0), (x1, y1) = (
+                self.to_pixels(sign * hl, hg),
+                self.to_pixels(sign * (hl + self.depth), -hg),
+            )
+            draw.rectangle(
+                [min(x0, x1), y0, max(x0, x1), y1], outline=LINE, width=2, fill=(200, 200, 200)
+            )
         draw.rectangle([0, 0, self.size[0], self.banner], fill=(20, 20, 20))
         return image
 
@@ -83,29 +86,41 @@ class FieldPainter:
             px, py = self.to_pixels(x, y)
             r = self.robot * s
             draw.ellipse([px - r, py - r, px + r, py + r], fill=colour, outline=(0, 0, 0))
-            draw.line([px, py, px + r * math.cos(heading), py - r * math.sin(heading)],
-                      fill=(255, 255, 255), width=2)
+            draw.line(
+                [px, py, px + r * math.cos(heading), py - r * math.sin(heading)],
+                fill=(255, 255, 255),
+                width=2,
+            )
             draw.text((px - 3, py - 6), str(info["player"]), fill=(255, 255, 0), font=self.font)
         bx, by = self.to_pixels(*frame["ball"])
         r = max(2.0, self.ball * s)
         draw.ellipse([bx - r, by - r, bx + r, by + r], fill=BALL, outline=(0, 0, 0))
         west, east = frame.get("score", [0, 0])
         t = frame.get("t", 0.0)
-        text = (f"{self.names['west']} {west} : {east} {self.names['east']}"
-                f"    {int(t // 60):02d}:{t % 60:04.1f}")
+        text = (
+            f"{self.names['west']} {west} : {east} {self.names['east']}"
+            f"    {int(t // 60):02d}:{t % 60:04.1f}"
+        )
         draw.text((6, 3), text, fill=(255, 255, 255), font=self.font)
         return image
 
 
 def frames_of(replay: Replay, every: int = 10, start: float = 0.0, end: float | None = None):
-    for frame in replay.frames[::max(1, every)]:
+    for frame in replay.frames[:: max(1, every)]:
         t = frame.get("t", 0.0)
         if t >= start and (end is None or t <= end):
             yield frame
 
 
-def save_gif(replay: Replay, out: str | Path, every: int = 10, fps: float = 20.0,
-             scale: float = 200.0, start: float = 0.0, end: float | None = None) -> int:
+def save_gif(
+    replay: Replay,
+    out: str | Path,
+    every: int = 10,
+    fps: float = 20.0,
+    scale: float = 200.0,
+    start: float = 0.0,
+    end: float | None = None,
+) -> int:
     """Write an animated GIF (atomically) and return the number of frames in it."""
     painter = FieldPainter(replay, scale)
     images = [painter.paint(f) for f in frames_of(replay, every, start, end)]
@@ -115,16 +130,29 @@ def save_gif(replay: Replay, out: str | Path, every: int = 10, fps: float = 20.0
     fd, temp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".gif", dir=out.parent)
     os.close(fd)
     try:
-        images[0].save(temp, format="GIF", save_all=True, append_images=images[1:],
-                       duration=round(1000 / fps), loop=0, optimize=False)
+        images[0].save(
+            temp,
+            format="GIF",
+            save_all=True,
+            append_images=images[1:],
+            duration=round(1000 / fps),
+            loop=0,
+            optimize=False,
+        )
         os.replace(temp, out)
     finally:
         Path(temp).unlink(missing_ok=True)
     return len(images)
 
 
-def save_pngs(replay: Replay, folder: str | Path, every: int = 10, scale: float = 200.0,
-              start: float = 0.0, end: float | None = None) -> int:
+def save_pngs(
+    replay: Replay,
+    folder: str | Path,
+    every: int = 10,
+    scale: float = 200.0,
+    start: float = 0.0,
+    end: float | None = None,
+) -> int:
     """Write one PNG per chosen frame, `frame-000000.png` by step; return how many."""
     painter = FieldPainter(replay, scale)
     folder = Path(folder)

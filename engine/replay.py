@@ -33,7 +33,9 @@ class _Output:
     def __init__(self, path: Path):
         fd, self.temp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
         self.raw = os.fdopen(fd, "wb")
-        self.gz = gzip.GzipFile(fileobj=self.raw, mode="wb", mtime=0) if path.suffix == ".gz" else None
+        self.gz = (
+            gzip.GzipFile(fileobj=self.raw, mode="wb", mtime=0) if path.suffix == ".gz" else None
+        )
 
     def write(self, text: str) -> None:
         (self.gz or self.raw).write(text.encode("utf-8"))
@@ -131,7 +133,9 @@ def read_replay(path: str | Path) -> Replay:
             raise ReplayError(f"not JSON: {exc.msg}", Place(name, number, exc.colno)) from None
     header = records[0]
     if not isinstance(header, dict) or header.get("format") != FORMAT:
-        raise ReplayError(f"not a {FORMAT} file (line 1 has no matching `format`)", Place(name, 1, 1))
+        raise ReplayError(
+            f"not a {FORMAT} file (line 1 has no matching `format`)", Place(name, 1, 1)
+        )
     if header.get("version") != VERSION:
         raise ReplayError(
             f"replay version {header.get('version')!r}; this teamplay reads version {VERSION}",

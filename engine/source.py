@@ -116,8 +116,22 @@ def load_yaml_file(path: str | Path) -> Any:
     return load_yaml(read_text(path), str(path))
 
 
+def _check_characters(text: str, path: str) -> None:
+    try:
+        yaml.reader.Reader(text)  # checks every character is printable
+    except yaml.reader.ReaderError as exc:
+        before = text[: exc.position]
+        line = before.count("\n") + 1
+        column = exc.position - (before.rfind("\n") + 1) + 1
+        raise SourceError(
+            f"control character {exc.character:#06x} is not allowed in YAML text",
+            Place(path, line, column),
+        ) from None
+
+
 def _check_shape(text: str, path: str) -> None:
     """Refuse deep nesting before composing: PyYAML's composer recurses once per level."""
+    _check_characters(text, path)
     depth = 0
     try:
         for event in yaml.parse(text, Loader=yaml.SafeLoader):

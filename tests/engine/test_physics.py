@@ -130,6 +130,7 @@ def test_kick_happens_only_from_the_kick_spot_and_gives_half_a_metre_per_second(
 
 
 def test_no_kick_from_afar():
-    result = Match(_kicker_team(lambda p: math.hypot(*p.ball) > 0.1), still(),
-                   rules=Rules(duration=3)).run()
+    result = Match(
+        _kicker_team(lambda p: math.hypot(*p.ball) > 0.1), still(), rules=Rules(duration=3)
+    ).run()
     assert result.count("kick") == 0

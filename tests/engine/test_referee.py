@@ -24,8 +24,9 @@ def _roll(x, y, vx, vy):
 @pytest.mark.parametrize("y", [0.0, 0.2, -0.2])
 def test_ball_crossing_the_line_inside_the_mouth_scores(y):
     log = FrameLog()
-    result = Match(still("w"), still("e"), rules=QUIET, recorder=log,
-                   scenario=_roll(1.25, y, 0.5, 0.0)).run()
+    result = Match(
+        still("w"), still("e"), rules=QUIET, recorder=log, scenario=_roll(1.25, y, 0.5, 0.0)
+    ).run()
     goals = [e for e in result.events if e.kind == "goal"]
     assert [g.side for g in goals] == ["west"]
     assert (result.home_goals, result.away_goals) == (1, 0)
@@ -35,8 +36,9 @@ def test_ball_crossing_the_line_inside_the_mouth_scores(y):
 @pytest.mark.parametrize("y", [0.3, -0.4, 0.6])
 def test_ball_hitting_the_end_wall_outside_the_mouth_does_not_score(y):
     log = FrameLog()
-    result = Match(still("w"), still("e"), rules=QUIET, recorder=log,
-                   scenario=_roll(1.2, y, 0.5, 0.0)).run()
+    result = Match(
+        still("w"), still("e"), rules=QUIET, recorder=log, scenario=_roll(1.2, y, 0.5, 0.0)
+    ).run()
     assert result.count("goal") == 0
     assert max(f["ball"][0] for f in log.frames) <= QUIET.half_length - QUIET.ball_radius + 1e-9
     assert log.frames[20]["ball_v"][0] < 0  # bounced back
@@ -46,8 +48,9 @@ def test_ball_hitting_the_end_wall_outside_the_mouth_does_not_score(y):
 def test_after_a_goal_robots_stand_in_formation_and_the_scored_on_team_kicks_off(scorer, kicker):
     log = FrameLog()
     x, vx = (1.25, 0.5) if scorer == "west" else (-1.25, -0.5)
-    result = Match(still("w"), still("e"), rules=QUIET, recorder=log,
-                   scenario=_roll(x, 0.0, vx, 0.0)).run()
+    result = Match(
+        still("w"), still("e"), rules=QUIET, recorder=log, scenario=_roll(x, 0.0, vx, 0.0)
+    ).run()
     goal = next(e for e in result.events if e.kind == "goal")
     kickoff = [e for e in result.events if e.kind == "kickoff"][-1]
     assert goal.side == scorer and kickoff.side == kicker and kickoff.step == goal.step
@@ -72,8 +75,9 @@ def test_just_scored_is_seen_by_both_teams_for_one_step():
 
         return scripted(tag, script)
 
-    result = Match(watcher("w"), watcher("e"), rules=QUIET,
-                   scenario=_roll(1.25, 0.0, 0.5, 0.0)).run()
+    result = Match(
+        watcher("w"), watcher("e"), rules=QUIET, scenario=_roll(1.25, 0.0, 0.5, 0.0)
+    ).run()
     goal = next(e for e in result.events if e.kind == "goal")
     assert seen["w"] == [(goal.step + 1, 1, 1, 0)]
     assert seen["e"] == [(goal.step + 1, -1, 0, 1)]
@@ -81,7 +85,11 @@ def test_just_scored_is_seen_by_both_teams_for_one_step():
 
 @pytest.mark.parametrize(
     "x, y, quarter",
-    [(-0.9, -0.45, (-0.685, -0.38125)), (0.9, 0.62, (0.685, 0.38125)), (-0.4, 0.3, (-0.685, 0.38125))],
+    [
+        (-0.9, -0.45, (-0.685, -0.38125)),
+        (0.9, 0.62, (0.685, 0.38125)),
+        (-0.4, 0.3, (-0.685, 0.38125)),
+    ],
 )
 def test_a_stopped_ball_is_freed_to_the_centre_of_its_quarter(x, y, quarter):
     rules = QUIET.replace(duration=5)
@@ -106,8 +114,9 @@ def test_a_ball_pinned_against_the_wall_is_freed():
 
     log = FrameLog()
     rules = QUIET.replace(duration=6)
-    result = Match(scripted("p", pusher), still(), rules=rules, recorder=log,
-                   scenario=scenario).run()
+    result = Match(
+        scripted("p", pusher), still(), rules=rules, recorder=log, scenario=scenario
+    ).run()
     free = [e for e in result.events if e.kind == "free_ball"]
     assert free and free[0].data["to"] == pytest.approx([-0.685, 0.38125])
     assert free[0].time < 3.0
@@ -116,8 +125,14 @@ def test_a_ball_pinned_against_the_wall_is_freed():
 def test_a_stopped_robot_stays_stopped():
     log = FrameLog()
     fault_at = 5.0
-    result = Match(chasers("a"), chasers("b"), rules=Rules(duration=20, noise=0.0), seed=3,
-                   faults=[Fault("home", 3, fault_at)], recorder=log).run()
+    result = Match(
+        chasers("a"),
+        chasers("b"),
+        rules=Rules(duration=20, noise=0.0),
+        seed=3,
+        faults=[Fault("home", 3, fault_at)],
+        recorder=log,
+    ).run()
     i = 3
     fault = [e for e in result.events if e.kind == "fault"]
     assert [(e.side, e.player, e.time) for e in fault] == [("west", 3, fault_at)]
@@ -129,4 +144,6 @@ def test_a_stopped_robot_stays_stopped():
         if k in resets:
             continue  # the referee carries every robot to the kick-off formation
         assert (log.frames[k]["x"][i], log.frames[k]["y"][i]) == (
-            log.frames[k - 1]["x"][i], log.frames[k - 1]["y"][i])
+            log.frames[k - 1]["x"][i],
+            log.frames[k - 1]["y"][i],
+        )

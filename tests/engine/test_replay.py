@@ -16,8 +16,9 @@ RULES = Rules(duration=20)
 
 
 def _record(path, seed):
-    return Match(chasers("a"), chasers("b"), rules=RULES, seed=seed,
-                 recorder=ReplayWriter(path)).run()
+    return Match(
+        chasers("a"), chasers("b"), rules=RULES, seed=seed, recorder=ReplayWriter(path)
+    ).run()
 
 
 @pytest.mark.parametrize("name", ["m.jsonl", "m.jsonl.gz"])

@@ -17,24 +17,25 @@ def test_measured_sensing_noise_matches_sigma():
     seen = []
 
     def script(player, p, inbox):
-        seen.append((p.step, p.side, player, p.position, p.ball, p.teammates, p.opponents,
-                     p.opp_goal))
+        seen.append(
+            (p.step, p.side, player, p.position, p.ball, p.teammates, p.opponents, p.opp_goal)
+        )
         return Command(p.heading, 0.0)
 
     log = FrameLog()
     rules = Rules(duration=10, noise=sigma)
     Match(scripted("w", script), still(), rules=rules, recorder=log, seed=11).run()
     errors, goal_errors = [], []
-    for step, side, player, (x, y), ball, mates, opps, opp_goal in seen:
+    for step, _side, player, (x, y), ball, mates, opps, opp_goal in seen:
         state = log.frames[step - 1] if step else None
         if state is None:
             continue
         bx, by = state["ball"]
         errors += [ball[0] - (bx - x), ball[1] - (by - y)]
         for j, (mx, my) in zip([q for q in range(5) if q != player], mates):
-            errors.append(mx - (state["x"][j] - x))
+            errors += [mx - (state["x"][j] - x), my - (state["y"][j] - y)]
         for j, (ox, oy) in enumerate(opps):
-            errors.append(oy - (state["y"][5 + j] - y))
+            errors += [ox - (state["x"][5 + j] - x), oy - (state["y"][5 + j] - y)]
         goal_errors.append(opp_goal[0] - (rules.half_length - x))
     assert len(errors) > 5000
     assert statistics.fmean(errors) == pytest.approx(0.0, abs=0.003)
@@ -82,6 +83,8 @@ def test_same_seed_same_percepts_different_seed_different():
 
     a, b, c = [], [], []
     for store, seed in ((a, 5), (b, 5), (c, 6)):
-        Match(record(store), chasers(), rules=Rules(duration=5), seed=seed, recorder=FrameLog()).run()
+        Match(
+            record(store), chasers(), rules=Rules(duration=5), seed=seed, recorder=FrameLog()
+        ).run()
     assert a == b
     assert a != c

@@ -1,0 +1,9 @@
+from __future__ import annotations
+
+
+def pytest_addoption(parser):
+    parser.addoption(
+        "--update-golden",
+        action="store_true",
+        help="rewrite the golden files of diagnostics tests from current output",
+    )

@@ -1,0 +1,2 @@
+team: Example
+team: Twice

@@ -1,0 +1,5 @@
+team: Example
+roles:
+  chase: {move: toward(ball), kik: can_kick}
+assign:
+  - chase: {rest: true}

@@ -1,0 +1,6 @@
+team: Example
+roles:
+  chase: {move: toward(ball)}
+  guard: {move: toward(own_goal)}
+assign:
+  - chase: {rest: true}

@@ -1,0 +1,154 @@
+"""The command line, called as `main([...])`: exit codes and what a user reads."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from teamplay.dsl.cli import main
+from teamplay.engine.replay import read_replay
+
+
+def test_match_prints_the_score_and_writes_a_replay(tmp_path, capsys):
+    replay = tmp_path / "m.jsonl.gz"
+    code = main(
+        [
+            "match",
+            "schema-new-hetero",
+            "go-to-ball",
+            "--seed",
+            "2",
+            "--duration",
+            "20",
+            "--replay",
+            str(replay),
+            "--quiet",
+        ]
+    )
+    out = capsys.readouterr().out
+    assert code == 0
+    lines = out.splitlines()
+    assert lines[0].startswith("west  SchemaNewHetero")
+    assert lines[1].startswith("east  GoToBall")
+    assert "401 steps, 20.0 s of play" in out
+    assert f"replay written to {replay}" in out
+    assert len(read_replay(replay).frames) == 401
+
+
+def test_match_json_has_the_documented_fields(capsys):
+    assert main(["match", "go-to-ball", "schema-demo", "--duration", "10", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["home"]["team"] == "GoToBall" and data["away"]["team"] == "SchemaDemo"
+    assert {"goals"} <= data["home"].keys()
+    assert (data["seed"], data["steps"], data["sim_seconds"]) == (0, 201, 10.0)
+    assert data["events"][0] == {"step": 0, "time": 0.0, "kind": "kickoff", "side": "west"}
+
+
+def test_same_seed_same_json(capsys):
+    outputs = []
+    for _ in range(2):
+        main(["match", "schema-demo", "go-to-ball", "--duration", "15", "--seed", "9", "--json"])
+        outputs.append(capsys.readouterr().out)
+    assert outputs[0] == outputs[1]
+
+
+def test_match_takes_a_rules_file(tmp_path, capsys):
+    rules = tmp_path / "rules.yaml"
+    rules.write_text("duration: 5\nnoise: 0\nfaults:\n  - {team: home, player: 1, at: 1}\n")
+    assert main(["match", "go-to-ball", "go-to-ball", "--rules", str(rules), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["steps"] == 101
+    assert {
+        "step": 20,
+        "time": 1.0,
+        "kind": "fault",
+        "side": "west",
+        "player": 1,
+        "fault": "stop",
+    } in data["events"]
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["match", "nosuchteam", "go-to-ball"], "no strategy file or shipped team named"),
+        (["match", "missing.yaml", "go-to-ball"], "missing.yaml: no such strategy file"),
+        (["match", "go-to-ball", "go-to-ball", "--duration", "-5"], "must be more than 0"),
+        (["match", "go-to-ball", "go-to-ball", "--seed", "x"], "expected a whole number"),
+        (["match", "go-to-ball", "go-to-ball", "--rules", "nofile.yaml"], "nofile.yaml: no such"),
+        (["render", "nofile.jsonl", "--gif", "x.gif"], "nofile.jsonl: no such file"),
+        (["frobnicate"], "invalid choice"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(argv, message, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err
+    assert "Traceback" not in err
+
+
+def test_bad_rules_file_names_line_and_column(tmp_path, capsys):
+    rules = tmp_path / "rules.yaml"
+    rules.write_text("duration: 10\nspeed: 3\n")
+    assert main(["match", "go-to-ball", "go-to-ball", "--rules", str(rules)]) == 2
+    assert f"{rules}:2:1: unknown rule `speed`" in capsys.readouterr().err
+
+
+def test_match_with_a_broken_strategy_reports_its_diagnostics(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("team: Bad\nroles:\n  r: {move: toward(bal)}\nassign:\n  - r: {rest: true}\n")
+    assert main(["match", str(bad), "go-to-ball"]) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}:3:20: TP101 unknown name `bal`" in err
+
+
+def test_render_writes_a_gif(tmp_path, capsys):
+    pytest.importorskip("PIL")
+    replay = tmp_path / "m.jsonl"
+    main(
+        [
+            "match",
+            "go-to-ball",
+            "schema-demo",
+            "--duration",
+            "5",
+            "--replay",
+            str(replay),
+            "--quiet",
+        ]
+    )
+    gif = tmp_path / "m.gif"
+    assert main(["render", str(replay), "--gif", str(gif), "--every", "5"]) == 0
+    assert "wrote 21 frames" in capsys.readouterr().out
+    assert gif.read_bytes()[:6] == b"GIF89a"
+
+
+def test_lint_clean_folder_and_json_format(capsys):
+    assert main(["lint", "strategies"]) == 0
+    assert "no problems" in capsys.readouterr().out
+
+
+def test_lint_json(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "team: Bad\nlet:\n  x: dist(bal)\nroles:\n  r: {move: toward(ball), speed: x}\n"
+        "assign:\n  - r: {rest: true}\n"
+    )
+    assert main(["lint", str(bad), "--format", "json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["errors"] == 1
+    (d,) = data["diagnostics"]
+    assert (d["code"], d["line"], d["column"], d["hint"]) == (
+        "TP101",
+        3,
+        11,
+        "did you mean `ball`?",
+    )
+
+
+def test_schema_is_json(capsys):
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert schema["title"] == "teamplay strategy file"
+    assert "roles" in schema["properties"]
