@@ -101,6 +101,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("teamplay: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader (say `| head`) went away: stop quietly, as Unix tools do
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
 
 
 def _match(args: argparse.Namespace) -> int:
@@ -139,13 +146,18 @@ def _match(args: argparse.Namespace) -> int:
     width = max(len(result.home), len(result.away))
     print(f"west  {result.home:<{width}}  {result.home_goals}")
     print(f"east  {result.away:<{width}}  {result.away_goals}")
-    counts = ", ".join(
-        f"{result.count(k)} {k.replace('_', ' ')}s" for k in ("goal", "kick", "pass", "free_ball")
-    )
+    names = {"goal": "goal", "kick": "kick", "pass": "pass", "free_ball": "free ball"}
+    counts = ", ".join(_count(result.count(k), name) for k, name in names.items())
     print(f"{result.steps} steps, {result.sim_seconds:.1f} s of play in {wall:.2f} s; {counts}")
     if args.replay:
         print(f"replay written to {args.replay}")
     return EXIT_OK
+
+
+def _count(n: int, word: str) -> str:
+    if n == 1:
+        return f"1 {word}"
+    return f"{n} {word}es" if word.endswith("s") else f"{n} {word}s"
 
 
 def _render(args: argparse.Namespace) -> int:
@@ -166,12 +178,12 @@ def _render(args: argparse.Namespace) -> int:
             start=args.start,
             end=args.end,
         )
-        print(f"wrote {count} frames to {out}")
+        print(f"wrote {_count(count, 'frame')} to {out}")
     else:
         count = save_pngs(
             replay, args.png, every=args.every, scale=args.scale, start=args.start, end=args.end
         )
-        print(f"wrote {count} PNG frames to {args.png}")
+        print(f"wrote {_count(count, 'PNG frame')} to {args.png}")
     return EXIT_OK
 
 
@@ -225,12 +237,9 @@ def _lint(args: argparse.Namespace) -> int:
         for _, checked, diagnostics in results:
             for d in diagnostics:
                 print(render(d, checked.strategy.sources))
-        files_text = f"{len(results)} file{'s' if len(results) != 1 else ''}"
+        files_text = _count(len(results), "file")
         if errors or warnings:
-            print(
-                f"{files_text}: {errors} error{'s' if errors != 1 else ''}, "
-                f"{warnings} warning{'s' if warnings != 1 else ''}"
-            )
+            print(f"{files_text}: {_count(errors, 'error')}, {_count(warnings, 'warning')}")
         else:
             print(f"{files_text} checked: no problems")
     if unreadable and errors == sum(d.code == "TP001" for _, _, ds in results for d in ds):

@@ -86,12 +86,10 @@ class FieldPainter:
             px, py = self.to_pixels(x, y)
             r = self.robot * s
             draw.ellipse([px - r, py - r, px + r, py + r], fill=colour, outline=(0, 0, 0))
-            draw.line(
-                [px, py, px + r * math.cos(heading), py - r * math.sin(heading)],
-                fill=(255, 255, 255),
-                width=2,
-            )
-            draw.text((px - 3, py - 6), str(info["player"]), fill=(255, 255, 0), font=self.font)
+            tip = (px + r * math.cos(heading), py - r * math.sin(heading))
+            draw.line([px, py, *tip], fill=(255, 255, 255), width=2)
+            draw.text((px, py), str(info["player"]), fill=(255, 255, 255), font=self.font,
+                      anchor="mm", stroke_width=2, stroke_fill=(0, 0, 0))
         bx, by = self.to_pixels(*frame["ball"])
         r = max(2.0, self.ball * s)
         draw.ellipse([bx - r, by - r, bx + r, by + r], fill=BALL, outline=(0, 0, 0))

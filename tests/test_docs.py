@@ -61,7 +61,7 @@ def test_every_complete_team_in_the_docs_lints_clean_and_plays(tmp_path):
     from teamplay.engine.rules import Rules
 
     found = 0
-    for page in DOCS.glob("*.md"):
+    for page in [*DOCS.glob("*.md"), DOCS.parent / "README.md"]:
         if page.name == "lint-rules.md":
             continue  # its examples are bad on purpose
         for index, block in enumerate(_yaml_blocks(page.read_text())):
