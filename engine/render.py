@@ -88,8 +88,15 @@ class FieldPainter:
             draw.ellipse([px - r, py - r, px + r, py + r], fill=colour, outline=(0, 0, 0))
             tip = (px + r * math.cos(heading), py - r * math.sin(heading))
             draw.line([px, py, *tip], fill=(255, 255, 255), width=2)
-            draw.text((px, py), str(info["player"]), fill=(255, 255, 255), font=self.font,
-                      anchor="mm", stroke_width=2, stroke_fill=(0, 0, 0))
+            draw.text(
+                (px, py),
+                str(info["player"]),
+                fill=(255, 255, 255),
+                font=self.font,
+                anchor="mm",
+                stroke_width=2,
+                stroke_fill=(0, 0, 0),
+            )
         bx, by = self.to_pixels(*frame["ball"])
         r = max(2.0, self.ball * s)
         draw.ellipse([bx - r, by - r, bx + r, by + r], fill=BALL, outline=(0, 0, 0))
