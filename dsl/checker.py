@@ -25,6 +25,22 @@ from .vocabulary import (
 )
 
 ANY = "error"  # the type of an expression that already has a diagnostic: no cascades
+WEIGHTED = "?"  # the unit of a param with no declared unit, and of anything it multiplies
+
+
+def _real(unit) -> bool:
+    return unit is not None and unit != WEIGHTED
+
+
+def _product(ua, ub):
+    """The unit of a product: a plain number keeps the other's unit; anything else is unknown."""
+    if ua is None:
+        return ub
+    if ub is None:
+        return ua
+    return WEIGHTED
+
+
 DEFAULT_TEAM_SIZE = 5
 
 
@@ -169,7 +185,7 @@ class _Checker:
         self.formula(b.move, VECTOR, "`move`")
         if b.heading is not None:
             _, unit = self.formula(b.heading, NUMBER, "`heading`")
-            if unit not in (None, "rad"):
+            if _real(unit) and unit != "rad":
                 self.report(
                     "TP106",
                     f"`heading` is an angle (rad) but this is in {unit}",
@@ -229,6 +245,18 @@ class _Checker:
             )
         assigned = set()
         for step in s.assign:
+            if step.mode == "optimal":
+                for role, cost in step.optimal:
+                    if role.name not in s.roles:
+                        self.report(
+                            "TP108",
+                            f"no role named `{role.name}`",
+                            role.span,
+                            _did_you_mean(role.name, s.roles),
+                        )
+                    assigned.add(role.name)
+                    self._broadcast_let(cost, "optimal")
+                continue
             role = step.role
             if role.name not in s.roles:
                 self.report(
@@ -248,31 +276,36 @@ class _Checker:
             if step.key is not None:
                 self.formula(step.key, VECTOR, "`closest`")
             if step.lowest is not None:
-                name = step.lowest.name
-                if name not in s.lets:
-                    self.report(
-                        "TP101",
-                        f"`lowest` names `{name}`, which is not a let",
-                        step.lowest.span,
-                        _did_you_mean(name, s.lets),
-                    )
-                else:
-                    self.used.add(name)
-                    if name not in self.broadcast:
-                        self.report(
-                            "TP110",
-                            f"`lowest: {name}` compares teammates' values, so "
-                            f"`{name}` must be broadcast",
-                            step.lowest.span,
-                            f"add `{name}` to `broadcast`",
-                        )
+                self._broadcast_let(step.lowest, "lowest")
             if step.below is not None:
                 self.formula(step.below, NUMBER, "`below`")
+            if step.hysteresis is not None:
+                self.formula(step.hysteresis, NUMBER, "`hysteresis`")
         for name, role in s.roles.items():
             if name not in assigned:
                 self.report(
                     "TP109", f"role `{name}` is never assigned", Span.at(role.place, len(name))
                 )
+
+    def _broadcast_let(self, ref, step: str) -> None:
+        """A let that an assignment step compares across teammates: it must be broadcast."""
+        name = ref.name
+        if name not in self.s.lets:
+            self.report(
+                "TP101",
+                f"`{step}` names `{name}`, which is not a let",
+                ref.span,
+                _did_you_mean(name, self.s.lets),
+            )
+            return
+        self.used.add(name)
+        if name not in self.broadcast:
+            self.report(
+                "TP110",
+                f"`{step}: {name}` compares teammates' values, so `{name}` must be broadcast",
+                ref.span,
+                f"add `{name}` to `broadcast`",
+            )
 
     def _broadcasts(self):
         for b in self.s.broadcast:
@@ -351,9 +384,9 @@ class _Checker:
                     "TP105", f"`then` gives a {ta} but `else` gives a {tb}", node.otherwise.span
                 )
                 return ANY, None
-            if ua and ub and ua != ub:
+            if _real(ua) and _real(ub) and ua != ub:
                 self.report("TP106", f"`then` is in {ua} but `else` is in {ub}", node.span)
-            return ta, ua if ua == ub else None
+            return ta, ua if ua == ub else WEIGHTED
         if isinstance(node, ast.Call):
             return self._call(node, env)
         raise TypeError(node)  # pragma: no cover
@@ -372,7 +405,7 @@ class _Checker:
             return ROBOT, "m"
         if name in self.s.params:
             self.used.add(name)
-            return NUMBER, self.s.params[name].unit
+            return NUMBER, self.s.params[name].unit or WEIGHTED
         if name in self.s.lets:
             self.used.add(name)
             return self.let_types.get(name, (ANY, None))
@@ -397,10 +430,12 @@ class _Checker:
         if t == ROBOT and node.name == "player":
             return NUMBER, None
         if t == ROBOT:
-            if env.it == "opponents":
+            if env.it == "unknown":
+                return ANY, None
+            if env.it in ("opponents", "others"):
                 self.report(
                     "TP105",
-                    f"opponents broadcast nothing: `.{node.name}` is only known of teammates",
+                    f"only teammates broadcast: `.{node.name}` is not known of {env.it}",
                     node.span,
                 )
                 return ANY, None
@@ -446,7 +481,9 @@ class _Checker:
             return ANY, None
 
         def units_match(result):
-            if ua and ub and ua != ub:
+            if WEIGHTED in (ua, ub):
+                return result, WEIGHTED
+            if _real(ua) and _real(ub) and ua != ub:
                 self.report(
                     "TP106",
                     f"`{op}` of {ua} and {ub}",
@@ -474,21 +511,23 @@ class _Checker:
             return units_match(ta)
         if op == "*":
             if ta == NUMBER and tb == NUMBER:
-                return NUMBER, ua if ub is None else (ub if ua is None else None)
+                return NUMBER, _product(ua, ub)
             if {ta, tb} == {NUMBER, VECTOR}:
-                return VECTOR, ua if ub is None else (ub if ua is None else None)
+                return VECTOR, _product(ua, ub)
             return bad(
                 f"cannot multiply a {ta} by a {tb}"
                 + (" (use dot(a, b))" if ta == tb == VECTOR else "")
             )
         if op == "/":
             if tb == NUMBER and ta in (NUMBER, VECTOR):
-                return ta, ua if ub is None else None
+                return ta, ua if ub is None else WEIGHTED
             return bad(f"cannot divide a {ta} by a {tb}")
         if op in ("%", "^"):
             if ta != NUMBER or tb != NUMBER:
                 return bad(f"`{op}` needs numbers, not a {ta} and a {tb}")
-            return NUMBER, ua if op == "%" else None
+            if op == "%":
+                return NUMBER, ua
+            return NUMBER, None if ua is None else WEIGHTED
         raise AssertionError(op)  # pragma: no cover
 
     def _call(self, node: ast.Call, env: _Env):
@@ -509,8 +548,9 @@ class _Checker:
                     node.function_span,
                     _did_you_mean(node.function, FUNCTIONS),
                 )
+            quiet = _Env(it=env.it or "unknown")  # `it` may belong to the unknown aggregate
             for a in [*node.args, *(k.value for k in node.keywords)]:
-                self.expr(a, env)
+                self.expr(a, quiet)
             return ANY, None
         if fn.variadic:
             if node.keywords:
@@ -531,7 +571,7 @@ class _Checker:
                     self.report("TP105", f"{fn.name}() takes numbers, not a {t}", a.span)
                     return ANY, None
                 units.add(u)
-            known = units - {None}
+            known = units - {None, WEIGHTED}
             if len(known) > 1:
                 self.report("TP106", f"{fn.name}() of {' and '.join(sorted(known))}", node.span)
             return NUMBER, known.pop() if len(known) == 1 else None

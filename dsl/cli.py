@@ -211,12 +211,18 @@ def _lint(args: argparse.Namespace) -> int:
     if not files:
         raise TeamplayError(f"no strategy files (*.yaml) under {' '.join(args.paths)}")
     results = []
+    seen: set = set()
     unreadable = False
     for path in files:
         checked = check_file(path)
-        diagnostics = [
-            d for d in checked.diagnostics if not (args.no_warnings and d.severity != ERROR)
-        ]
+        diagnostics = []
+        for d in checked.diagnostics:
+            if args.no_warnings and d.severity != ERROR:
+                continue
+            if d in seen:  # a base file's problem, already reported for the base itself
+                continue
+            seen.add(d)
+            diagnostics.append(d)
         unreadable |= any(d.code == "TP001" for d in diagnostics)
         results.append((path, checked, diagnostics))
     errors = sum(d.severity == ERROR for _, _, ds in results for d in ds)

@@ -45,31 +45,71 @@ def _heard(state, player, name):
     return entry[1].get(name, INF)
 
 
-def _assign(me, mates, steps):
-    """Greedy ordered assignment over this robot's view; returns the index of my role.
+_BIG = 1e12  # an unknown (inf) cost in a team-profit sum: never chosen over a known one
 
-    `steps` holds (role, players or None, keys or None, count, below): players for static
-    steps; keys aligned with [me, *mates] for cost steps (lowest key wins, ties to the lower
-    player number); `count` winners at most, and only keys below `below`.
+
+def _assign(me, mates, steps, memory=None):
+    """Ordered assignment over this robot's view of the team; returns the index of my role.
+
+    Each step is (kind, role, data, count, below, margin) over the robots not yet assigned:
+    kind "players" gives `role` to the player numbers in `data`; "rest" to everyone left;
+    "keys" to the `count` robots with the lowest keys (`data` aligned with [me, *mates]) below
+    `below`, last step's winners of this step getting `margin` off (hysteresis); "optimal"
+    gives the roles in `role` to the robots whose costs (`data`, one key list per role) add up
+    to the least. Ties go to the lower player number. `memory` keeps each step's winners.
+    A robot that no step assigns takes the last step's role.
     """
     everyone = (me, *mates)
     free = set(everyone)
+    mine = None
     last = 0
-    for role, players, keys, count, below in steps:
-        last = role
-        if players is not None:
-            winners = [q for q in players if q in free]
-        elif keys is None:
-            winners = list(free)
-        else:
-            ranked = sorted((k, q) for k, q in zip(keys, everyone) if q in free and k < below)
-            winners = [q for _, q in ranked[:count]]
-        if me in winners:
-            return role
-        free.difference_update(winners)
+    for index, (kind, role, data, count, below, margin) in enumerate(steps):
         if not free:
             break
-    return last
+        if kind == "optimal":
+            chosen = _optimal(role, data, everyone, free)
+            if me in chosen and mine is None:
+                mine = chosen[me]
+            free.difference_update(chosen)
+            last = role[-1]
+            continue
+        last = role
+        if kind == "players":
+            winners = [q for q in data if q in free]
+        elif kind == "rest":
+            winners = sorted(free)
+        else:
+            previous = memory.get(index, ()) if memory is not None and margin else ()
+            ranked = sorted(
+                (k - margin if q in previous else k, q)
+                for k, q in zip(data, everyone)
+                if q in free and k < below
+            )
+            winners = [q for _, q in ranked[:count]]
+            if memory is not None:
+                memory[index] = tuple(winners)
+        if me in winners and mine is None:
+            mine = role
+        free.difference_update(winners)
+    return last if mine is None else mine
+
+
+def _optimal(roles, costs, everyone, free):
+    """The injective roles-to-robots assignment of least total cost (the paper's team profit)."""
+    import itertools
+
+    position = {q: i for i, q in enumerate(everyone)}
+    robots = sorted(free)
+    size = min(len(roles), len(robots))
+    best, best_cost = (), INF
+    for chosen in itertools.permutations(robots, size):
+        total = 0.0
+        for r, q in enumerate(chosen):
+            cost = costs[r][position[q]]
+            total += cost if cost < _BIG else _BIG
+        if total < best_cost:
+            best, best_cost = chosen, total
+    return {q: roles[r] for r, q in enumerate(best)}
 
 
 def _t_align(v, then, heading, turn_rate):
@@ -81,13 +121,14 @@ def _t_align(v, then, heading, turn_rate):
 
 
 class _State:
-    __slots__ = ("heard", "step", "memory_steps", "role")
+    __slots__ = ("heard", "step", "memory_steps", "role", "winners")
 
     def __init__(self, memory_steps: int, role: int = 0):
         self.heard: dict[int, tuple[int, dict]] = {}
         self.step = 0
         self.memory_steps = memory_steps
         self.role = role  # the role, when the assignment is fixed by player number
+        self.winners: dict[int, tuple[int, ...]] = {}  # each assign step's last winners
 
 
 # ------------------------------------------------------------------ code generation
@@ -261,6 +302,8 @@ class _Generator:
             return _call("_clearance", a[0], a[1], _const(r.robot_radius), _const(r.field_length))
         if name == "closest":
             return _call("_closest", a[0], a[1])
+        if name == "free_direction":
+            return _call("_free_direction", *a, _const(r.robot_radius))
         if name == "avoid":
             return _call("_avoid", *a, _const(r.robot_radius))
         if name == "walls":
@@ -307,6 +350,11 @@ class _Generator:
         generator = py.GeneratorExp(elt=inner, generators=[loop])
         if kind in ("any", "all"):
             return _call(kind, generator)
+        if kind in ("argmin", "argmax"):
+            pairs = py.GeneratorExp(
+                elt=py.Tuple(elts=[inner, _name(f"it{depth}")], ctx=py.Load()), generators=[loop]
+            )
+            return _call(f"_{kind}", pairs)
         if kind == "min":
             return _call("min", generator, default=_const(INF))
         if kind == "max":
@@ -406,11 +454,12 @@ class _Generator:
             return None
         return tuple(
             (
+                "players" if step.mode == "player" else "rest",
                 roles.index(step.role.name),
-                tuple(step.players) if step.mode == "player" else None,
-                None,
+                tuple(step.players),
                 step.count or 10**6,
                 INF,
+                0.0,
             )
             for step in self.s.assign
         )
@@ -423,31 +472,57 @@ class _Generator:
             node = py.Attribute(value=_name("S"), attr="role", ctx=py.Load())
             return [_assign_stmt("ROLE", node, self.s.assign[0].place.line)]
         self.used_values.add("player")
-        steps: list[py.expr] = []
         body: list[py.stmt] = []
-        for k, step in enumerate(self.s.assign):
-            steps.append(self._step(k, step, roles.index(step.role.name), body))
+        steps = [self._step(k, step, roles, body) for k, step in enumerate(self.s.assign)]
+        memory = py.Attribute(value=_name("S"), attr="winners", ctx=py.Load())
         call = _call(
             "_assign",
             _name("V_player_int"),
             _name("P_teammates"),
             py.Tuple(elts=steps, ctx=py.Load()),
+            memory,
         )
         body.append(_assign_stmt("ROLE", call, self.s.assign[0].place.line))
         return body
 
-    def _step(self, k: int, step: AssignStep, role: int, body: list[py.stmt]) -> py.expr:
+    def _keys(self, name: str) -> py.expr:
+        """[my value of a broadcast let, each teammate's as last heard]."""
+        self.listens = True
+        mates = py.ListComp(
+            elt=_call("_heard", _name("S"), _name("q"), _const(name)),
+            generators=[
+                py.comprehension(target=_store("q"), iter=_name("P_teammates"), ifs=[], is_async=0)
+            ],
+        )
+        return py.BinOp(
+            left=py.List(elts=[_name(f"L_{name}")], ctx=py.Load()), op=py.Add(), right=mates
+        )
+
+    def _step(self, k: int, step: AssignStep, roles: list[str], body: list[py.stmt]) -> py.expr:
         line = step.place.line
+        if step.mode == "optimal":
+            role_indexes = py.Tuple(
+                elts=[_const(roles.index(r.name)) for r, _ in step.optimal], ctx=py.Load()
+            )
+            costs = py.List(elts=[self._keys(c.name) for _, c in step.optimal], ctx=py.Load())
+            return py.Tuple(
+                elts=[_const("optimal"), role_indexes, costs, _const(0), _const(INF), _const(0.0)],
+                ctx=py.Load(),
+            )
+        role = _const(roles.index(step.role.name))
         count = _const(
             step.count
             if step.count is not None
             else (1 if step.mode in ("closest", "lowest") else 10**6)
         )
         below = self.expr(step.below.node) if step.below is not None else _const(INF)
-        players = keys = _const(None)
+        margin = self.expr(step.hysteresis.node) if step.hysteresis is not None else _const(0.0)
         if step.mode == "player":
-            players = py.Tuple(elts=[_const(q) for q in step.players], ctx=py.Load())
+            kind, data = "players", py.Tuple(elts=[_const(q) for q in step.players], ctx=py.Load())
+        elif step.mode == "rest":
+            kind, data = "rest", _const(None)
         elif step.mode == "closest":
+            kind = "keys"
             self.used_sets.add("teammates")
             body.append(_assign_stmt(f"E{k}", self.expr(step.key.node), line))
             mates = py.ListComp(
@@ -458,26 +533,14 @@ class _Generator:
                     )
                 ],
             )
-            keys = py.BinOp(
+            data = py.BinOp(
                 left=py.List(elts=[_call("abs", _name(f"E{k}"))], ctx=py.Load()),
                 op=py.Add(),
                 right=mates,
             )
-        elif step.mode == "lowest":
-            self.listens = True
-            name = step.lowest.name
-            mates = py.ListComp(
-                elt=_call("_heard", _name("S"), _name("q"), _const(name)),
-                generators=[
-                    py.comprehension(
-                        target=_store("q"), iter=_name("P_teammates"), ifs=[], is_async=0
-                    )
-                ],
-            )
-            keys = py.BinOp(
-                left=py.List(elts=[_name(f"L_{name}")], ctx=py.Load()), op=py.Add(), right=mates
-            )
-        return py.Tuple(elts=[_const(role), players, keys, count, below], ctx=py.Load())
+        else:
+            kind, data = "keys", self._keys(step.lowest.name)
+        return py.Tuple(elts=[_const(kind), role, data, count, below, margin], ctx=py.Load())
 
     # -------------------------------------------------------------- the function
 
@@ -515,6 +578,8 @@ class _Generator:
 
     def _prologue(self) -> list[py.stmt]:
         """Fetch from the percept only what the generated body uses (known once it is built)."""
+        if "others" in self.used_sets:
+            self.used_sets.update(("teammates", "opponents"))
         prologue: list[py.stmt] = []
         if self.listens:
             prologue.append(
@@ -584,6 +649,13 @@ class _Generator:
             prologue.append(
                 _assign_stmt("P_opponents", _const(tuple(range(self.rules.team_size))), 1)
             )
+        if "others" in self.used_sets:
+            others = py.BinOp(left=_name("T_teammates"), op=py.Add(), right=_name("T_opponents"))
+            prologue.append(_assign_stmt("T_others", others, 1))
+            players = py.BinOp(
+                left=_call("tuple", _name("P_teammates")), op=py.Add(), right=_name("P_opponents")
+            )
+            prologue.append(_assign_stmt("P_others", players, 1))
         return prologue
 
     def _module(self, prologue: list[py.stmt], body: list[py.stmt]) -> py.Module:
@@ -620,6 +692,25 @@ class _Generator:
         return module
 
 
+def _argmin(pairs):
+    """The robot with the smallest value; the first on ties; zero for an empty set."""
+    best, best_value = 0j, INF
+    found = False
+    for value, robot in pairs:
+        if not found or value < best_value:
+            best, best_value, found = robot, value, True
+    return best
+
+
+def _argmax(pairs):
+    best, best_value = 0j, -INF
+    found = False
+    for value, robot in pairs:
+        if not found or value > best_value:
+            best, best_value, found = robot, value, True
+    return best
+
+
 def _listen(state, percept, inbox):
     state.step = percept.step
     for player, message in inbox.items():
@@ -648,6 +739,9 @@ _NAMESPACE = {
     "_walls": RUNTIME["walls"],
     "_clearance": RUNTIME["clearance"],
     "_closest": RUNTIME["closest"],
+    "_free_direction": RUNTIME["free_direction"],
+    "_argmin": _argmin,
+    "_argmax": _argmax,
     "_heard": _heard,
     "_assign": _assign,
     "_t_align": _t_align,
@@ -667,6 +761,7 @@ _NAMESPACE = {
         "zip": zip,
         "min": min,
         "max": max,
+        "tuple": tuple,
     },
 }
 

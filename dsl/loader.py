@@ -40,7 +40,7 @@ BEHAVIOUR_KEYS = {
     "table": "{state: formula, actions: [behaviour, ...]}: the action at index state",
 }
 ASSIGN_MODES = ("player", "players", "closest", "lowest", "rest")
-ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below"}
+ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below", "hysteresis"}
 PARAM_KEYS = {"value", "range", "unit", "doc"}
 UNITS = ("m", "s", "rad")
 
@@ -124,6 +124,8 @@ class AssignStep:
     lowest: Named | None = None
     count: int | None = None
     below: Formula | None = None
+    hysteresis: Formula | None = None
+    optimal: list[tuple[Named, Named]] = field(default_factory=list)  # (role, cost let)
 
 
 @dataclass
@@ -155,8 +157,8 @@ class Strategy:
 
 
 _FLOW_HINT = (
-    "inside `{...}` a comma ends the value: quote a formula that has commas "
-    '(move: "min(a, b)") or write the behaviour as an indented block'
+    "inside `{...}` a comma ends the value: quote text or formulas that have commas "
+    '(move: "min(a, b)"), or write the mapping as an indented block'
 )
 
 
@@ -355,12 +357,17 @@ class _Loader:
             return None
         for key in value:
             if key not in PARAM_KEYS:
+                hint = (
+                    _FLOW_HINT
+                    if _split_formula(key)
+                    else f"a param has {', '.join(sorted(PARAM_KEYS))}"
+                )
                 self.report(
                     "TP002",
                     f"unknown field `{key}` in param `{name}`",
                     value.key_place(key),
                     len(str(key)),
-                    f"a param has {', '.join(sorted(PARAM_KEYS))}",
+                    hint,
                 )
         number = value.get("value")
         if isinstance(number, bool) or not isinstance(number, int | float):
@@ -541,6 +548,11 @@ class _Loader:
                 continue
             ((role, how),) = item.items()
             role_named = Named(str(role), item.key_place(role))
+            if role == "optimal":
+                step = self.optimal(how, role_named, place, item.value_place(role))
+                if step is not None:
+                    out.append(step)
+                continue
             if not isinstance(how, YamlMap):
                 self.report(
                     "TP002",
@@ -611,8 +623,42 @@ class _Loader:
                     step.count = count
             if "below" in how:
                 step.below = self.formula(how, "below", "`below`")
+            if "hysteresis" in how:
+                if mode not in ("closest", "lowest"):
+                    self.report(
+                        "TP002",
+                        "`hysteresis` only applies to `closest` and `lowest` steps",
+                        how.key_place("hysteresis"),
+                        len("hysteresis"),
+                    )
+                else:
+                    step.hysteresis = self.formula(how, "hysteresis", "`hysteresis`")
             out.append(step)
         return out
+
+    def optimal(self, how, role_named: Named, place: Place, value_place: Place):
+        """`- optimal: {role: cost_let, ...}`: the roles go to the robots that cost least in all."""
+        if not isinstance(how, YamlMap) or not how:
+            self.report(
+                "TP002",
+                "`optimal` takes a mapping of roles to broadcast cost lets, e.g. "
+                "{attacker: c_score, defender: c_defend}",
+                value_place,
+            )
+            return None
+        step = AssignStep(role_named, "optimal", place)
+        for role, cost in how.items():
+            if not isinstance(cost, str) or not cost.isidentifier():
+                self.report(
+                    "TP002",
+                    f"the cost of `{role}` must be the name of a broadcast let",
+                    how.value_place(role),
+                )
+                continue
+            step.optimal.append(
+                (Named(str(role), how.key_place(role)), Named(cost, how.value_place(role)))
+            )
+        return step
 
 
 def load_strategy(path: str | Path) -> tuple[Strategy, list[Diagnostic]]:

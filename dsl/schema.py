@@ -53,6 +53,7 @@ _STEP_MODES = {
     "lowest": {**_NAME, "description": "the robot(s) with the lowest broadcast value"},
     "rest": {"const": True, "description": "every robot not yet assigned"},
     "count": {"type": "integer", "minimum": 1, "description": "how many robots win"},
+    "hysteresis": {**_FORMULA, "description": "bonus on the cost of last step's winner"},
     "below": {**_FORMULA, "description": "only robots whose value is below this"},
 }
 assert set(_STEP_MODES) == ASSIGN_KEYS
@@ -123,6 +124,14 @@ SCHEMA = {
                 "type": "object",
                 "minProperties": 1,
                 "maxProperties": 1,
+                "properties": {
+                    "optimal": {
+                        "type": "object",
+                        "description": "roles to broadcast cost lets: least total cost wins",
+                        "propertyNames": _NAME,
+                        "additionalProperties": _NAME,
+                    }
+                },
                 "additionalProperties": {
                     "type": "object",
                     "additionalProperties": False,

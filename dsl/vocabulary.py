@@ -97,6 +97,7 @@ _value(
 _value("heading", NUMBER, "rad", "percept:heading", "My heading, counter-clockwise from east.")
 _value("teammates", ROBOTS, "m", "percept:teammates", "My teammates (not me), by player number.")
 _value("opponents", ROBOTS, "m", "percept:opponents", "The opponents, by player number.")
+_value("others", ROBOTS, "m", "percept:others", "Every robot but me: teammates, then opponents.")
 _value("time", NUMBER, "s", "percept:time", "Seconds since the start of the match.")
 _value("player", NUMBER, None, "percept:player", "My player number, 0 (goalie slot) to 4.")
 _value("can_kick", BOOLEAN, None, "percept:can_kick", "True when the ball is in my kick spot.")
@@ -236,6 +237,46 @@ def _clearance(v: complex, robots: list, radius: float, cap: float) -> float:
             d = abs(r - v * t)
         best = min(best, d - radius)
     return max(best, 0.0)
+
+
+def _free_direction(
+    target: complex, robots: list, reach: float, clearance: float, radius: float
+) -> complex:
+    """`target` turned to the nearest direction that no robot blocks (same length).
+
+    A robot blocks when it touches my clearance circle, or when it is within `reach`, no farther
+    than the target and nearer to the target than I am. It blocks the angles within
+    asin(clearance / distance) of its bearing (±99° when touching); overlapping blocked arcs
+    merge, and the direction moves to the nearer edge of the arc that holds it.
+    """
+    length = abs(target)
+    if length == 0.0:
+        return target
+    bearing = cmath.phase(target)
+    arcs = []
+    for r in robots:
+        d = abs(r)
+        if d == 0.0:
+            continue
+        if d <= clearance:
+            half = 1.1 * math.pi / 2
+        elif d <= reach and d < length + radius and abs(r - target) < length:
+            half = math.asin(clearance / d)
+        else:
+            continue
+        centre = wrap(cmath.phase(r) - bearing)
+        arcs.append((centre - half, centre + half))
+    low = high = 0.0
+    changed = True
+    while changed:  # grow the blocked arc around the bearing until no arc overlaps it
+        changed = False
+        for a, b in arcs:
+            if a < high and b > low and (a < low or b > high):
+                low, high, changed = min(low, a), max(high, b), True
+    if high - low >= 2 * math.pi or (low == 0.0 and high == 0.0):
+        return target
+    turn = low if -low < high else high
+    return cmath.rect(length, bearing + turn)
 
 
 def _closest(robots: list, to: complex) -> complex:
@@ -418,6 +459,15 @@ _function(
     "any robot of the set (field length when the set is empty).",
 )
 _function(
+    "free_direction",
+    [_p("target", V), _p("robots", R), _p("reach", N, 0.3), _p("clearance", N, 0.14)],
+    V,
+    "same",
+    "Obstacle avoidance: `target` turned to the nearest direction the robots of the set leave "
+    "free (a robot within `reach`, between me and the target, blocks the angles within "
+    "asin(clearance/d) of its bearing, ±99° when touching; blocked arcs merge).",
+)
+_function(
     "closest",
     [_p("robots", R), _p("to", V, "me")],
     V,
@@ -465,6 +515,23 @@ _function(
     aggregate="max",
 )
 _function(
+    "lowest_of",
+    [_p("robots", R), _p("value", N, per_robot=True)],
+    V,
+    "m",
+    "The robot of the set with the smallest `value` (an argmin), as a vector; zero if the set "
+    "is empty. With `it.cost`, the teammate with the best bid.",
+    aggregate="argmin",
+)
+_function(
+    "highest_of",
+    [_p("robots", R), _p("value", N, per_robot=True)],
+    V,
+    "m",
+    "The robot of the set with the largest `value` (an argmax), as a vector.",
+    aggregate="argmax",
+)
+_function(
     "sum_of",
     [_p("robots", R), _p("value", "number|vector", per_robot=True)],
     "same",
@@ -487,6 +554,7 @@ RUNTIME = {
     "walls": _walls,
     "clearance": _clearance,
     "closest": _closest,
+    "free_direction": _free_direction,
     "INF": INF,
 }
 
