@@ -281,6 +281,8 @@ class _Checker:
                 self.formula(step.below, NUMBER, "`below`")
             if step.hysteresis is not None:
                 self.formula(step.hysteresis, NUMBER, "`hysteresis`")
+            if step.fallback is not None:
+                self.formula(step.fallback, VECTOR, "`fallback`")
         for name, role in s.roles.items():
             if name not in assigned:
                 self.report(

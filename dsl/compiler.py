@@ -22,7 +22,7 @@ from teamplay.engine.rules import Rules
 
 from . import ast as tp
 from .checker import Checked
-from .loader import AssignStep, Behaviour
+from .loader import AssignStep, Behaviour, Formula
 from .vocabulary import FUNCTIONS, INF, ROBOTS, RUNTIME, VALUES, VECTOR, unit_vector, wrap
 
 
@@ -54,7 +54,9 @@ def _assign(me, mates, steps, memory=None):
     Each step is (kind, role, data, count, below, margin) over the robots not yet assigned:
     kind "players" gives `role` to the player numbers in `data`; "rest" to everyone left;
     "keys" to the `count` robots with the lowest keys (`data` aligned with [me, *mates]) below
-    `below`, last step's winners of this step getting `margin` off (hysteresis); "optimal"
+    `below`, last step's winners of this step getting `margin` off (hysteresis); a robot whose
+    key is unknown (inf: unheard, perhaps failed) cannot win, and when no free teammate's key is
+    known the step ranks by the `fallback` keys (sensing) instead; "optimal"
     gives the roles in `role` to the robots whose costs (`data`, one key list per role) add up
     to the least. Ties go to the lower player number. `memory` keeps each step's winners.
     A robot that no step assigns takes the last step's role.
@@ -63,7 +65,7 @@ def _assign(me, mates, steps, memory=None):
     free = set(everyone)
     mine = None
     last = 0
-    for index, (kind, role, data, count, below, margin) in enumerate(steps):
+    for index, (kind, role, data, count, below, margin, fallback) in enumerate(steps):
         if not free:
             break
         if kind == "optimal":
@@ -79,6 +81,10 @@ def _assign(me, mates, steps, memory=None):
         elif kind == "rest":
             winners = sorted(free)
         else:
+            if fallback is not None and all(
+                k == INF for k, q in zip(data, everyone) if q in free and q != me
+            ):
+                data = fallback  # I hear no teammate: my radio is out, decide by what I sense
             previous = memory.get(index, ()) if memory is not None and margin else ()
             ranked = sorted(
                 (k - margin if q in previous else k, q)
@@ -121,7 +127,7 @@ def _t_align(v, then, heading, turn_rate):
 
 
 class _State:
-    __slots__ = ("heard", "step", "memory_steps", "role", "winners")
+    __slots__ = ("heard", "step", "memory_steps", "role", "winners", "current")
 
     def __init__(self, memory_steps: int, role: int = 0):
         self.heard: dict[int, tuple[int, dict]] = {}
@@ -129,6 +135,7 @@ class _State:
         self.memory_steps = memory_steps
         self.role = role  # the role, when the assignment is fixed by player number
         self.winners: dict[int, tuple[int, ...]] = {}  # each assign step's last winners
+        self.current = role  # the role chosen at the last step
 
 
 # ------------------------------------------------------------------ code generation
@@ -460,6 +467,7 @@ class _Generator:
                 step.count or 10**6,
                 INF,
                 0.0,
+                None,
             )
             for step in self.s.assign
         )
@@ -506,7 +514,15 @@ class _Generator:
             )
             costs = py.List(elts=[self._keys(c.name) for _, c in step.optimal], ctx=py.Load())
             return py.Tuple(
-                elts=[_const("optimal"), role_indexes, costs, _const(0), _const(INF), _const(0.0)],
+                elts=[
+                    _const("optimal"),
+                    role_indexes,
+                    costs,
+                    _const(0),
+                    _const(INF),
+                    _const(0.0),
+                    _const(None),
+                ],
                 ctx=py.Load(),
             )
         role = _const(roles.index(step.role.name))
@@ -522,25 +538,29 @@ class _Generator:
         elif step.mode == "rest":
             kind, data = "rest", _const(None)
         elif step.mode == "closest":
-            kind = "keys"
-            self.used_sets.add("teammates")
-            body.append(_assign_stmt(f"E{k}", self.expr(step.key.node), line))
-            mates = py.ListComp(
-                elt=_call("abs", py.BinOp(left=_name(f"E{k}"), op=py.Sub(), right=_name("m"))),
-                generators=[
-                    py.comprehension(
-                        target=_store("m"), iter=_name("T_teammates"), ifs=[], is_async=0
-                    )
-                ],
-            )
-            data = py.BinOp(
-                left=py.List(elts=[_call("abs", _name(f"E{k}"))], ctx=py.Load()),
-                op=py.Add(),
-                right=mates,
-            )
+            kind, data = "keys", self._distances(f"E{k}", step.key, body)
         else:
             kind, data = "keys", self._keys(step.lowest.name)
-        return py.Tuple(elts=[_const(kind), role, data, count, below, margin], ctx=py.Load())
+        fallback: py.expr = _const(None)
+        if step.fallback is not None:
+            fallback = self._distances(f"F{k}", step.fallback, body)
+        return py.Tuple(
+            elts=[_const(kind), role, data, count, below, margin, fallback], ctx=py.Load()
+        )
+
+    def _distances(self, local: str, point: Formula, body: list[py.stmt]) -> py.expr:
+        """[my distance to a point, each teammate's distance to it, by sensing]."""
+        self.used_sets.add("teammates")
+        body.append(_assign_stmt(local, self.expr(point.node), point.origin.line))
+        mates = py.ListComp(
+            elt=_call("abs", py.BinOp(left=_name(local), op=py.Sub(), right=_name("m"))),
+            generators=[
+                py.comprehension(target=_store("m"), iter=_name("T_teammates"), ifs=[], is_async=0)
+            ],
+        )
+        return py.BinOp(
+            left=py.List(elts=[_call("abs", _name(local))], ctx=py.Load()), op=py.Add(), right=mates
+        )
 
     # -------------------------------------------------------------- the function
 
@@ -571,10 +591,14 @@ class _Generator:
                 keys=[_const(b.name) for b in s.broadcast],
                 values=[_name(f"L_{b.name}") for b in s.broadcast],
             )
+        record = py.Assign(
+            targets=[py.Attribute(value=_name("S"), attr="current", ctx=py.Store())],
+            value=_name("ROLE") if len(roles) > 1 else _const(0),
+        )
         ret = py.Return(
             value=py.Tuple(elts=[_name("H"), _name("SP"), _name("K"), message], ctx=py.Load())
         )
-        return self._module(self._prologue(), [*lets, *assign, *dispatch, ret])
+        return self._module(self._prologue(), [*lets, *assign, *dispatch, record, ret])
 
     def _prologue(self) -> list[py.stmt]:
         """Fetch from the percept only what the generated body uses (known once it is built)."""
@@ -769,13 +793,19 @@ _NAMESPACE = {
 class CompiledController:
     """One robot's controller: the compiled step function and that robot's memory."""
 
-    __slots__ = ("_fn", "_state", "_attack", "_path")
+    __slots__ = ("_fn", "_state", "_attack", "_path", "_roles")
 
-    def __init__(self, fn, memory_steps: int, attack: float, path: str, role: int = 0):
+    def __init__(self, fn, memory_steps: int, attack: float, path: str, roles, role: int = 0):
         self._fn = fn
         self._state = _State(memory_steps, role)
         self._attack = attack
         self._path = path
+        self._roles = roles
+
+    @property
+    def role(self) -> str:
+        """The role this robot gave itself at its last step."""
+        return self._roles[self._state.current]
 
     def step(self, percept, inbox):
         try:
@@ -819,7 +849,8 @@ class CompiledTeam:
             if static is not None:
                 mates = tuple(q for q in range(rules.team_size) if q != player)
                 role = _assign(player, mates, static)
-            out.append(CompiledController(fn, memory_steps, attack, self.path, role))
+            roles = tuple(self.checked.strategy.roles)
+            out.append(CompiledController(fn, memory_steps, attack, self.path, roles, role))
         return out
 
     def python_ast(self, rules: Rules | None = None) -> py.Module:

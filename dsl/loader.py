@@ -40,7 +40,7 @@ BEHAVIOUR_KEYS = {
     "table": "{state: formula, actions: [behaviour, ...]}: the action at index state",
 }
 ASSIGN_MODES = ("player", "players", "closest", "lowest", "rest")
-ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below", "hysteresis"}
+ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below", "hysteresis", "fallback"}
 PARAM_KEYS = {"value", "range", "unit", "doc"}
 UNITS = ("m", "s", "rad")
 
@@ -125,6 +125,7 @@ class AssignStep:
     count: int | None = None
     below: Formula | None = None
     hysteresis: Formula | None = None
+    fallback: Formula | None = None  # `lowest`: decide by sensing when a cost is unheard
     optimal: list[tuple[Named, Named]] = field(default_factory=list)  # (role, cost let)
 
 
@@ -633,6 +634,16 @@ class _Loader:
                     )
                 else:
                     step.hysteresis = self.formula(how, "hysteresis", "`hysteresis`")
+            if "fallback" in how:
+                if mode != "lowest":
+                    self.report(
+                        "TP002",
+                        "`fallback` only applies to `lowest` steps",
+                        how.key_place("fallback"),
+                        len("fallback"),
+                    )
+                else:
+                    step.fallback = self.formula(how, "fallback", "`fallback`")
             out.append(step)
         return out
 

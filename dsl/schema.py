@@ -54,6 +54,7 @@ _STEP_MODES = {
     "rest": {"const": True, "description": "every robot not yet assigned"},
     "count": {"type": "integer", "minimum": 1, "description": "how many robots win"},
     "hysteresis": {**_FORMULA, "description": "bonus on the cost of last step's winner"},
+    "fallback": {**_FORMULA, "description": "`lowest`: when a cost is unheard, closest to this"},
     "below": {**_FORMULA, "description": "only robots whose value is below this"},
 }
 assert set(_STEP_MODES) == ASSIGN_KEYS

@@ -39,6 +39,7 @@ roles:
       - move: 1.0 * toward(behind(ball, receiver, approach)) + 1.2 * swirl(ball, behind(ball, receiver, approach), sphere=0.25)
 assign:
   - goalie: {player: 0}
-  - attacker: {lowest: c_es, hysteresis: 0.3}
-  - defender: {lowest: c_defend, hysteresis: 0.3}
+  # with a teammate unheard (lost messages, a failed robot), fall back on what each robot senses
+  - attacker: {lowest: c_es, hysteresis: 0.3, fallback: ball}
+  - defender: {lowest: c_defend, hysteresis: 0.3, fallback: own_goal}
   - support: {rest: true}

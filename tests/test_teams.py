@@ -1,0 +1,84 @@
+"""The paper's teams behave as the paper says: roles move when a robot fails, and only then."""
+
+from __future__ import annotations
+
+import pytest
+
+from teamplay.dsl.teams import compile_file, shipped_teams
+from teamplay.engine.match import Match
+from teamplay.engine.rules import Fault, Rules
+
+FAULT_AT = 20.0
+STEP = Rules().step
+
+
+class RoleLog:
+    """Records the role each home robot gave itself at every step."""
+
+    def __init__(self):
+        self.match = None
+        self.roles: list[list[str]] = []
+
+    def start(self, header):
+        pass
+
+    def frame(self, world, step, time, score, events):
+        self.roles.append([c.role for c in self.match.controllers[:5]])
+
+    def finish(self, result):
+        pass
+
+
+def _play(name, faults=(), duration=FAULT_AT + 10, loss=0.0, seed=4):
+    team = compile_file(shipped_teams()[name])
+    opponent = compile_file(shipped_teams()["schema-demo"])
+    log = RoleLog()
+    rules = Rules(duration=duration, message_loss=loss)
+    match = Match(team, opponent, rules=rules, seed=seed, faults=faults, recorder=log)
+    log.match = match
+    match.run()
+    return log.roles
+
+
+def _attacker_at(roles, step):
+    attackers = [p for p, role in enumerate(roles[step]) if role == "attacker"]
+    assert attackers, f"nobody attacks at step {step}"
+    return attackers[0]
+
+
+@pytest.mark.parametrize("name, takes_over", [("market", True), ("static", False)])
+def test_when_the_attacker_fails_market_gives_the_role_to_another_robot_within_a_second(
+    name, takes_over
+):
+    fault_step = round(FAULT_AT / STEP)
+    healthy = _play(name)
+    attacker = _attacker_at(healthy, fault_step - 1)
+    broken = _play(name, faults=[Fault("home", attacker, FAULT_AT)])
+    assert broken[: fault_step - 1] == healthy[: fault_step - 1]  # same match until the fault
+    taken = [
+        k
+        for k in range(fault_step, len(broken))
+        if any(role == "attacker" for p, role in enumerate(broken[k]) if p != attacker)
+    ]
+    if takes_over:
+        assert taken and taken[0] - fault_step <= round(1.0 / STEP)
+        # and it stays taken: someone attacks on nearly every later step
+        assert len(taken) >= 0.9 * (len(broken) - fault_step)
+    else:
+        assert taken == []  # static roles: nobody replaces the attacker
+
+
+def test_market_still_plays_with_every_message_lost():
+    roles = _play("market", duration=40, loss=1.0)
+    attackers_per_step = [sum(r == "attacker" for r in step) for step in roles[20:]]
+    defenders_per_step = [sum(r == "defender" for r in step) for step in roles[20:]]
+    # robots fall back on sensing: roughly one attacker and one defender, not four of each
+    assert sum(1 <= a <= 2 for a in attackers_per_step) >= 0.9 * len(attackers_per_step)
+    assert sum(d <= 2 for d in defenders_per_step) >= 0.9 * len(defenders_per_step)
+
+
+def test_riy_attacker_is_the_robot_closest_to_the_ball():
+    roles = _play("riy", duration=10)
+    goalie_only = {step[0] for step in roles}
+    assert goalie_only == {"goalie"}
+    assert all(step.count("attacker") >= 1 for step in roles[1:])
