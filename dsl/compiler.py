@@ -507,7 +507,6 @@ class _Generator:
         )
 
     def _step(self, k: int, step: AssignStep, roles: list[str], body: list[py.stmt]) -> py.expr:
-        line = step.place.line
         if step.mode == "optimal":
             role_indexes = py.Tuple(
                 elts=[_const(roles.index(r.name)) for r, _ in step.optimal], ctx=py.Load()
