@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from collections.abc import Sequence
@@ -79,6 +80,22 @@ def build_parser() -> argparse.ArgumentParser:
     lint.add_argument("paths", nargs="+", metavar="PATH", help="strategy files or folders")
     lint.add_argument("--format", choices=("text", "json"), default="text")
     lint.add_argument("--no-warnings", action="store_true", help="report errors only")
+
+    tour = commands.add_parser("tournament", help="play every pairing; print standings")
+    tour.add_argument("teams", nargs="+", metavar="TEAM", help="strategy files or shipped names")
+    tour.add_argument("--seeds", type=_positive_int, default=3, help="seeds 1..N per pairing")
+    tour.add_argument("--both-sides", action="store_true", help="each pairing from both ends")
+    tour.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=os.cpu_count() or 1,
+        help="processes (default: one per core)",
+    )
+    tour.add_argument("--duration", type=_seconds, help="match length in seconds (default 600)")
+    tour.add_argument("--rules", metavar="FILE", help="match file for every match")
+    tour.add_argument("--json", action="store_true", help="print matches and standings as JSON")
+    tour.add_argument("--out", metavar="DIR", help="write matches.csv, standings and match JSON")
+    tour.add_argument("--quiet", action="store_true", help="no progress bar")
 
     commands.add_parser("schema", help="print the JSON Schema of strategy files")
     return parser
@@ -157,7 +174,7 @@ def _match(args: argparse.Namespace) -> int:
 def _count(n: int, word: str) -> str:
     if n == 1:
         return f"1 {word}"
-    return f"{n} {word}es" if word.endswith("s") else f"{n} {word}s"
+    return f"{n} {word}es" if word.endswith(("s", "sh", "ch", "x")) else f"{n} {word}s"
 
 
 def _render(args: argparse.Namespace) -> int:
@@ -253,6 +270,64 @@ def _lint(args: argparse.Namespace) -> int:
     return EXIT_FINDINGS if errors else EXIT_OK
 
 
+def _tournament(args: argparse.Namespace) -> int:
+    from teamplay.engine.rules import MatchSetup, load_match_file
+
+    from . import tournament as t
+    from .teams import compile_file, find_strategy
+
+    paths = [str(find_strategy(spec)) for spec in args.teams]
+    if len(set(paths)) < 2:
+        raise TeamplayError("a tournament needs at least two different teams")
+    names = []
+    for path in paths:  # compile once here, so errors show before any worker starts
+        names.append(compile_file(path).name)
+    if len(set(names)) != len(names):
+        raise TeamplayError(f"two teams share a name: {', '.join(names)}")
+    setup = load_match_file(args.rules) if args.rules else MatchSetup()
+    rules = setup.rules if args.duration is None else setup.rules.replace(duration=args.duration)
+    fixture_list = t.fixtures(paths, args.seeds, args.both_sides, rules)
+    backend = t.LocalPool(args.workers)
+    started = time.perf_counter()
+    if args.quiet or args.json:
+        results = t.run(fixture_list, backend)
+    else:
+        from tqdm import tqdm
+
+        with tqdm(total=len(fixture_list), unit="match", file=sys.stderr, leave=False) as bar:
+
+            def progress(played):
+                bar.set_postfix_str(
+                    f"{played.home_team} {played.home_goals}:{played.away_goals} {played.away_team}"
+                )
+                bar.update(1)
+
+            results = t.run(fixture_list, backend, progress)
+    wall = time.perf_counter() - started
+    table = t.standings(results)
+    if args.out:
+        t.write_results(Path(args.out), results, table)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "matches": [r.result | {"seed": r.fixture.seed} for r in results],
+                    "standings": [s.as_dict() for s in table],
+                }
+            )
+        )
+        return EXIT_OK
+    print(t.format_table(t.cross_table(results, names)))
+    print()
+    print(t.format_table(t.standings_rows(table)))
+    print(
+        f"\n{_count(len(results), 'match')} in {wall:.1f} s with {_count(args.workers, 'worker')}"
+    )
+    if args.out:
+        print(f"results written to {args.out}")
+    return EXIT_OK
+
+
 def _schema(args: argparse.Namespace) -> int:
     from .schema import SCHEMA
 
@@ -260,7 +335,13 @@ def _schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"match": _match, "render": _render, "lint": _lint, "schema": _schema}
+COMMANDS = {
+    "match": _match,
+    "render": _render,
+    "lint": _lint,
+    "tournament": _tournament,
+    "schema": _schema,
+}
 
 
 if __name__ == "__main__":  # pragma: no cover

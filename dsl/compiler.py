@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ast as py
 import cmath
+import copy
 import traceback
 from functools import lru_cache
 
@@ -597,7 +598,9 @@ class _Generator:
         ret = py.Return(
             value=py.Tuple(elts=[_name("H"), _name("SP"), _name("K"), message], ctx=py.Load())
         )
-        return self._module(self._prologue(), [*lets, *assign, *dispatch, record, ret])
+        let_statements = {name: stmt for name, stmt in zip(self.checked.let_order, lets)}
+        body = _place_lets([*assign, *dispatch, record, ret], let_statements, set())
+        return self._module(self._prologue(), body)
 
     def _prologue(self) -> list[py.stmt]:
         """Fetch from the percept only what the generated body uses (known once it is built)."""
@@ -608,22 +611,12 @@ class _Generator:
             prologue.append(
                 _assign_stmt("_", _call("_listen", _name("S"), _name("p"), _name("inbox")), 1)
             )
-        sources = {
-            "ball": "complex(*p.ball)",
-            "own_goal": "complex(*p.own_goal)",
-            "opp_goal": "complex(*p.opp_goal)",
-            "position": "complex(*p.position)",
-        }
         for name in sorted(self.used_values):
-            if name in sources:
-                field = name
-                value = _call(
-                    "complex",
-                    py.Starred(
-                        value=py.Attribute(value=_name("p"), attr=field, ctx=py.Load()),
-                        ctx=py.Load(),
-                    ),
-                )
+            if name == "ball":  # the engine's complex form of the sensed vector
+                value = py.Attribute(value=_name("p"), attr="ball_z", ctx=py.Load())
+            elif name in ("own_goal", "opp_goal", "position"):
+                field = py.Attribute(value=_name("p"), attr=name, ctx=py.Load())
+                value = _call("complex", py.Starred(value=field, ctx=py.Load()))
             elif name in ("heading", "time", "can_kick"):
                 value = py.Attribute(value=_name("p"), attr=name, ctx=py.Load())
             elif name == "attack":
@@ -653,9 +646,7 @@ class _Generator:
             prologue.append(
                 _assign_stmt(
                     "T_teammates",
-                    _call(
-                        "_vectors", py.Attribute(value=_name("p"), attr="teammates", ctx=py.Load())
-                    ),
+                    py.Attribute(value=_name("p"), attr="teammates_z", ctx=py.Load()),
                     1,
                 )
             )
@@ -663,9 +654,7 @@ class _Generator:
             prologue.append(
                 _assign_stmt(
                     "T_opponents",
-                    _call(
-                        "_vectors", py.Attribute(value=_name("p"), attr="opponents", ctx=py.Load())
-                    ),
+                    py.Attribute(value=_name("p"), attr="opponents_z", ctx=py.Load()),
                     1,
                 )
             )
@@ -715,6 +704,40 @@ class _Generator:
         return module
 
 
+def _let_names(node: py.AST) -> set[str]:
+    return {n.id[2:] for n in py.walk(node) if isinstance(n, py.Name) and n.id.startswith("L_")}
+
+
+def _place_lets(
+    statements: list[py.stmt], lets: dict[str, py.Assign], available: set[str]
+) -> list[py.stmt]:
+    """Compute each let just before the first statement on each path that needs it.
+
+    Lets are pure, so computing one later (or not at all, on a path that never reads it) changes
+    nothing but the time taken: a behaviour's lets cost nothing while another behaviour runs.
+    `lets` maps names to their assignments, in dependency order.
+    """
+    out: list[py.stmt] = []
+    available = set(available)
+    for statement in statements:
+        own = statement.test if isinstance(statement, py.If) else statement
+        wanted = _let_names(own)
+        closure: set[str] = set()
+        while wanted - closure:  # a let's own inputs come first
+            name = (wanted - closure).pop()
+            closure.add(name)
+            wanted |= _let_names(lets[name].value)
+        for name in lets:  # dependency order
+            if name in closure and name not in available:
+                out.append(copy.deepcopy(lets[name]))
+                available.add(name)
+        if isinstance(statement, py.If):
+            statement.body = _place_lets(statement.body, lets, available)
+            statement.orelse = _place_lets(statement.orelse, lets, available)
+        out.append(statement)
+    return out
+
+
 def _argmin(pairs):
     """The robot with the smallest value; the first on ties; zero for an empty set."""
     best, best_value = 0j, INF
@@ -738,10 +761,6 @@ def _listen(state, percept, inbox):
     state.step = percept.step
     for player, message in inbox.items():
         state.heard[player] = (percept.step, message)
-
-
-def _vectors(pairs):
-    return [complex(x, y) for x, y in pairs]
 
 
 def _clamp_index(value, top):
@@ -769,7 +788,6 @@ _NAMESPACE = {
     "_assign": _assign,
     "_t_align": _t_align,
     "_listen": _listen,
-    "_vectors": _vectors,
     "_phase": cmath.phase,
     "_clamp_index": _clamp_index,
     "_unit": unit_vector,

@@ -196,7 +196,9 @@ class Match:
                 noise = zero_noise
             # rel[i][j]: robot i's noisy vector to robot j (j < count) or to the ball (j == count)
             points = np.array((xs + [bx], ys + [by])).T
-            rel = (points[None, :, :] - points[:count, None, :] + noise).tolist()
+            relative = points[None, :, :] - points[:count, None, :] + noise
+            rel = relative.tolist()
+            rel_z = (relative[:, :, 0] + 1j * relative[:, :, 1]).tolist()
             step_events: list[Event] = []
             inboxes = self._deliver(messages, loss)
             new_messages: list[dict] = [{}, {}]
@@ -217,6 +219,7 @@ class Match:
                 og, tg = own_goal[i], opp_goal[i]
                 kickable = world.can_kick(i)
                 can_kick[i] = kickable
+                row_z = rel_z[i]
                 percept = Percept(
                     k,
                     t,
@@ -235,6 +238,9 @@ class Match:
                     score[s],
                     score[1 - s],
                     rules,
+                    row_z[count],
+                    row_z[start:i] + row_z[i + 1 : start + n],
+                    row_z[other : other + n],
                 )
                 try:
                     command = controllers[i].step(percept, inboxes[i])

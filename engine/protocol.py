@@ -38,6 +38,8 @@ class Percept:
     Vectors are egocentric (from the robot's centre) in the field's global orientation, to the
     centre of each object, with Gaussian noise of standard deviation `rules.noise` on each axis
     for the ball and the other robots; goals are exact because each robot knows where it is.
+    `ball_z`, `teammates_z` and `opponents_z` are the same vectors as complex numbers x + yj,
+    for controllers that do vector arithmetic (the compiled strategies do).
     """
 
     __slots__ = (
@@ -55,6 +57,9 @@ class Percept:
         "opponents",
         "can_kick",
         "just_scored",
+        "ball_z",
+        "teammates_z",
+        "opponents_z",
         "goals_for",
         "goals_against",
         "rules",
@@ -79,6 +84,9 @@ class Percept:
         goals_for: int,
         goals_against: int,
         rules: Rules,
+        ball_z: complex | None = None,
+        teammates_z: Sequence[complex] | None = None,
+        opponents_z: Sequence[complex] | None = None,
     ):
         self.step = step
         self.time = time
@@ -97,6 +105,10 @@ class Percept:
         self.goals_for = goals_for
         self.goals_against = goals_against
         self.rules = rules
+        # the engine passes the complex forms; anyone else gets them derived from the tuples
+        self.ball_z = complex(*ball) if ball_z is None else ball_z
+        self.teammates_z = [complex(*v) for v in teammates] if teammates_z is None else teammates_z
+        self.opponents_z = [complex(*v) for v in opponents] if opponents_z is None else opponents_z
 
 
 Inbox = Mapping[int, Mapping[str, Any]]  # teammate's player number -> its last broadcast

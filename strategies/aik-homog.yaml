@@ -42,17 +42,18 @@ let:
 roles:
   robot:
     select:
-      - when: attacker and not can_kick
-        move: free_direction(kick_position, others, reach=reach)
-        speed: 1
-      - when: attacker and angle_between(free_goal, ball) > pi / 12
-        # as in the original: the negated angle of the free direction (reflected about x)
-        heading: -angle(free_goal)
-        speed: 1
       - when: attacker
-        heading: angle(kick_position)
-        speed: 1
-        kick: true
+        select:
+          - when: not can_kick
+            move: free_direction(kick_position, others, reach=reach)
+            speed: 1
+          - when: angle_between(free_goal, ball) > pi / 12
+            # as in the original: the negated angle of the free direction (reflected about x)
+            heading: -angle(free_goal)
+            speed: 1
+          - heading: angle(kick_position)
+            speed: 1
+            kick: true
       - when: dist(force) < 1
         heading: angle(ball)
         speed: 0
