@@ -238,7 +238,8 @@ def write_results(folder: Path, results: Sequence[Played], table: Sequence[Stand
                 r.steps,
             ]
         )
-        name = f"{r.fixture.index:04d}-{_slug(r.home_team)}-v-{_slug(r.away_team)}-seed{r.fixture.seed}"
+        teams = f"{_slug(r.home_team)}-v-{_slug(r.away_team)}"
+        name = f"{r.fixture.index:04d}-{teams}-seed{r.fixture.seed}"
         _atomic_write(folder / "matches" / f"{name}.json", json.dumps(r.result, indent=1))
     _atomic_write(folder / "matches.csv", buffer.getvalue())
     buffer = io.StringIO()

@@ -179,26 +179,27 @@ class Match:
             self.recorder.start(self._header())
         report_every = max(1, steps // 100)
 
-        zero_noise = np.zeros((count, count + 1, 2))
+        zero_noise = np.zeros((count, count + 1), dtype=complex)
+        spot_distance = rules.kick_spot_distance
+        spot_radius2 = rules.kick_spot_radius**2
+        cos, sin = math.cos, math.sin
         for k in range(steps):
             t = k * dt
             xs, ys, hs = world.x, world.y, world.heading
             bx, by = world.ball_x, world.ball_y
             if sigma > 0.0:
                 if noise_at == _NOISE_BLOCK:
-                    noise_block = self._sense_rng.normal(
-                        0.0, sigma, (_NOISE_BLOCK, count, count + 1, 2)
-                    )
+                    drawn = self._sense_rng.normal(0.0, sigma, (_NOISE_BLOCK, count, count + 1, 2))
+                    noise_block = drawn[..., 0] + 1j * drawn[..., 1]
                     noise_at = 0
                 noise = noise_block[noise_at]
                 noise_at += 1
             else:
                 noise = zero_noise
-            # rel[i][j]: robot i's noisy vector to robot j (j < count) or to the ball (j == count)
-            points = np.array((xs + [bx], ys + [by])).T
-            relative = points[None, :, :] - points[:count, None, :] + noise
-            rel = relative.tolist()
-            rel_z = (relative[:, :, 0] + 1j * relative[:, :, 1]).tolist()
+            # rel[i][j]: robot i's noisy vector to robot j (j < count) or to the ball (j == count),
+            # as complex numbers x + yj
+            points = np.array(xs + [bx]) + 1j * np.array(ys + [by])
+            rel = (points[None, :] - points[:count, None] + noise).tolist()
             step_events: list[Event] = []
             inboxes = self._deliver(messages, loss)
             new_messages: list[dict] = [{}, {}]
@@ -217,9 +218,13 @@ class Match:
                 start = s * n
                 other = n - start
                 og, tg = own_goal[i], opp_goal[i]
-                kickable = world.can_kick(i)
+                # the ball's centre within kick_spot_radius of the spot just ahead of me
+                # (the same arithmetic as World.can_kick, so both always agree)
+                h = hs[i]
+                kx = bx - (x + spot_distance * cos(h))
+                ky = by - (y + spot_distance * sin(h))
+                kickable = kx * kx + ky * ky <= spot_radius2
                 can_kick[i] = kickable
-                row_z = rel_z[i]
                 percept = Percept(
                     k,
                     t,
@@ -238,9 +243,6 @@ class Match:
                     score[s],
                     score[1 - s],
                     rules,
-                    row_z[count],
-                    row_z[start:i] + row_z[i + 1 : start + n],
-                    row_z[other : other + n],
                 )
                 try:
                     command = controllers[i].step(percept, inboxes[i])

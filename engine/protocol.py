@@ -38,8 +38,9 @@ class Percept:
     Vectors are egocentric (from the robot's centre) in the field's global orientation, to the
     centre of each object, with Gaussian noise of standard deviation `rules.noise` on each axis
     for the ball and the other robots; goals are exact because each robot knows where it is.
-    `ball_z`, `teammates_z` and `opponents_z` are the same vectors as complex numbers x + yj,
-    for controllers that do vector arithmetic (the compiled strategies do).
+    `ball`, `teammates` and `opponents` are (x, y) pairs; `ball_z`, `teammates_z` and
+    `opponents_z` are the same vectors as complex numbers x + yj, which is how the engine
+    computes them and how compiled strategies use them. The constructor takes either form.
     """
 
     __slots__ = (
@@ -49,17 +50,14 @@ class Percept:
         "player",
         "position",
         "heading",
-        "ball",
+        "ball_z",
         "own_goal",
         "opp_goal",
-        "teammates",
+        "teammates_z",
         "teammate_players",
-        "opponents",
+        "opponents_z",
         "can_kick",
         "just_scored",
-        "ball_z",
-        "teammates_z",
-        "opponents_z",
         "goals_for",
         "goals_against",
         "rules",
@@ -73,20 +71,17 @@ class Percept:
         player: int,
         position: Vector,
         heading: float,
-        ball: Vector,
+        ball: Vector | complex,
         own_goal: Vector,
         opp_goal: Vector,
-        teammates: Sequence[Vector],
+        teammates: Sequence[Vector] | Sequence[complex],
         teammate_players: Sequence[int],
-        opponents: Sequence[Vector],
+        opponents: Sequence[Vector] | Sequence[complex],
         can_kick: bool,
         just_scored: int,
         goals_for: int,
         goals_against: int,
         rules: Rules,
-        ball_z: complex | None = None,
-        teammates_z: Sequence[complex] | None = None,
-        opponents_z: Sequence[complex] | None = None,
     ):
         self.step = step
         self.time = time
@@ -94,21 +89,35 @@ class Percept:
         self.player = player
         self.position = position
         self.heading = heading
-        self.ball = ball
+        self.ball_z = ball if type(ball) is complex else complex(*ball)
         self.own_goal = own_goal
         self.opp_goal = opp_goal
-        self.teammates = teammates
+        self.teammates_z = _complex_list(teammates)
         self.teammate_players = teammate_players
-        self.opponents = opponents
+        self.opponents_z = _complex_list(opponents)
         self.can_kick = can_kick
         self.just_scored = just_scored
         self.goals_for = goals_for
         self.goals_against = goals_against
         self.rules = rules
-        # the engine passes the complex forms; anyone else gets them derived from the tuples
-        self.ball_z = complex(*ball) if ball_z is None else ball_z
-        self.teammates_z = [complex(*v) for v in teammates] if teammates_z is None else teammates_z
-        self.opponents_z = [complex(*v) for v in opponents] if opponents_z is None else opponents_z
+
+    @property
+    def ball(self) -> tuple[float, float]:
+        return (self.ball_z.real, self.ball_z.imag)
+
+    @property
+    def teammates(self) -> list[tuple[float, float]]:
+        return [(v.real, v.imag) for v in self.teammates_z]
+
+    @property
+    def opponents(self) -> list[tuple[float, float]]:
+        return [(v.real, v.imag) for v in self.opponents_z]
+
+
+def _complex_list(vectors) -> list:
+    if vectors and type(vectors[0]) is complex:
+        return vectors
+    return [complex(*v) for v in vectors]
 
 
 Inbox = Mapping[int, Mapping[str, Any]]  # teammate's player number -> its last broadcast

@@ -186,7 +186,7 @@ class World:
         spot_y = self.y[i] + r.kick_spot_distance * math.sin(h)
         dx = self.ball_x - spot_x
         dy = self.ball_y - spot_y
-        return dx * dx + dy * dy <= r.kick_spot_radius * r.kick_spot_radius
+        return dx * dx + dy * dy <= r.kick_spot_radius**2
 
     # ----------------------------------------------------------------- stepping
 

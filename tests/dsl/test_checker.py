@@ -115,10 +115,13 @@ def test_hysteresis_keeps_the_last_winner_until_beaten_by_the_margin():
 
 def test_unheard_teammates_cannot_win_and_total_silence_falls_back_on_sensing():
     inf = math.inf
-    step = lambda keys, fallback: (
-        ("keys", 0, keys, 1, inf, 0.0, fallback),  # noqa: E731
-        ("rest", 1, None, 10**6, inf, 0.0, None),
-    )
+
+    def step(keys, fallback):
+        return (
+            ("keys", 0, keys, 1, inf, 0.0, fallback),
+            ("rest", 1, None, 10**6, inf, 0.0, None),
+        )
+
     # teammate 1 is silent (maybe failed); teammate 2 bids less than me: 2 wins
     assert _assign(0, (1, 2), step([3.0, inf, 2.0], [0.1, 0.5, 0.9])) == 1
     assert _assign(0, (1, 2), step([3.0, inf, inf], [0.1, 0.5, 0.9])) == 0  # fallback: closest
