@@ -177,11 +177,26 @@ class _Generator:
         self.used_sets: set[str] = set()
         self.loop_depth = 0
         self.tables = 0
+        self.pending: list[py.stmt] | None = None  # where hoisted aggregate loops go
+        self.loops = 0
         self.listens = False  # whether the code reads teammates' broadcasts
         self.player_used = False  # whether a formula reads `player`
         self.known = {**self.s.behaviours, **self.s.roles}
 
     # -------------------------------------------------------------- expressions
+
+    def capture(self, node: tp.Node) -> tuple[list[py.stmt], py.expr]:
+        """An expression, and the statements that must run before it (hoisted aggregates)."""
+        saved, self.pending = self.pending, []
+        try:
+            value = self.expr(node)
+            return self.pending, value
+        finally:
+            self.pending = saved
+
+    def assign_to(self, target: str, node: tp.Node, line: int) -> list[py.stmt]:
+        pre, value = self.capture(node)
+        return [*pre, _assign_stmt(target, value, line)]
 
     def expr(self, node: tp.Node) -> py.expr:
         out = self._expr(node)
@@ -333,46 +348,84 @@ class _Generator:
         return _const(float(default))
 
     def _aggregate(self, fn, bound):
+        """An aggregate, hoisted into a plain loop before the statement that needs it.
+
+        A loop costs a third of a generator expression. The loops reproduce the built-ins
+        exactly: `min`/`max`/argmin keep the first extreme, `any`/`all` stop early, sums add
+        left to right. Aggregates are pure, so computing one that a short-circuit would have
+        skipped changes only the time taken.
+        """
         robots = bound["robots"]
         set_name = self.checked.sets[id(robots)]
         self.used_sets.add(set_name)
         per_robot = next(p for p in fn.params if p.per_robot)
         depth = self.loop_depth
         self.loop_depth += 1
-        inner = (
-            self.expr(bound[per_robot.name])
-            if per_robot.name in bound
-            else self._default(per_robot.default)
-        )
+        if per_robot.name in bound:
+            inner_pre, inner = self.capture(bound[per_robot.name])
+        else:
+            inner_pre, inner = [], self._default(per_robot.default)
         self.loop_depth -= 1
-        loop = py.comprehension(
+        self.loops += 1
+        acc, value, best = f"_a{self.loops}", f"_v{self.loops}", f"_b{self.loops}"
+        kind = fn.aggregate
+        before: list[py.stmt] = []
+        body: list[py.stmt] = list(inner_pre)
+        after: list[py.stmt] = []
+
+        def assign(name, expr):
+            return py.Assign(targets=[_store(name)], value=expr)
+
+        def is_none(name):
+            return py.Compare(left=_name(name), ops=[py.Is()], comparators=[_const(None)])
+
+        if kind == "count":
+            before.append(assign(acc, _const(0.0)))
+            body.append(
+                py.If(
+                    test=inner,
+                    body=[py.AugAssign(target=_store(acc), op=py.Add(), value=_const(1.0))],
+                    orelse=[],
+                )
+            )
+        elif kind in ("any", "all"):
+            found = kind == "any"
+            before.append(assign(acc, _const(not found)))
+            test = inner if found else py.UnaryOp(op=py.Not(), operand=inner)
+            body.append(py.If(test=test, body=[assign(acc, _const(found)), py.Break()], orelse=[]))
+        elif kind in ("min", "max", "argmin", "argmax"):
+            better = py.Lt() if kind in ("min", "argmin") else py.Gt()
+            keep = best if kind.startswith("arg") else acc
+            before.append(assign(keep, _const(None)))
+            if kind.startswith("arg"):
+                before.append(assign(acc, _const(0j)))
+            body.append(assign(value, inner))
+            update = [assign(keep, _name(value))]
+            if kind.startswith("arg"):
+                update.append(assign(acc, _name(f"it{depth}")))
+            test = py.BoolOp(
+                op=py.Or(),
+                values=[
+                    is_none(keep),
+                    py.Compare(left=_name(value), ops=[better], comparators=[_name(keep)]),
+                ],
+            )
+            body.append(py.If(test=test, body=update, orelse=[]))
+            if not kind.startswith("arg"):
+                empty = _const(INF if kind == "min" else -INF)
+                after.append(py.If(test=is_none(acc), body=[assign(acc, empty)], orelse=[]))
+        else:  # sum
+            vector = self.checked.types.get(id(bound[per_robot.name])) in (VECTOR, "robot")
+            before.append(assign(acc, _const(0j if vector else 0.0)))
+            body.append(py.AugAssign(target=_store(acc), op=py.Add(), value=inner))
+        loop = py.For(
             target=py.Tuple(elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()),
             iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
-            ifs=[],
-            is_async=0,
+            body=body,
+            orelse=[],
         )
-        kind = fn.aggregate
-        if kind == "count":
-            loop.ifs = [inner]
-            return _call("sum", py.GeneratorExp(elt=_const(1.0), generators=[loop]), _const(0.0))
-        generator = py.GeneratorExp(elt=inner, generators=[loop])
-        if kind in ("any", "all"):
-            return _call(kind, generator)
-        if kind in ("argmin", "argmax"):
-            pairs = py.GeneratorExp(
-                elt=py.Tuple(elts=[inner, _name(f"it{depth}")], ctx=py.Load()), generators=[loop]
-            )
-            return _call(f"_{kind}", pairs)
-        if kind == "min":
-            return _call("min", generator, default=_const(INF))
-        if kind == "max":
-            return _call("max", generator, default=_const(-INF))
-        start = (
-            _const(0j)
-            if self.checked.types.get(id(bound[per_robot.name])) in (VECTOR, "robot")
-            else _const(0.0)
-        )
-        return _call("sum", generator, start)
+        self.pending.extend([*before, loop, *after])
+        return _name(acc)
 
     # -------------------------------------------------------------- behaviours
 
@@ -382,9 +435,9 @@ class _Generator:
         body = self._composite(b)
         # `speed` and `kick` beside use/select/table override what the chosen behaviour says
         if b.speed is not None:
-            body.append(_assign_stmt("SP", self.expr(b.speed.node), b.speed.origin.line))
+            body += self.assign_to("SP", b.speed.node, b.speed.origin.line)
         if b.kick is not None:
-            body.append(_assign_stmt("K", self.expr(b.kick.node), b.kick.origin.line))
+            body += self.assign_to("K", b.kick.node, b.kick.origin.line)
         return body
 
     def _composite(self, b: Behaviour) -> list[py.stmt]:
@@ -395,9 +448,8 @@ class _Generator:
         index_name = f"IDX{self.tables}"
         self.tables += 1
         line = b.table_state.origin.line
-        index = _call(
-            "_clamp_index", self.expr(b.table_state.node), _const(len(b.table_actions) - 1)
-        )
+        pre, state = self.capture(b.table_state.node)
+        index = _call("_clamp_index", state, _const(len(b.table_actions) - 1))
         chain: list[py.stmt] = self.behaviour(self.known[b.table_actions[-1].name])
         for i in range(len(b.table_actions) - 2, -1, -1):
             test = py.Compare(left=_name(index_name), ops=[py.Eq()], comparators=[_const(i)])
@@ -408,7 +460,7 @@ class _Generator:
                     orelse=chain,
                 )
             ]
-        return [_assign_stmt(index_name, index, line), *chain]
+        return [*pre, _assign_stmt(index_name, index, line), *chain]
 
     def _select(self, cases) -> list[py.stmt]:
         (when, case), rest = cases[0], cases[1:]
@@ -416,9 +468,10 @@ class _Generator:
         if when is None:
             return body
         orelse = self._select(rest) if rest else self._idle()
-        node = py.If(test=self.expr(when.node), body=body, orelse=orelse)
+        pre, test = self.capture(when.node)
+        node = py.If(test=test, body=body, orelse=orelse)
         node.lineno = when.origin.line
-        return [node]
+        return [*pre, node]
 
     def _idle(self) -> list[py.stmt]:
         self.used_values.add("heading")
@@ -433,24 +486,27 @@ class _Generator:
         self.used_values.add("heading")
         if b.move is not None:
             line = b.move.origin.line
-            out.append(_assign_stmt("M", self.expr(b.move.node), line))
+            out += self.assign_to("M", b.move.node, line)
             heading = py.IfExp(
                 test=_name("M"), body=_call("_phase", _name("M")), orelse=_name("V_heading")
             )
             out.append(_assign_stmt("H", heading, line))
-            speed = (
-                self.expr(b.speed.node)
-                if b.speed is not None
-                else _call("min", _const(1.0), _call("abs", _name("M")))
-            )
-            out.append(_assign_stmt("SP", speed, (b.speed or b.move).origin.line))
+            if b.speed is not None:
+                out += self.assign_to("SP", b.speed.node, b.speed.origin.line)
+            else:
+                speed = _call("min", _const(1.0), _call("abs", _name("M")))
+                out.append(_assign_stmt("SP", speed, line))
         else:
             assert b.heading is not None
-            out.append(_assign_stmt("H", self.expr(b.heading.node), b.heading.origin.line))
-            speed = self.expr(b.speed.node) if b.speed is not None else _const(1.0)
-            out.append(_assign_stmt("SP", speed, (b.speed or b.heading).origin.line))
-        kick = self.expr(b.kick.node) if b.kick is not None else _const(False)
-        out.append(_assign_stmt("K", kick, b.kick.origin.line if b.kick else b.place.line))
+            out += self.assign_to("H", b.heading.node, b.heading.origin.line)
+            if b.speed is not None:
+                out += self.assign_to("SP", b.speed.node, b.speed.origin.line)
+            else:
+                out.append(_assign_stmt("SP", _const(1.0), b.heading.origin.line))
+        if b.kick is not None:
+            out += self.assign_to("K", b.kick.node, b.kick.origin.line)
+        else:
+            out.append(_assign_stmt("K", _const(False), b.place.line))
         return out
 
     # -------------------------------------------------------------- assignment
@@ -531,8 +587,15 @@ class _Generator:
             if step.count is not None
             else (1 if step.mode in ("closest", "lowest") else 10**6)
         )
-        below = self.expr(step.below.node) if step.below is not None else _const(INF)
-        margin = self.expr(step.hysteresis.node) if step.hysteresis is not None else _const(0.0)
+        below = margin = None
+        if step.below is not None:
+            pre, below = self.capture(step.below.node)
+            body += pre
+        if step.hysteresis is not None:
+            pre, margin = self.capture(step.hysteresis.node)
+            body += pre
+        below = below or _const(INF)
+        margin = margin or _const(0.0)
         if step.mode == "player":
             kind, data = "players", py.Tuple(elts=[_const(q) for q in step.players], ctx=py.Load())
         elif step.mode == "rest":
@@ -551,7 +614,7 @@ class _Generator:
     def _distances(self, local: str, point: Formula, body: list[py.stmt]) -> py.expr:
         """[my distance to a point, each teammate's distance to it, by sensing]."""
         self.used_sets.add("teammates")
-        body.append(_assign_stmt(local, self.expr(point.node), point.origin.line))
+        body += self.assign_to(local, point.node, point.origin.line)
         mates = py.ListComp(
             elt=_call("abs", py.BinOp(left=_name(local), op=py.Sub(), right=_name("m"))),
             generators=[
@@ -567,18 +630,17 @@ class _Generator:
     def function(self, lets_only: bool = False) -> py.Module:
         """`step(p, inbox, S, C_attack)`: a command; with `lets_only`, a dict of every let."""
         s = self.s
-        lets: list[py.stmt] = []
+        lets: list[list[py.stmt]] = []
         for name in self.checked.let_order:
             let = s.lets[name]
-            lets.append(
-                _assign_stmt(f"L_{name}", self.expr(let.formula.node), let.formula.origin.line)
-            )
+            lets.append(self.assign_to(f"L_{name}", let.formula.node, let.formula.origin.line))
         if lets_only:
             values = py.Dict(
                 keys=[_const(n) for n in self.checked.let_order],
                 values=[_name(f"L_{n}") for n in self.checked.let_order],
             )
-            return self._module(self._prologue(), [*lets, py.Return(value=values)])
+            flat = [statement for statements in lets for statement in statements]
+            return self._module(self._prologue(), [*flat, py.Return(value=values)])
         assign = self.assignment()
         roles = list(s.roles.values())
         dispatch: list[py.stmt] = self.behaviour(roles[-1])
@@ -709,13 +771,13 @@ def _let_names(node: py.AST) -> set[str]:
 
 
 def _place_lets(
-    statements: list[py.stmt], lets: dict[str, py.Assign], available: set[str]
+    statements: list[py.stmt], lets: dict[str, list[py.stmt]], available: set[str]
 ) -> list[py.stmt]:
     """Compute each let just before the first statement on each path that needs it.
 
     Lets are pure, so computing one later (or not at all, on a path that never reads it) changes
     nothing but the time taken: a behaviour's lets cost nothing while another behaviour runs.
-    `lets` maps names to their assignments, in dependency order.
+    `lets` maps names to the statements that compute them, in dependency order.
     """
     out: list[py.stmt] = []
     available = set(available)
@@ -726,10 +788,11 @@ def _place_lets(
         while wanted - closure:  # a let's own inputs come first
             name = (wanted - closure).pop()
             closure.add(name)
-            wanted |= _let_names(lets[name].value)
+            for part in lets[name]:
+                wanted |= _let_names(part)
         for name in lets:  # dependency order
             if name in closure and name not in available:
-                out.append(copy.deepcopy(lets[name]))
+                out.extend(copy.deepcopy(lets[name]))
                 available.add(name)
         if isinstance(statement, py.If):
             statement.body = _place_lets(statement.body, lets, available)
