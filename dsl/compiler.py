@@ -919,6 +919,16 @@ class CompiledTeam:
         self.path = checked.strategy.path
 
     def controllers(self, side: str, rules: Rules, rng: np.random.Generator):
+        for step in self.checked.strategy.assign:
+            missing = [q for q in step.players if q >= rules.team_size]
+            if missing:
+                place = step.players_place or step.place
+                raise CompileError(
+                    f"the strategy gives `{step.role.name}` to player {missing[0]}, but these "
+                    f"rules field {rules.team_size} robots a side (players 0 to "
+                    f"{rules.team_size - 1})",
+                    place,
+                )
         fn = _compiled(self, rules)
         memory_steps = round(self.checked.strategy.memory / rules.step)
         attack = 1.0 if side == "west" else -1.0

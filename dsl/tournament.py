@@ -15,7 +15,6 @@ import json
 import os
 import tempfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -84,6 +83,13 @@ class Serial:
             yield play_fixture(fixture)
 
 
+def _ignore_interrupts() -> None:
+    """In a worker: Ctrl-C is the parent's to handle, so it can cancel cleanly."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class LocalPool:
     """Plays in `workers` processes on this machine."""
 
@@ -94,8 +100,18 @@ class LocalPool:
         if self.workers <= 1 or len(fixtures) <= 1:
             yield from Serial().map(fixtures)
             return
-        with ProcessPoolExecutor(max_workers=self.workers) as pool:
-            yield from pool.map(play_fixture, fixtures, chunksize=1)
+        import multiprocessing
+
+        pool = multiprocessing.Pool(self.workers, initializer=_ignore_interrupts)
+        try:
+            yield from pool.imap(play_fixture, fixtures, chunksize=1)
+        except BaseException:
+            pool.terminate()  # Ctrl-C or a failure: stop the workers now, matches and all
+            raise
+        else:
+            pool.close()
+        finally:
+            pool.join()
 
 
 def fixtures(teams: Sequence[str], seeds: int, both_sides: bool, rules: Rules) -> list[Fixture]:

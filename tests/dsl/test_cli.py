@@ -152,3 +152,18 @@ def test_schema_is_json(capsys):
     schema = json.loads(capsys.readouterr().out)
     assert schema["title"] == "teamplay strategy file"
     assert "roles" in schema["properties"]
+
+
+def test_a_team_naming_players_the_rules_do_not_field_is_refused(tmp_path, capsys):
+    rules = tmp_path / "three.yaml"
+    rules.write_text(
+        "kickoff_positions: [[1.2, 0], [0.5, 0], [0.15, 0]]\n"
+        "receiving_positions: [[1.2, 0], [0.5, 0.25], [0.5, -0.25]]\n"
+    )
+    assert main(["match", "static", "go-to-ball", "--rules", str(rules), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "static.yaml:10:24: the strategy gives `attacker` to player 3" in err
+    assert (
+        main(["match", "riy", "go-to-ball", "--rules", str(rules), "--duration", "3", "--quiet"])
+        == 0
+    )  # dynamic roles adapt to three robots

@@ -109,3 +109,40 @@ def test_tournament_json(capsys):
 def test_tournament_needs_two_teams(capsys):
     assert main(["tournament", "go-to-ball", "go-to-ball"]) == 2
     assert "at least two different teams" in capsys.readouterr().err
+
+
+def test_ctrl_c_stops_a_tournament_at_once_without_a_traceback():
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    command = [
+        sys.executable,
+        "-m",
+        "teamplay.dsl.cli",
+        "tournament",
+        "aik-homog",
+        "schema-new-hetero",
+        "--seeds",
+        "8",
+        "--workers",
+        "2",
+        "--quiet",
+    ]
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
+    )
+    time.sleep(2.0)
+    started = time.perf_counter()
+    os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C sends: the whole group
+    try:
+        _, err = process.communicate(timeout=30)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    assert process.returncode == 130
+    assert "interrupted" in err.decode()
+    assert "Traceback" not in err.decode()
+    assert time.perf_counter() - started < 10  # 8 full matches would take much longer
