@@ -325,6 +325,12 @@ class _Generator:
             return _call("_clearance", a[0], a[1], _const(r.robot_radius), _const(r.field_length))
         if name == "closest":
             return _call("_closest", a[0], a[1])
+        if name == "cell":
+            self.used_values.add("position")
+            where = py.BinOp(left=_name("V_position"), op=py.Add(), right=a[0])
+            return _call(
+                "_cell", where, _name("C_attack"), _const(r.half_length), _const(r.half_width)
+            )
         if name == "free_direction":
             return _call("_free_direction", *a, _const(r.robot_radius))
         if name == "avoid":
@@ -845,6 +851,7 @@ _NAMESPACE = {
     "_clearance": RUNTIME["clearance"],
     "_closest": RUNTIME["closest"],
     "_free_direction": RUNTIME["free_direction"],
+    "_cell": RUNTIME["cell"],
     "_argmin": _argmin,
     "_argmax": _argmax,
     "_heard": _heard,

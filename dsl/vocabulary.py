@@ -279,6 +279,16 @@ def _free_direction(
     return cmath.rect(length, bearing + turn)
 
 
+def _cell(point: complex, attack: float, half_length: float, half_width: float) -> float:
+    """The paper's 12-cell grid, seen from the attacking side: 4·row + column."""
+    x, y = point.real * attack, point.imag * attack  # the east team's field turned 180°
+    column = math.floor((x + half_length) / (half_length / 2))  # 4 sections of the length
+    row = math.floor((y + half_width) / (2 * half_width / 3))  # 3 bands of the width
+    column = 0 if column < 0 else 3 if column > 3 else column
+    row = 0 if row < 0 else 2 if row > 2 else row
+    return float(4 * row + column)
+
+
 def _closest(robots: list, to: complex) -> complex:
     best, best_d = 0j, INF
     for r in robots:
@@ -468,6 +478,16 @@ _function(
     "asin(clearance/d) of its bearing, ±99° when touching; blocked arcs merge).",
 )
 _function(
+    "cell",
+    [_p("point", V)],
+    N,
+    None,
+    "The paper's grid (its Fig. 5): the number, 0 to 11, of the cell that holds the point. "
+    "Columns 0-3 run from our end to theirs (backward, two midfield sections, forward), rows "
+    "0-2 from the right wing to the left as seen attacking; cell = 4·row + column, the same "
+    "from either end of the field. `count(opponents, cell(it) == 5)` counts a cell.",
+)
+_function(
     "closest",
     [_p("robots", R), _p("to", V, "me")],
     V,
@@ -555,6 +575,7 @@ RUNTIME = {
     "clearance": _clearance,
     "closest": _closest,
     "free_direction": _free_direction,
+    "cell": _cell,
     "INF": INF,
 }
 

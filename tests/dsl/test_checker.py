@@ -192,3 +192,54 @@ def test_lowest_of_is_the_argmin_and_others_holds_everyone(tmp_path):
         assert got["near"] == min(opponents, key=lambda o: abs(o - ball))
         assert got["far"] == max((complex(*m) for m in p.teammates), key=abs)
         assert got["n"] == 9.0
+
+
+def test_the_grid_has_twelve_cells_the_same_from_either_end(tmp_path):
+    path = tmp_path / "t.yaml"
+    path.write_text(
+        "team: T\nlet:\n  here: cell(me)\n  ball_cell: cell(ball)\n"
+        "  crowd: count(opponents, cell(it) == ball_cell)\n"
+        "roles:\n  r:\n    move: toward(ball)\n    speed: here + crowd\n"
+        "assign:\n  - r: {rest: true}\n"
+    )
+    team = compile_file(path)
+    rules = Rules()
+
+    def percept_at(side, x, y):
+        goal = rules.goal_point(side)
+        other = rules.goal_point("east" if side == "west" else "west")
+        return Percept(
+            0,
+            0.0,
+            side,
+            1,
+            (x, y),
+            0.0,
+            (0.0, 0.0),
+            (goal[0] - x, goal[1] - y),
+            (other[0] - x, other[1] - y),
+            [(1.0, 0.0)] * 4,
+            (0, 2, 3, 4),
+            [(0.01, 0.0)] * 5,
+            False,
+            0,
+            0,
+            0,
+            rules,
+        )
+
+    west, east = let_function(team, rules, "west"), let_function(team, rules, "east")
+    # attacking east: our corner on the right wing is cell 0, theirs on the left wing 11
+    assert west(percept_at("west", -1.2, -0.7))["here"] == 0.0
+    assert west(percept_at("west", 1.2, 0.7))["here"] == 11.0
+    assert west(percept_at("west", 0.3, 0.0))["here"] == 6.0  # centre band, forward midfield
+    # the east team sees the field turned round: the same cells from its own end
+    assert east(percept_at("east", 1.2, 0.7))["here"] == 0.0
+    assert east(percept_at("east", -1.2, -0.7))["here"] == 11.0
+    cells = {
+        west(percept_at("west", x, y))["here"]
+        for x in (-1.0, -0.3, 0.3, 1.0)
+        for y in (-0.5, 0.0, 0.5)
+    }
+    assert cells == {float(c) for c in range(12)}
+    assert west(percept_at("west", 0.3, 0.0))["crowd"] == 5.0  # all opponents in my cell
