@@ -247,25 +247,12 @@ class _Checker:
         for step in s.assign:
             if step.mode == "optimal":
                 for role, cost in step.optimal:
-                    if role.name not in s.roles:
-                        self.report(
-                            "TP108",
-                            f"no role named `{role.name}`",
-                            role.span,
-                            _did_you_mean(role.name, s.roles),
-                        )
+                    self._role(role)
                     assigned.add(role.name)
                     self._broadcast_let(cost, "optimal")
                 continue
-            role = step.role
-            if role.name not in s.roles:
-                self.report(
-                    "TP108",
-                    f"no role named `{role.name}`",
-                    role.span,
-                    _did_you_mean(role.name, s.roles),
-                )
-            assigned.add(role.name)
+            self._role(step.role)
+            assigned.add(step.role.name)
             for number in step.players:
                 if not 0 <= number < self.team_size:
                     self.report(
@@ -288,6 +275,16 @@ class _Checker:
                 self.report(
                     "TP109", f"role `{name}` is never assigned", Span.at(role.place, len(name))
                 )
+
+    def _role(self, ref) -> None:
+        """TP108 when an assignment step names a role that is not defined."""
+        if ref.name not in self.s.roles:
+            self.report(
+                "TP108",
+                f"no role named `{ref.name}`",
+                ref.span,
+                _did_you_mean(ref.name, self.s.roles),
+            )
 
     def _broadcast_let(self, ref, step: str) -> None:
         """A let that an assignment step compares across teammates: it must be broadcast."""

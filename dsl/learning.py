@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 import zipfile
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
@@ -26,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from teamplay.engine.errors import Place, TeamplayError
+from teamplay.engine.files import atomic_output
 
 FORMAT = "teamplay-model"
 VERSION = 1
@@ -285,20 +284,11 @@ class QLambda:
 
     def save(self, path: str | Path) -> None:
         """Write weights and index table atomically (a crash never leaves half a model)."""
-        path = Path(path)
-        fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".npz", dir=path.parent)
-        os.close(fd)
-        try:
-            used = max(self.table.indices.values(), default=-1) + 1
-            keep = self.weights.size if self.table.overflowed else used
-            np.savez_compressed(
-                temp,
-                weights=self.weights[:keep],
-                meta=np.array(json.dumps(self.state_dict(), sort_keys=True)),
-            )
-            os.replace(temp, path)
-        finally:
-            Path(temp).unlink(missing_ok=True)
+        used = max(self.table.indices.values(), default=-1) + 1
+        keep = self.weights.size if self.table.overflowed else used
+        meta = np.array(json.dumps(self.state_dict(), sort_keys=True))
+        with atomic_output(path, suffix=".npz") as temp:
+            np.savez_compressed(temp, weights=self.weights[:keep], meta=meta)
 
     @classmethod
     def load(cls, path: str | Path, seed: int = 0) -> QLambda:

@@ -168,6 +168,18 @@ def _split_formula(key: object) -> bool:
     return isinstance(key, str) and not key.isidentifier()
 
 
+def _unknown_key_hint(key: object, allowed, kind: str) -> str:
+    """What to say about a key that is not one of `allowed`: the likely cause first."""
+    import difflib
+
+    if _split_formula(key):
+        return _FLOW_HINT
+    close = difflib.get_close_matches(str(key), list(allowed), n=1)
+    if close:
+        return f"did you mean `{close[0]}`?"
+    return f"{kind} has {', '.join(sorted(allowed))}"
+
+
 class _Loader:
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
@@ -237,21 +249,20 @@ class _Loader:
 
     # -------------------------------------------------------------- sections
 
-    def merge(self, data: YamlMap, s: Strategy, is_root: bool) -> None:
-        import difflib
-
-        for key in data:
-            if key not in TOP_LEVEL:
-                close = difflib.get_close_matches(str(key), TOP_LEVEL, n=1)
+    def unknown_keys(self, mapping: YamlMap, allowed, message: str, kind: str) -> None:
+        """TP002 for every key of `mapping` not in `allowed`; `message` names the key `{}`."""
+        for key in mapping:
+            if key not in allowed:
                 self.report(
                     "TP002",
-                    f"unknown section `{key}`",
-                    data.key_place(key),
+                    message.format(key),
+                    mapping.key_place(key),
                     len(str(key)),
-                    f"did you mean `{close[0]}`?"
-                    if close
-                    else f"sections are: {', '.join(TOP_LEVEL)}",
+                    _unknown_key_hint(key, allowed, kind),
                 )
+
+    def merge(self, data: YamlMap, s: Strategy, is_root: bool) -> None:
+        self.unknown_keys(data, TOP_LEVEL, "unknown section `{}`", "a strategy file")
         if "team" in data:
             if isinstance(data["team"], str) and data["team"].strip():
                 s.team = data["team"].strip()
@@ -356,20 +367,7 @@ class _Loader:
                 "TP002", f"param `{name}` must be a number or {{value, range, unit}}", vplace
             )
             return None
-        for key in value:
-            if key not in PARAM_KEYS:
-                hint = (
-                    _FLOW_HINT
-                    if _split_formula(key)
-                    else f"a param has {', '.join(sorted(PARAM_KEYS))}"
-                )
-                self.report(
-                    "TP002",
-                    f"unknown field `{key}` in param `{name}`",
-                    value.key_place(key),
-                    len(str(key)),
-                    hint,
-                )
+        self.unknown_keys(value, PARAM_KEYS, f"unknown field `{{}}` in param `{name}`", "a param")
         number = value.get("value")
         if isinstance(number, bool) or not isinstance(number, int | float):
             self.report("TP002", f"param `{name}` needs a numeric `value`", value.place)
@@ -425,25 +423,12 @@ class _Loader:
                 where,
             )
             return None
-        for k in value:
-            if k not in BEHAVIOUR_KEYS and k != "when":
-                import difflib
-
-                close = difflib.get_close_matches(str(k), BEHAVIOUR_KEYS, n=1)
-                hint = (
-                    _FLOW_HINT
-                    if _split_formula(k)
-                    else f"did you mean `{close[0]}`?"
-                    if close
-                    else f"a behaviour has {', '.join(BEHAVIOUR_KEYS)}"
-                )
-                self.report(
-                    "TP002",
-                    f"unknown field `{k}` in behaviour `{name}`",
-                    value.key_place(k),
-                    len(str(k)),
-                    hint,
-                )
+        self.unknown_keys(
+            value,
+            {*BEHAVIOUR_KEYS, "when"},
+            f"unknown field `{{}}` in behaviour `{name}`",
+            "a behaviour",
+        )
         for k in ("move", "heading", "speed", "kick"):
             if k in value:
                 setattr(b, k, self.formula(value, k, f"`{k}` of `{name}`"))
@@ -561,20 +546,7 @@ class _Loader:
                     item.value_place(role),
                 )
                 continue
-            for k in how:
-                if k not in ASSIGN_KEYS:
-                    hint = (
-                        _FLOW_HINT
-                        if _split_formula(k)
-                        else f"a step has {', '.join(sorted(ASSIGN_KEYS))}"
-                    )
-                    self.report(
-                        "TP002",
-                        f"unknown field `{k}` in assign step",
-                        how.key_place(k),
-                        len(str(k)),
-                        hint,
-                    )
+            self.unknown_keys(how, ASSIGN_KEYS, "unknown field `{}` in assign step", "a step")
             modes = [m for m in ASSIGN_MODES if m in how]
             if len(modes) != 1:
                 self.report(

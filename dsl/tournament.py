@@ -12,14 +12,13 @@ import csv
 import io
 import itertools
 import json
-import os
-import tempfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, Protocol
 
+from teamplay.engine.files import write_text_atomically
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Fault, Rules
 
@@ -221,16 +220,6 @@ def standings_rows(table: Sequence[Standing]) -> list[list[Any]]:
     return rows
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
-            handle.write(text)
-        os.replace(temp, path)
-    finally:
-        Path(temp).unlink(missing_ok=True)
-
-
 def _slug(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "-" for c in name)
 
@@ -256,14 +245,16 @@ def write_results(folder: Path, results: Sequence[Played], table: Sequence[Stand
         )
         teams = f"{_slug(r.home_team)}-v-{_slug(r.away_team)}"
         name = f"{r.fixture.index:04d}-{teams}-seed{r.fixture.seed}"
-        _atomic_write(folder / "matches" / f"{name}.json", json.dumps(r.result, indent=1))
-    _atomic_write(folder / "matches.csv", buffer.getvalue())
+        write_text_atomically(folder / "matches" / f"{name}.json", json.dumps(r.result, indent=1))
+    write_text_atomically(folder / "matches.csv", buffer.getvalue())
     buffer = io.StringIO()
     writer = csv.writer(buffer)
     for row in standings_rows(table):
         writer.writerow(row)
-    _atomic_write(folder / "standings.csv", buffer.getvalue())
-    _atomic_write(folder / "standings.json", json.dumps([s.as_dict() for s in table], indent=1))
+    write_text_atomically(folder / "standings.csv", buffer.getvalue())
+    write_text_atomically(
+        folder / "standings.json", json.dumps([s.as_dict() for s in table], indent=1)
+    )
 
 
 def run(

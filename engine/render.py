@@ -6,11 +6,10 @@ The engine never imports this module; the command line does, when asked to rende
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 from .errors import TeamplayError
+from .files import atomic_output
 from .replay import Replay
 
 TEAM_COLOURS = {"west": (40, 90, 220), "east": (220, 60, 40)}
@@ -131,10 +130,7 @@ def save_gif(
     images = [painter.paint(f) for f in frames_of(replay, every, start, end)]
     if not images:
         raise TeamplayError("no frames in that time range")
-    out = Path(out)
-    fd, temp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".gif", dir=out.parent)
-    os.close(fd)
-    try:
+    with atomic_output(out, suffix=".gif") as temp:
         images[0].save(
             temp,
             format="GIF",
@@ -144,9 +140,6 @@ def save_gif(
             loop=0,
             optimize=False,
         )
-        os.replace(temp, out)
-    finally:
-        Path(temp).unlink(missing_ok=True)
     return len(images)
 
 

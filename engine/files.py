@@ -1,0 +1,31 @@
+"""Writing files so that nothing a user made is ever left half-written."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+
+@contextmanager
+def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
+    """Yield a temporary name beside `path`; on success it replaces `path` in one step.
+
+    On any failure (or Ctrl-C) the temporary file is removed and `path` is untouched.
+    `suffix` helps writers that choose the format by the name's ending.
+    """
+    path = Path(path)
+    fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        yield temp
+        os.replace(temp, path)
+    finally:
+        Path(temp).unlink(missing_ok=True)
+
+
+def write_text_atomically(path: str | Path, text: str) -> None:
+    with atomic_output(path) as temp, open(temp, "w", encoding="utf-8", newline="") as handle:
+        handle.write(text)
