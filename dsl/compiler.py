@@ -24,7 +24,7 @@ from teamplay.engine.rules import Rules
 from . import ast as tp
 from .checker import Checked
 from .loader import AssignStep, Behaviour, Formula
-from .vocabulary import FUNCTIONS, INF, ROBOTS, RUNTIME, VALUES, VECTOR, unit_vector, wrap
+from .vocabulary import FUNCTIONS, INF, ROBOTS, RUNTIME, VALUES, VECTOR, wrap
 
 
 class StrategyRuntimeError(TeamplayError):
@@ -807,25 +807,6 @@ def _place_lets(
     return out
 
 
-def _argmin(pairs):
-    """The robot with the smallest value; the first on ties; zero for an empty set."""
-    best, best_value = 0j, INF
-    found = False
-    for value, robot in pairs:
-        if not found or value < best_value:
-            best, best_value, found = robot, value, True
-    return best
-
-
-def _argmax(pairs):
-    best, best_value = 0j, -INF
-    found = False
-    for value, robot in pairs:
-        if not found or value > best_value:
-            best, best_value, found = robot, value, True
-    return best
-
-
 def _listen(state, percept, inbox):
     state.step = percept.step
     for player, message in inbox.items():
@@ -852,15 +833,12 @@ _NAMESPACE = {
     "_closest": RUNTIME["closest"],
     "_free_direction": RUNTIME["free_direction"],
     "_cell": RUNTIME["cell"],
-    "_argmin": _argmin,
-    "_argmax": _argmax,
     "_heard": _heard,
     "_assign": _assign,
     "_t_align": _t_align,
     "_listen": _listen,
     "_phase": cmath.phase,
     "_clamp_index": _clamp_index,
-    "_unit": unit_vector,
     "__builtins__": {
         "complex": complex,
         "abs": abs,
