@@ -23,6 +23,7 @@ from .rules import SIDES, Fault, Rules
 from .world import World
 
 _NO_MESSAGES: dict = {}
+_COMMAND_HINT = " (a controller returns Command(heading, speed, kick, message))"
 _NOISE_BLOCK = 64  # steps of sensing noise drawn per call to the generator
 
 
@@ -168,6 +169,7 @@ class Match:
         last_toucher = -1
         touching = [False] * count
         faulted = [False] * count
+        muted = [False] * count
 
         world.place_formation(rules.first_kickoff)
         events.append(Event(0, 0.0, "kickoff", side=rules.first_kickoff))
@@ -247,10 +249,12 @@ class Match:
                 try:
                     command = controllers[i].step(percept, inboxes[i])
                     heading, speed, kick, message = command
+                    heading, speed = float(heading), float(speed)
                 except Exception as exc:
                     raise ControllerError(
                         f"{self.teams[s].name}, player {players[i]}, step {k}: "
                         f"{type(exc).__name__}: {exc}"
+                        + ("" if isinstance(exc, ControllerError) else _COMMAND_HINT)
                     ) from exc
                 if not speed > 0.0:  # also catches NaN
                     speed = 0.0
@@ -259,8 +263,14 @@ class Match:
                 if heading != heading or heading in (math.inf, -math.inf):
                     heading = hs[i]
                 headings[i], speeds[i], kicks[i] = heading, speed, bool(kick)
-                if message is not None and k < mute_at[i]:
-                    new_messages[s][players[i]] = message
+                if k < mute_at[i]:
+                    if message is not None:
+                        new_messages[s][players[i]] = message
+                elif not muted[i]:
+                    muted[i] = True
+                    step_events.append(
+                        Event(k, t, "fault", sides[i], players[i], {"fault": "mute"})
+                    )
             just_scored = [0, 0]
 
             for i in range(count):

@@ -88,3 +88,37 @@ def test_same_seed_same_percepts_different_seed_different():
         ).run()
     assert a == b
     assert a != c
+
+
+def test_a_muted_robot_is_not_heard_after_its_fault():
+    from teamplay.engine.rules import Fault
+
+    heard = []
+
+    def talker(player, p, inbox):
+        if player == 1:
+            heard.append((p.step, sorted(inbox)))
+        return Command(p.heading, 0.0, False, {"x": 1.0})
+
+    result = Match(
+        scripted("w", talker),
+        still(),
+        rules=Rules(duration=2),
+        faults=[Fault("home", 2, 1.0, "mute")],
+    ).run()
+    assert [(e.player, e.time, e.data) for e in result.events if e.kind == "fault"] == [
+        (2, 1.0, {"fault": "mute"})
+    ]
+    assert heard[10][1] == [0, 2, 3, 4]
+    assert heard[30][1] == [0, 3, 4]
+
+
+@pytest.mark.parametrize("bad", [None, (0.0,), (0.0, None), ("north", 1.0), (1j, 1.0)])
+def test_a_controller_returning_garbage_is_a_controller_error(bad):
+    from teamplay.engine.errors import ControllerError
+
+    def script(player, p, inbox):
+        return bad if player == 2 else Command(p.heading, 0.0)
+
+    with pytest.raises(ControllerError, match="w, player 2, step 0"):
+        Match(scripted("w", script), still(), rules=Rules(duration=1)).run()
