@@ -9,6 +9,13 @@ from contextlib import contextmanager
 from pathlib import Path
 
 
+def ordinary_mode() -> int:
+    """The mode a plainly created file gets (0o666 less the umask); mkstemp makes 0o600."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 @contextmanager
 def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
     """Yield a temporary name beside `path`; on success it replaces `path` in one step.
@@ -21,6 +28,7 @@ def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
     os.close(fd)
     try:
         yield temp
+        os.chmod(temp, ordinary_mode())
         os.replace(temp, path)
     finally:
         Path(temp).unlink(missing_ok=True)

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import Place, ReplayError
+from .files import ordinary_mode
 from .match import MatchResult, Recorder
 from .world import World
 
@@ -80,6 +81,7 @@ class ReplayWriter(Recorder):
         summary.pop("events")
         self._write({"result": summary})
         self._out.close()
+        os.chmod(self._out.temp, ordinary_mode())
         os.replace(self._out.temp, self.path)
         self._out = None
 

@@ -104,3 +104,17 @@ def test_render_gif_and_pngs(tmp_path):
     count = save_pngs(replay, tmp_path / "png", every=10, start=5, end=10)
     assert count == 11
     assert sorted(p.name for p in (tmp_path / "png").iterdir())[0] == "frame-000100.png"
+
+
+def test_written_files_get_ordinary_permissions(tmp_path):
+    import os
+    import stat
+
+    from teamplay.engine.files import ordinary_mode, write_text_atomically
+
+    path = tmp_path / "m.jsonl"
+    _record(path, 1)
+    text = tmp_path / "t.csv"
+    write_text_atomically(text, "a,b\n")
+    for written in (path, text):
+        assert stat.S_IMODE(os.stat(written).st_mode) == ordinary_mode()
