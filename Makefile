@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	mkdir -p out
 	$(BIN)/teamplay lint strategies
-	$(BIN)/teamplay match market aik-homog --seed 1 --duration 120 --replay out/demo.jsonl.gz
+	$(BIN)/teamplay match market basic-team --seed 1 --duration 120 --replay out/demo.jsonl.gz
 	$(BIN)/teamplay render out/demo.jsonl.gz --gif out/demo.gif --every 10
 	@echo "demo: wrote out/demo.jsonl.gz (replay) and out/demo.gif (animation)"
 
