@@ -53,7 +53,15 @@ def _positive_int(text: str) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="teamplay", description=__doc__)
+    parser = _Parser(
+        prog="teamplay",
+        description="Robot-soccer teams written as strategy files, played on SoccerBots rules.",
+        epilog="examples:  teamplay match market aik-homog --seed 3 --replay m.jsonl.gz\n"
+        "           teamplay lint my-team.yaml\n"
+        "           teamplay tournament market riy static --seeds 3 --both-sides\n"
+        "docs: docs/language.md (the language), docs/teams.md (the shipped teams)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     match = commands.add_parser("match", help="play one match and print the score")
