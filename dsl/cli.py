@@ -62,6 +62,13 @@ def build_parser() -> argparse.ArgumentParser:
         "docs: docs/language.md (the language), docs/teams.md (the shipped teams)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        installed = version("teamplay")
+    except PackageNotFoundError:  # pragma: no cover - running from a source tree
+        installed = "unknown"
+    parser.add_argument("--version", action="version", version=f"teamplay {installed}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     match = commands.add_parser("match", help="play one match and print the score")

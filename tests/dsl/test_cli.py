@@ -167,3 +167,8 @@ def test_a_team_naming_players_the_rules_do_not_field_is_refused(tmp_path, capsy
         main(["match", "riy", "go-to-ball", "--rules", str(rules), "--duration", "3", "--quiet"])
         == 0
     )  # dynamic roles adapt to three robots
+
+
+def test_version(capsys):
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.startswith("teamplay ")
