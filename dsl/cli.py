@@ -289,14 +289,13 @@ def _tournament(args: argparse.Namespace) -> int:
     from teamplay.engine.rules import MatchSetup, load_match_file
 
     from . import tournament as t
-    from .teams import compile_file, find_strategy
+    from .teams import find_strategy
 
     paths = [str(find_strategy(spec)) for spec in args.teams]
     if len(set(paths)) < 2:
         raise TeamplayError("a tournament needs at least two different teams")
-    names = []
-    for path in paths:  # compile once here, so errors show before any worker starts
-        names.append(compile_file(path).name)
+    # compile here, so errors show before any worker starts; forked workers reuse the cache
+    names = [t.compiled(path).name for path in paths]
     if len(set(names)) != len(names):
         raise TeamplayError(f"two teams share a name: {', '.join(names)}")
     setup = load_match_file(args.rules) if args.rules else MatchSetup()

@@ -822,8 +822,6 @@ def _clamp_index(value, top):
 
 _NAMESPACE = {
     **{f"F_{name}": fn.impl for name, fn in FUNCTIONS.items() if fn.impl is not None},
-    "min": min,
-    "max": max,
     "_divide": RUNTIME["divide"],
     "_modulo": RUNTIME["modulo"],
     "_power": RUNTIME["power"],

@@ -47,7 +47,8 @@ class Played:
 
 
 @lru_cache(maxsize=32)
-def _team(path: str):
+def compiled(path: str):
+    """A strategy file compiled once per process (forked workers inherit the parent's)."""
     from .teams import compile_file
 
     return compile_file(path)
@@ -55,7 +56,7 @@ def _team(path: str):
 
 def play_fixture(fixture: Fixture) -> Played:
     """Play one fixture (in whatever process runs it)."""
-    home, away = _team(fixture.home), _team(fixture.away)
+    home, away = compiled(fixture.home), compiled(fixture.away)
     result = Match(home, away, rules=fixture.rules, seed=fixture.seed, faults=fixture.faults).run()
     return Played(
         fixture,

@@ -385,8 +385,3 @@ class Match:
                 for i in range(2 * n)
             ],
         }
-
-
-def play(home: Team, away: Team, rules: Rules | None = None, seed: int = 0, **kw) -> MatchResult:
-    """Play one match and return its result."""
-    return Match(home, away, rules=rules, seed=seed, **kw).run()

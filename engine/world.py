@@ -167,9 +167,6 @@ class World:
         self.robot_bodies[i].position = (x, y)
         self.robot_bodies[i].velocity = (0.0, 0.0)
 
-    def robot_index(self, side: str, player: int) -> int:
-        return SIDES.index(side) * self.team_size + player
-
     def kick_ball(self, direction: float) -> None:
         speed = self.rules.kick_speed
         self.ball_vx = speed * math.cos(direction)
