@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from . import ast
 from .ast import Span
 from .diagnostics import ERROR, Diagnostic, diagnostic
+from .learning import Settings
 from .loader import Behaviour, Formula, Strategy
 from .vocabulary import (
     BOOLEAN,
@@ -244,7 +245,11 @@ class _Checker:
                 Span(s.path, 1, 1, 1, 2),
             )
         assigned = set()
-        for step in s.assign:
+        for index, step in enumerate(s.assign):
+            if step.mode == "learn":
+                self._learn(step, index == len(s.assign) - 1)
+                assigned.update(a.name for a in step.learn.actions)
+                continue
             if step.mode == "optimal":
                 for role, cost in step.optimal:
                     self._role(role)
@@ -275,6 +280,88 @@ class _Checker:
                 self.report(
                     "TP109", f"role `{name}` is never assigned", Span.at(role.place, len(name))
                 )
+
+    def _learn(self, step, last: bool) -> None:
+        """A `learn` step: the last step, roles as actions, number features, valid settings."""
+        learn = step.learn
+        span = Span.at(step.role.place, len("learn"))
+        if not last:
+            self.report(
+                "TP116",
+                "`learn` must be the last assign step: it takes every robot the steps before "
+                "it leave",
+                span,
+            )
+        for action in learn.actions:
+            self._role(action)
+        if 0 < len(learn.actions) < 2:
+            self.report(
+                "TP116",
+                "`learn` needs at least two actions to choose between",
+                learn.actions[0].span,
+            )
+        names = [a.name for a in learn.actions]
+        for i, action in enumerate(learn.actions):
+            if action.name in names[:i]:
+                self.report("TP116", f"action `{action.name}` is listed twice", action.span)
+        settings = Settings()
+        known = set(Settings.__dataclass_fields__)
+        values: dict[str, object] = {}
+        for key, value in learn.learner.items():
+            where = Span.at(learn.learner_places[key], len(key))
+            if key not in known:
+                self.report(
+                    "TP002",
+                    f"unknown learner setting `{key}`",
+                    where,
+                    _did_you_mean(key, sorted(known)) or f"settings: {', '.join(sorted(known))}",
+                )
+                continue
+            expected = type(getattr(settings, key))
+            if expected is float and isinstance(value, int) and not isinstance(value, bool):
+                value = float(value)
+            if not isinstance(value, expected) or isinstance(value, bool):
+                kind = {float: "a number", int: "a whole number", str: "a word"}[expected]
+                self.report("TP113", f"learner setting `{key}` must be {kind}", where)
+                continue
+            values[key] = value
+            try:
+                Settings(**{key: value})
+            except ValueError as exc:
+                self.report("TP113", f"learner setting {exc}", where)
+                values.pop(key)
+        cmac = values.get("approximator", settings.approximator) == "cmac"
+        for feature in learn.state:
+            env = _Env()
+            if feature.each is not None:
+                value = VALUES.get(feature.each.name)
+                if value is None or value.type != ROBOTS:
+                    self.report(
+                        "TP105",
+                        f"`each` takes a robot set, and `{feature.each.name}` is not one",
+                        feature.each.span,
+                        _did_you_mean(
+                            feature.each.name, [n for n, v in VALUES.items() if v.type == ROBOTS]
+                        ),
+                    )
+                    continue
+                env = _Env(it=feature.each.name)
+            if feature.formula.node is not None:
+                t, _ = self.expr(feature.formula.node, env)
+                if t not in (NUMBER, BOOLEAN, ANY):
+                    self.report(
+                        "TP105",
+                        f"state `{feature.name}` must be a number, but this is a {t}",
+                        feature.formula.node.span,
+                    )
+            if cmac and feature.range is None:
+                self.report(
+                    "TP116",
+                    f"state `{feature.name}` needs a `range: [low, high]` for the tile coder",
+                    Span.at(feature.place, len(feature.name)),
+                    "or use `approximator: tabular` in `learner`",
+                )
+        self.formula(learn.shaping, NUMBER, "`shaping`")
 
     def _role(self, ref) -> None:
         """TP108 when an assignment step names a role that is not defined."""

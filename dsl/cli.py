@@ -112,6 +112,51 @@ def build_parser() -> argparse.ArgumentParser:
     tour.add_argument("--out", metavar="DIR", help="write matches.csv, standings and match JSON")
     tour.add_argument("--quiet", action="store_true", help="no progress bar")
 
+    train = commands.add_parser(
+        "train",
+        help="train a team's `learn` step against opponents; checkpointed, resumable",
+        description="Play TEAM (a strategy file with a `learn` step) against each --against "
+        "team in turn, learning as it goes. The model file is rewritten atomically every few "
+        "matches with a training record; Ctrl-C keeps every finished match; --resume continues "
+        "a run exactly where it stopped. The learning curve (points per 50 matches) is written "
+        "beside the model as .curve.csv and .curve.png.",
+    )
+    train.add_argument("team", help="strategy file or shipped team name with a `learn` step")
+    train.add_argument(
+        "--against", nargs="+", required=True, metavar="TEAM", help="opponents, played in turn"
+    )
+    train.add_argument("--matches", type=_positive_int, required=True, help="matches in all")
+    train.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
+    train.add_argument("--out", metavar="MODEL", help="model file (default: TEAM.npz here)")
+    train.add_argument("--resume", action="store_true", help="continue the run saved in --out")
+    train.add_argument("--duration", type=_seconds, help="match length in seconds (default 600)")
+    train.add_argument(
+        "--checkpoint-every", type=_positive_int, default=10, metavar="N", help="matches (10)"
+    )
+    train.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    rep = commands.add_parser(
+        "reproduce",
+        help="the paper's experiments: train, play Table 1, write a report",
+        description="Train market-ql and market-ql-grid (or take the shipped models), play "
+        "the grid team against schema-new-hetero, aik-homog, riy, market and market-ql, and "
+        "write DIR/report.md: Table 1 with 95%% intervals, the learning curve and the "
+        "opponents' cells (Fig. 6), with PNGs and CSVs. Training checkpoints in DIR/models; "
+        "run the same command again to resume.",
+    )
+    rep.add_argument("--out", metavar="DIR", default="out/reproduce", help="(out/reproduce)")
+    rep.add_argument("--matches", type=_positive_int, default=90, help="per opponent (90)")
+    rep.add_argument(
+        "--train-matches", type=_positive_int, default=400, help="per learning team (400)"
+    )
+    rep.add_argument("--seed", type=_seed, default=1, help="random seed (default 1)")
+    rep.add_argument("--workers", type=_positive_int, default=os.cpu_count() or 1, help="processes")
+    rep.add_argument("--duration", type=_seconds, help="match length in seconds (default 600)")
+    rep.add_argument(
+        "--shipped-models", action="store_true", help="skip training: play the shipped models"
+    )
+    rep.add_argument("--quiet", action="store_true", help="no progress bar")
+
     commands.add_parser("schema", help="print the JSON Schema of strategy files")
     return parser
 
@@ -289,9 +334,9 @@ def _tournament(args: argparse.Namespace) -> int:
     from teamplay.engine.rules import MatchSetup, load_match_file
 
     from . import tournament as t
-    from .teams import find_strategy
+    from .teams import canonical_spec
 
-    paths = [str(find_strategy(spec)) for spec in args.teams]
+    paths = [canonical_spec(spec) for spec in args.teams]
     if len(set(paths)) < 2:
         raise TeamplayError("a tournament needs at least two different teams")
     # compile here, so errors show before any worker starts; forked workers reuse the cache
@@ -342,6 +387,110 @@ def _tournament(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _train(args: argparse.Namespace) -> int:
+    from teamplay.engine.rules import Rules
+
+    from .teams import find_strategy, resolve_team
+    from .training import Trainer, curve_path, epochs
+
+    team = resolve_team(args.team) if "=" not in args.team else None
+    if team is None:
+        raise TeamplayError("train a team by its file or name; --out names the model")
+    opponents = [resolve_team(spec) for spec in args.against]
+    out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
+    rules = Rules() if args.duration is None else Rules(duration=args.duration)
+    trainer = Trainer(
+        team,
+        opponents,
+        out,
+        seed=args.seed,
+        rules=rules,
+        resume=args.resume,
+        checkpoint_every=args.checkpoint_every,
+    )
+    done = len(trainer.history)
+    if done >= args.matches:
+        print(f"{out} has {_count(done, 'match')} already; ask for more with --matches")
+        return EXIT_OK
+    started = time.perf_counter()
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=args.matches, initial=done, unit="match", desc=team.name, file=sys.stderr)
+
+    def progress(played):
+        if bar is None:
+            return
+        recent = trainer.history[-50:]
+        bar.set_postfix_str(
+            f"{played.goals_for}:{played.goals_against} v {played.opponent}; "
+            f"last {len(recent)}: {sum(p.points for p in recent)} pts"
+        )
+        bar.update(1)
+
+    try:
+        history = trainer.run(args.matches, progress)
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.close()
+        kept = len(trainer.history)
+        print(
+            f"teamplay: interrupted; {_count(kept, 'finished match')} kept in {out} "
+            "(continue with --resume)",
+            file=sys.stderr,
+        )
+        return 130
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - started
+    played = len(history) - done
+    won = sum(p.goals_for > p.goals_against for p in history)
+    drawn = sum(p.goals_for == p.goals_against for p in history)
+    print(
+        f"{team.name}: {_count(len(history), 'match')} ({played} now, in {wall:.0f} s), "
+        f"won {won}, drawn {drawn}, lost {len(history) - won - drawn}"
+    )
+    curve = epochs(history)
+    if curve:
+        print("points per epoch of 50: " + ", ".join(str(e["points"]) for e in curve))
+    csv_path = curve_path(out)
+    png = csv_path.with_suffix(".png")
+    print(
+        f"model written to {out}; learning curve in {csv_path}"
+        + (f" and {png}" if png.exists() else "")
+    )
+    return EXIT_OK
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from .reproduce import Options, run
+
+    options = Options(
+        out=Path(args.out),
+        train_matches=args.train_matches,
+        matches=args.matches,
+        seed=args.seed,
+        workers=args.workers,
+        duration=args.duration,
+        shipped_models=args.shipped_models,
+    )
+
+    def say(text: str) -> None:
+        print(text, file=sys.stderr)
+
+    if args.quiet:
+        path = run(options, say)
+    else:
+        from tqdm import tqdm
+
+        with tqdm(total=5 * args.matches, unit="match", file=sys.stderr, leave=False) as bar:
+            path = run(options, say, lambda played: bar.update(1))
+    print(f"report written to {path}")
+    return EXIT_OK
+
+
 def _schema(args: argparse.Namespace) -> int:
     from .schema import SCHEMA
 
@@ -354,6 +503,8 @@ COMMANDS = {
     "render": _render,
     "lint": _lint,
     "tournament": _tournament,
+    "train": _train,
+    "reproduce": _reproduce,
     "schema": _schema,
 }
 

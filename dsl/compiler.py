@@ -15,14 +15,16 @@ import cmath
 import copy
 import traceback
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
-from teamplay.engine.errors import TeamplayError
+from teamplay.engine.errors import Place, TeamplayError
 from teamplay.engine.rules import Rules
 
 from . import ast as tp
 from .checker import Checked
+from .learning import Feature, ModelError, QLambda, RobotLearner, Settings
 from .loader import AssignStep, Behaviour, Formula
 from .vocabulary import FUNCTIONS, INF, ROBOTS, RUNTIME, VALUES, VECTOR, wrap
 
@@ -60,7 +62,8 @@ def _assign(me, mates, steps, memory=None):
     known the step ranks by the `fallback` keys (sensing) instead; "optimal"
     gives the roles in `role` to the robots whose costs (`data`, one key list per role) add up
     to the least. Ties go to the lower player number. `memory` keeps each step's winners.
-    A robot that no step assigns takes the last step's role.
+    A robot that no step assigns takes the last step's role (a final "rest" step with role -1
+    hands the robots left to a `learn` step).
     """
     everyone = (me, *mates)
     free = set(everyone)
@@ -82,17 +85,29 @@ def _assign(me, mates, steps, memory=None):
         elif kind == "rest":
             winners = sorted(free)
         else:
-            if fallback is not None and all(
-                k == INF for k, q in zip(data, everyone) if q in free and q != me
-            ):
-                data = fallback  # I hear no teammate: my radio is out, decide by what I sense
+            if fallback is not None:
+                for k, q in zip(data, everyone):
+                    if k != INF and q != me and q in free:
+                        break
+                else:  # I hear no free teammate: my radio is out, decide by what I sense
+                    data = fallback
             previous = memory.get(index, ()) if memory is not None and margin else ()
-            ranked = sorted(
-                (k - margin if q in previous else k, q)
-                for k, q in zip(data, everyone)
-                if q in free and k < below
-            )
-            winners = [q for _, q in ranked[:count]]
+            if count == 1:  # the common case: the one cheapest, ties to the lower number
+                best_q, best_k = None, 0.0
+                for k, q in zip(data, everyone):
+                    if q in free and k < below:
+                        if q in previous:
+                            k -= margin
+                        if best_q is None or k < best_k or (k == best_k and q < best_q):
+                            best_q, best_k = q, k
+                winners = [] if best_q is None else [best_q]
+            else:
+                ranked = sorted(
+                    (k - margin if q in previous else k, q)
+                    for k, q in zip(data, everyone)
+                    if q in free and k < below
+                )
+                winners = [q for _, q in ranked[:count]]
             if memory is not None:
                 memory[index] = tuple(winners)
         if me in winners and mine is None:
@@ -128,7 +143,7 @@ def _t_align(v, then, heading, turn_rate):
 
 
 class _State:
-    __slots__ = ("heard", "step", "memory_steps", "role", "winners", "current")
+    __slots__ = ("heard", "step", "memory_steps", "role", "winners", "current", "learn")
 
     def __init__(self, memory_steps: int, role: int = 0):
         self.heard: dict[int, tuple[int, dict]] = {}
@@ -137,6 +152,7 @@ class _State:
         self.role = role  # the role, when the assignment is fixed by player number
         self.winners: dict[int, tuple[int, ...]] = {}  # each assign step's last winners
         self.current = role  # the role chosen at the last step
+        self.learn = None  # a `learn` step: this robot's RobotLearner
 
 
 # ------------------------------------------------------------------ code generation
@@ -322,7 +338,9 @@ class _Generator:
             self.used_values.add("heading")
             return _call("_t_align", a[0], a[1], _name("V_heading"), _const(r.robot_turn_rate))
         if name == "clearance":
-            return _call("_clearance", a[0], a[1], _const(r.robot_radius), _const(r.field_length))
+            return _call(
+                "_clearance", a[0], a[1], a[2], _const(r.robot_radius), _const(r.field_length)
+            )
         if name == "closest":
             return _call("_closest", a[0], a[1])
         if name == "cell":
@@ -544,7 +562,18 @@ class _Generator:
             return [_assign_stmt("ROLE", node, self.s.assign[0].place.line)]
         self.used_values.add("player")
         body: list[py.stmt] = []
-        steps = [self._step(k, step, roles, body) for k, step in enumerate(self.s.assign)]
+        ordered = self.s.assign
+        learn = ordered[-1] if ordered[-1].mode == "learn" else None
+        if learn is not None:
+            ordered = ordered[:-1]
+        steps = [self._step(k, step, roles, body) for k, step in enumerate(ordered)]
+        if learn is not None:  # the robots left go to the learner: role -1
+            steps.append(
+                py.Tuple(
+                    elts=[_const(v) for v in ("rest", -1, None, 10**6, INF, 0.0, None)],
+                    ctx=py.Load(),
+                )
+            )
         memory = py.Attribute(value=_name("S"), attr="winners", ctx=py.Load())
         call = _call(
             "_assign",
@@ -553,8 +582,80 @@ class _Generator:
             py.Tuple(elts=steps, ctx=py.Load()),
             memory,
         )
-        body.append(_assign_stmt("ROLE", call, self.s.assign[0].place.line))
+        line = self.s.assign[0].place.line
+        body.append(_assign_stmt("ROLE", call, line))
+        if learn is not None:
+            body.append(self._learn(learn))
         return body
+
+    def _learn(self, step: AssignStep) -> py.stmt:
+        """`if ROLE == -1`: the learner's role, decided anew when a decision is due."""
+        learn = step.learn
+        line = step.place.line
+        robot = py.Attribute(value=_name("S"), attr="learn", ctx=py.Load())
+        now = py.Attribute(value=_name("p"), attr="step", ctx=py.Load())
+        decide: list[py.stmt] = []
+        values: list[py.expr] = []
+        for k, feature in enumerate(learn.state):
+            if feature.each is None:
+                pre, value = self.capture(feature.formula.node)
+                decide += pre
+                values.append(value)
+                continue
+            set_name = feature.each.name
+            self.used_sets.add(set_name)
+            depth = self.loop_depth
+            self.loop_depth += 1
+            inner_pre, inner = self.capture(feature.formula.node)
+            self.loop_depth -= 1
+            items = f"_each{k}"
+            decide.append(_assign_stmt(items, py.List(elts=[], ctx=py.Load()), line))
+            append = py.Expr(
+                value=py.Call(
+                    func=py.Attribute(value=_name(items), attr="append", ctx=py.Load()),
+                    args=[inner],
+                    keywords=[],
+                )
+            )
+            decide.append(
+                py.For(
+                    target=py.Tuple(
+                        elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()
+                    ),
+                    iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
+                    body=[*inner_pre, append],
+                    orelse=[],
+                )
+            )
+            values.append(py.Starred(value=_name(items), ctx=py.Load()))
+        shaping: py.expr = _const(0.0)
+        if learn.shaping is not None:
+            pre, shaping = self.capture(learn.shaping.node)
+            decide += pre
+        state = py.Tuple(elts=values, ctx=py.Load())
+        chosen = py.Call(
+            func=py.Attribute(value=robot, attr="decide", ctx=py.Load()),
+            args=[now, state, _call("float", shaping)],
+            keywords=[],
+        )
+        decide.append(_assign_stmt("ROLE", chosen, line))
+        due = py.Call(
+            func=py.Attribute(value=robot, attr="due", ctx=py.Load()), args=[now], keywords=[]
+        )
+        keep = _assign_stmt("ROLE", py.Attribute(value=robot, attr="role", ctx=py.Load()), line)
+        test = py.Compare(left=_name("ROLE"), ops=[py.Eq()], comparators=[_const(-1)])
+        return py.If(test=test, body=[py.If(test=due, body=decide, orelse=[keep])], orelse=[])
+
+    def goals(self) -> list[py.stmt]:
+        """With a `learn` step: a goal ends this robot's episode (`p.just_scored` is ±1)."""
+        if not self.s.assign or self.s.assign[-1].mode != "learn":
+            return []
+        scored = py.Attribute(value=_name("p"), attr="just_scored", ctx=py.Load())
+        robot = py.Attribute(value=_name("S"), attr="learn", ctx=py.Load())
+        call = py.Call(
+            func=py.Attribute(value=robot, attr="goal", ctx=py.Load()), args=[scored], keywords=[]
+        )
+        return [py.If(test=scored, body=[py.Expr(value=call)], orelse=[])]
 
     def _keys(self, name: str) -> py.expr:
         """[my value of a broadcast let, each teammate's as last heard]."""
@@ -667,7 +768,7 @@ class _Generator:
             value=py.Tuple(elts=[_name("H"), _name("SP"), _name("K"), message], ctx=py.Load())
         )
         let_statements = {name: stmt for name, stmt in zip(self.checked.let_order, lets)}
-        body = _place_lets([*assign, *dispatch, record, ret], let_statements, set())
+        body = _place_lets([*self.goals(), *assign, *dispatch, record, ret], let_statements, set())
         return self._module(self._prologue(), body)
 
     def _prologue(self) -> list[py.stmt]:
@@ -887,9 +988,15 @@ def _where(exc: Exception, path: str) -> str:
 
 
 class CompiledTeam:
-    """A strategy file made playable: the engine's `Team` protocol."""
+    """A strategy file made playable: the engine's `Team` protocol.
 
-    def __init__(self, checked: Checked):
+    A team with a `learn` step also holds its learner: the trained model it loads from the
+    step's `model` file (or `model=`, another file) the first time it plays, or the learner a
+    trainer gives it. `training` makes its robots explore and learn; otherwise they play the
+    learned values greedily and change nothing.
+    """
+
+    def __init__(self, checked: Checked, model: str | Path | None = None):
         if not checked.ok:
             raise CompileError(f"{checked.strategy.path} has errors; run `teamplay lint` on it")
         if checked.strategy.is_base:
@@ -900,6 +1007,78 @@ class CompiledTeam:
         self.checked = checked
         self.name = checked.strategy.team
         self.path = checked.strategy.path
+        assign = checked.strategy.assign
+        self.learn_step = assign[-1] if assign and assign[-1].mode == "learn" else None
+        if model is not None and self.learn_step is None:
+            raise CompileError(f"{self.path} has no `learn` step, so it takes no model file")
+        self.model = Path(model) if model is not None else None
+        self.learner: QLambda | None = None
+        self.training = False
+
+    # -------------------------------------------------------------- learning
+
+    @property
+    def model_path(self) -> Path | None:
+        """The model file this team plays with: `model=` if given, else the step's `model`."""
+        if self.model is not None or self.learn_step is None:
+            return self.model
+        learn = self.learn_step.learn
+        if learn.model is None:
+            return None
+        return Path(self.learn_step.place.path).parent / learn.model
+
+    def features(self, rules: Rules) -> list[Feature]:
+        """The state vector's features, `each` entries expanded for this team size."""
+        sizes = {
+            "teammates": rules.team_size - 1,
+            "opponents": rules.team_size,
+            "others": 2 * rules.team_size - 1,
+        }
+        out = []
+        for feature in self.learn_step.learn.state:
+            low, high = feature.range or (0.0, 1.0)
+            copies = 1 if feature.each is None else sizes[feature.each.name]
+            out += [Feature(low, high, feature.tiles)] * copies
+        return out
+
+    def settings(self) -> Settings:
+        return Settings(**self.learn_step.learn.learner)
+
+    def new_learner(self, rules: Rules | None = None) -> QLambda:
+        """An untrained learner for this team's `learn` step (all values 0)."""
+        rules = rules or Rules()
+        actions = len(self.learn_step.learn.actions)
+        return QLambda(self.settings(), actions, self.features(rules))
+
+    def _learner_for(self, rules: Rules) -> QLambda:
+        if self.learner is None:
+            path = self.model_path
+            if path is None:
+                raise CompileError(
+                    f"{self.path}: the `learn` step names no `model` file to play with; "
+                    f"train one with `teamplay train {self.path} --against TEAM --out MODEL`",
+                    self.learn_step.place,
+                )
+            if not path.exists():
+                raise CompileError(
+                    f"no trained model at {path}; train one with "
+                    f"`teamplay train {self.path} --against TEAM --out {path}`",
+                    self.learn_step.learn.model_place or self.learn_step.place,
+                )
+            learner = QLambda.load(path)
+            expected = self.new_learner(rules)
+            if learner.actions != expected.actions or learner.features != expected.features:
+                raise ModelError(
+                    f"this model was trained for another state or action set than the `learn` "
+                    f"step of {self.path} ({learner.actions} actions and {len(learner.features)} "
+                    f"state values, where the step has {expected.actions} and "
+                    f"{len(expected.features)}); train it again",
+                    Place(str(path)),
+                )
+            self.learner = learner
+        return self.learner
+
+    # -------------------------------------------------------------- playing
 
     def controllers(self, side: str, rules: Rules, rng: np.random.Generator):
         for step in self.checked.strategy.assign:
@@ -916,14 +1095,26 @@ class CompiledTeam:
         memory_steps = round(self.checked.strategy.memory / rules.step)
         attack = 1.0 if side == "west" else -1.0
         static = _Generator(self.checked, rules).static_steps()
+        roles = tuple(self.checked.strategy.roles)
+        learner = self._learner_for(rules) if self.learn_step is not None else None
         out = []
         for player in range(rules.team_size):
             role = 0
             if static is not None:
                 mates = tuple(q for q in range(rules.team_size) if q != player)
                 role = _assign(player, mates, static)
-            roles = tuple(self.checked.strategy.roles)
-            out.append(CompiledController(fn, memory_steps, attack, self.path, roles, role))
+            controller = CompiledController(fn, memory_steps, attack, self.path, roles, role)
+            if learner is not None:
+                learn = self.learn_step.learn
+                agent = learner.agent(np.random.default_rng(rng.integers(2**63)), self.training)
+                controller._state.learn = RobotLearner(
+                    agent,
+                    [roles.index(a.name) for a in learn.actions],
+                    round(learn.every / rules.step),
+                    learn.goal_for,
+                    learn.goal_against,
+                )
+            out.append(controller)
         return out
 
     def python_ast(self, rules: Rules | None = None) -> py.Module:
@@ -959,8 +1150,8 @@ def let_function(team: CompiledTeam, rules: Rules | None = None, side: str = "we
     return values
 
 
-def compile_strategy(checked: Checked) -> CompiledTeam:
-    return CompiledTeam(checked)
+def compile_strategy(checked: Checked, model: str | Path | None = None) -> CompiledTeam:
+    return CompiledTeam(checked, model)
 
 
 def source_of(team: CompiledTeam, rules: Rules | None = None) -> str:

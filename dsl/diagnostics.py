@@ -240,6 +240,19 @@ _rule(
     _uses("fast", "dist(it)"),
 )
 
+_rule(
+    "TP116",
+    "bad-learn-step",
+    ERROR,
+    "A `learn` assignment step that cannot work: not the last step, fewer than two actions, "
+    "an action listed twice, or a state entry without the `range` a tile coder needs.",
+    "The learner takes every robot the steps before it leave, chooses between its actions, "
+    "and tiles each state value over its range; without these it has nothing to learn over.",
+    _HEAD + "roles:\n  chase: {move: toward(ball)}\n  guard: {move: toward(own_goal)}\n"
+    "assign:\n  - learn:\n      actions: [chase, guard]\n      state:\n"
+    "        ball_distance: dist(ball)\n",
+)
+
 
 def diagnostic(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:
     return Diagnostic(code, RULES[code].severity, message, span, hint)

@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import zipfile
+import zlib
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -27,7 +28,7 @@ from teamplay.engine.errors import Place, TeamplayError
 from teamplay.engine.files import atomic_output
 
 FORMAT = "teamplay-model"
-VERSION = 1
+VERSION = 2
 TRACE_FLOOR = 1e-4  # traces below this are dropped: Q(λ)'s cost stays bounded
 
 
@@ -101,10 +102,8 @@ class IndexTable:
 
 
 def _stable_hash(key: tuple[int, ...]) -> int:
-    h = 1469598103934665603  # FNV-1a, 64 bit, over the integers' decimal text
-    for byte in ",".join(map(str, key)).encode():
-        h = ((h ^ byte) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    return h
+    """CRC-32 of the integers as text: the same in every process and on every machine."""
+    return zlib.crc32(",".join(map(str, key)).encode())
 
 
 class TileCoder:
@@ -121,20 +120,39 @@ class TileCoder:
         self._scale = [f.tiles / (f.high - f.low) for f in self.features]
         self._low = [f.low for f in self.features]
         self._top = [f.tiles for f in self.features]
+        count = len(self.features)
+        self._offsets = [[t * (2 * k + 1) / tilings for k in range(count)] for t in range(tilings)]
+        self._memo: dict[tuple, list[int]] = {}  # (action, *state) -> indices
+        self._coords: dict[tuple, list[tuple[int, ...]]] = {}  # state -> each tiling's tile
 
     def tiles(self, state: Sequence[float], action: int) -> list[int]:
-        """The weight indices active for (state, action): one per tiling."""
-        scaled = []
-        for value, low, scale, top in zip(state, self._low, self._scale, self._top):
-            x = (value - low) * scale
-            scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan and out of range
-        out = []
-        tilings = self.tilings
-        for t in range(tilings):
-            coords = [t, action]
-            for k, x in enumerate(scaled):
-                coords.append(math.floor(x + t * (2 * k + 1) / tilings))
-            out.append(self.table.index(tuple(coords)))
+        """The weight indices active for (state, action): one per tiling.
+
+        A learning step asks for the same few (state, action) pairs several times, so the
+        last ones are remembered (a tile's index never changes once given).
+        """
+        key = (action, *state)
+        found = self._memo.get(key)
+        if found is not None:
+            return found
+        coords = self._coords.get(key[1:])
+        if coords is None:
+            scaled = []
+            for value, low, scale, top in zip(state, self._low, self._scale, self._top):
+                x = (value - low) * scale
+                scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan, out of range
+            floor = math.floor
+            coords = [
+                tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets
+            ]
+            if len(self._coords) >= 16:
+                self._coords.clear()
+            self._coords[key[1:]] = coords
+        index = self.table.index
+        out = [index((t, action, *c)) for t, c in enumerate(coords)]
+        if len(self._memo) >= 64:
+            self._memo.clear()
+        self._memo[key] = out
         return out
 
 
@@ -147,8 +165,21 @@ class Tabular:
         self.digits = digits
 
     def tiles(self, state: Sequence[float], action: int) -> list[int]:
-        key = (action, *(round(float(v) * 10**self.digits) for v in state))
+        scale = 10**self.digits
+        key = (action, *(_integer(float(v) * scale) for v in state))
         return [self.table.index(key)]
+
+
+_NAN, _TOP = -(2**62), 2**62
+
+
+def _integer(x: float) -> int:
+    """A state value as a table key: rounded; inf, -inf and nan get keys of their own."""
+    if x != x:
+        return _NAN
+    if x >= _TOP or x <= -_TOP:
+        return _TOP if x > 0 else -_TOP
+    return round(x)
 
 
 @dataclass
@@ -162,7 +193,13 @@ class Transition:
 
 
 class QLambda:
-    """Q(λ) with replacing traces and ε-greedy actions over a tabular or tile-coded Q."""
+    """Q(λ) with replacing traces and ε-greedy actions over a tabular or tile-coded Q.
+
+    The action values (weights, index table) belong to the learner; what one decision maker
+    remembers of its episode (its traces, last state and action) belongs to an `Agent`. A team
+    shares one learner among its robots, each robot with its own agent: shared weights,
+    per-robot traces. `start` and `step` on the learner itself use a default agent.
+    """
 
     def __init__(
         self, settings: Settings, actions: int, features: Sequence[Feature] = (), seed: int = 0
@@ -178,11 +215,8 @@ class QLambda:
         else:
             self.coder = Tabular(self.table)
         self.weights = np.zeros(settings.table_size)
-        self.traces: dict[int, float] = {}
-        self.rng = np.random.default_rng(seed)
-        self._state: tuple[float, ...] | None = None
-        self._action = 0
-        self.last: Transition | None = None
+        self.default = Agent(self, np.random.default_rng(seed))
+        self.extra: dict[str, Any] = {}  # saved with the model: how it was trained
 
     # ----------------------------------------------------------------- values
 
@@ -193,20 +227,156 @@ class QLambda:
     def values(self, state: Sequence[float]) -> list[float]:
         return [self.value(state, a) for a in range(self.actions)]
 
+    def agent(self, rng: np.random.Generator, learning: bool = True) -> Agent:
+        """A decision maker with its own traces; `learning=False` plays greedily and learns
+        nothing (ties are still broken at random, by `rng`)."""
+        return Agent(self, rng, learning)
+
+    # ----------------------------------------------------------------- the default agent
+
+    @property
+    def rng(self) -> np.random.Generator:
+        return self.default.rng
+
+    @property
+    def traces(self) -> dict[int, float]:
+        return self.default.traces
+
+    @traces.setter
+    def traces(self, value: dict[int, float]) -> None:
+        self.default.traces = value
+
+    @property
+    def last(self) -> Transition | None:
+        return self.default.last
+
     def greedy(self, state: Sequence[float]) -> int:
-        values = self.values(state)
+        return self.default.greedy(state)
+
+    def start(self, state: Sequence[float]) -> int:
+        """Begin an episode in `state`; returns the action to take."""
+        return self.default.start(state)
+
+    def step(self, reward: float, state: Sequence[float] | None) -> int | None:
+        """Learn from the reward of the last action and the state it led to (None: terminal)."""
+        return self.default.step(reward, state)
+
+    # ----------------------------------------------------------------- files
+
+    def state_dict(self) -> dict[str, Any]:
+        """The model's header: everything but the weights and the index table's keys."""
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "settings": asdict(self.settings),
+            "actions": self.actions,
+            "features": [asdict(f) for f in self.features],
+            "tiles_used": len(self.table.indices),
+            "overflowed": self.table.overflowed,
+            "extra": self.extra,
+        }
+
+    def snapshot(self) -> tuple:
+        """A copy of what has been learned, to `restore` later (a cancelled match is undone)."""
+        return (self.weights.copy(), dict(self.table.indices), self.table.overflowed)
+
+    def restore(self, snapshot: tuple) -> None:
+        weights, indices, overflowed = snapshot
+        self.weights[:] = weights
+        self.table.indices = dict(indices)
+        self.table.overflowed = overflowed
+        memo = getattr(self.coder, "_memo", None)
+        if memo is not None:  # remembered tiles may have been numbered after the snapshot
+            memo.clear()
+
+    def save(self, path: str | Path) -> None:
+        """Write weights, index table and header atomically (a crash never leaves half a model).
+
+        The index table is saved as its keys in index order (tile i is row i); only the weights
+        in use are written, unless the table overflowed into hashing.
+        """
+        keys = list(self.table.indices)
+        width = len(keys[0]) if keys else 0
+        big = max((abs(v) for k in keys for v in k), default=0)
+        dtype = np.int8 if big < 2**7 else np.int16 if big < 2**15 else np.int64
+        table = np.array(keys, dtype=dtype).reshape(len(keys), width)
+        keep = self.weights.size if self.table.overflowed else len(keys)
+        meta = np.array(json.dumps(self.state_dict(), sort_keys=True))
+        with atomic_output(path, suffix=".npz") as temp:
+            np.savez_compressed(temp, weights=self.weights[:keep], index=table, meta=meta)
+
+    @classmethod
+    def load(cls, path: str | Path, seed: int = 0) -> QLambda:
+        path = Path(path)
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                meta = json.loads(str(data["meta"]))
+                weights = data["weights"]
+                table = data["index"]
+        except FileNotFoundError:
+            raise ModelError("no such model file", Place(str(path))) from None
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+            raise ModelError(f"not a teamplay model: {exc}", Place(str(path))) from None
+        if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+            raise ModelError(f"not a {FORMAT} file", Place(str(path)))
+        if meta.get("version") != VERSION:
+            raise ModelError(
+                f"a {FORMAT} of version {meta.get('version')}; this teamplay reads version "
+                f"{VERSION}",
+                Place(str(path)),
+            )
+        try:
+            learner = cls(
+                Settings(**meta["settings"]),
+                meta["actions"],
+                [Feature(**f) for f in meta["features"]],
+                seed,
+            )
+            if table.ndim != 2 or len(table) != meta["tiles_used"]:
+                raise ValueError("the index table does not match the header")
+            if weights.size > learner.weights.size or len(table) > learner.table.size:
+                raise ValueError("more weights than the table holds")
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ModelError(f"damaged model file: {exc}", Place(str(path))) from None
+        learner.table.indices = {tuple(row): i for i, row in enumerate(table.tolist())}
+        learner.table.overflowed = bool(meta["overflowed"])
+        learner.weights[: weights.size] = weights
+        learner.extra = meta.get("extra") or {}
+        return learner
+
+
+class Agent:
+    """One decision maker's episode over a (possibly shared) learner: traces, state, action."""
+
+    __slots__ = ("learner", "rng", "learning", "traces", "_state", "_action", "last")
+
+    def __init__(self, learner: QLambda, rng: np.random.Generator, learning: bool = True):
+        self.learner = learner
+        self.rng = rng
+        self.learning = learning
+        self.traces: dict[int, float] = {}
+        self._state: tuple[float, ...] | None = None
+        self._action = 0
+        self.last: Transition | None = None
+
+    @property
+    def active(self) -> bool:
+        """True between `start` and the terminal `step`."""
+        return self._state is not None
+
+    def greedy(self, state: Sequence[float]) -> int:
+        values = self.learner.values(state)
         best = max(values)
         ties = [a for a, v in enumerate(values) if v == best]
         return ties[0] if len(ties) == 1 else int(ties[self.rng.integers(len(ties))])
 
     def _choose(self, state) -> tuple[int, bool]:
         greedy = self.greedy(state)
-        if self.settings.epsilon and self.rng.random() < self.settings.epsilon:
-            action = int(self.rng.integers(self.actions))
+        epsilon = self.learner.settings.epsilon if self.learning else 0.0
+        if epsilon and self.rng.random() < epsilon:
+            action = int(self.rng.integers(self.learner.actions))
             return action, action == greedy
         return greedy, True
-
-    # ----------------------------------------------------------------- learning
 
     def start(self, state: Sequence[float]) -> int:
         """Begin an episode in `state`; returns the action to take."""
@@ -219,23 +389,33 @@ class QLambda:
         """Learn from the reward of the last action and the state it led to (None: terminal).
 
         Returns the next action (None at a terminal state; call `start` for the next episode).
+        An agent that does not learn only chooses.
         """
         if self._state is None:
             raise RuntimeError("call start() before step()")
-        s = self.settings
-        step_size = s.alpha / self.coder.tilings
+        if not self.learning:
+            if state is None:
+                self._state = None
+                return None
+            self._state = tuple(state)
+            self._action, _ = self._choose(self._state)
+            return self._action
+        learner = self.learner
+        s = learner.settings
+        step_size = s.alpha / learner.coder.tilings
         previous, action = self._state, self._action
-        current = self.value(previous, action)
+        current = learner.value(previous, action)
         if state is None:
             target_value = 0.0
             next_action, greedy = None, True
         else:
             state = tuple(state)
-            values = self.values(state)
+            values = learner.values(state)
             target_value = max(values)
             next_action, greedy = self._choose(state)
         one_step = reward + s.gamma * target_value - current
-        tiles = self.coder.tiles(previous, action)
+        tiles = learner.coder.tiles(previous, action)
+        weights = learner.weights
         if s.traces == "watkins":
             for i in tiles:  # replacing traces
                 self.traces[i] = 1.0
@@ -243,12 +423,12 @@ class QLambda:
             decay = s.gamma * s.lam if greedy else 0.0  # cut after an exploratory action
             self._decay(decay)
         else:  # Peng: traced pairs learn the difference of values, the current pair one step
-            best_previous = max(self.values(previous))
+            best_previous = max(learner.values(previous))
             difference = reward + s.gamma * target_value - best_previous
             self._decay(s.gamma * s.lam)
             self._apply(step_size * difference)
             for i in tiles:
-                self.weights[i] += step_size * one_step
+                weights[i] += step_size * one_step
             for i in tiles:
                 self.traces[i] = 1.0
         self.last = Transition(action, greedy, one_step, len(self.traces))
@@ -260,7 +440,7 @@ class QLambda:
         return next_action
 
     def _apply(self, amount: float) -> None:
-        weights = self.weights
+        weights = self.learner.weights
         for i, e in self.traces.items():
             weights[i] += amount * e
 
@@ -269,53 +449,6 @@ class QLambda:
             self.traces.clear()
             return
         self.traces = {i: e * factor for i, e in self.traces.items() if e * factor >= TRACE_FLOOR}
-
-    # ----------------------------------------------------------------- files
-
-    def state_dict(self) -> dict[str, Any]:
-        return {
-            "format": FORMAT,
-            "version": VERSION,
-            "settings": asdict(self.settings),
-            "actions": self.actions,
-            "features": [asdict(f) for f in self.features],
-            "index": [[list(k), v] for k, v in self.table.indices.items()],
-        }
-
-    def save(self, path: str | Path) -> None:
-        """Write weights and index table atomically (a crash never leaves half a model)."""
-        used = max(self.table.indices.values(), default=-1) + 1
-        keep = self.weights.size if self.table.overflowed else used
-        meta = np.array(json.dumps(self.state_dict(), sort_keys=True))
-        with atomic_output(path, suffix=".npz") as temp:
-            np.savez_compressed(temp, weights=self.weights[:keep], meta=meta)
-
-    @classmethod
-    def load(cls, path: str | Path, seed: int = 0) -> QLambda:
-        path = Path(path)
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                meta = json.loads(str(data["meta"]))
-                weights = data["weights"]
-        except FileNotFoundError:
-            raise ModelError("no such model file", Place(str(path))) from None
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-            raise ModelError(f"not a teamplay model: {exc}", Place(str(path))) from None
-        if meta.get("format") != FORMAT or meta.get("version") != VERSION:
-            raise ModelError(f"not a {FORMAT} version {VERSION} file", Place(str(path)))
-        learner = cls(
-            Settings(**meta["settings"]),
-            meta["actions"],
-            [Feature(**f) for f in meta["features"]],
-            seed,
-        )
-        learner.table.indices = {tuple(k): v for k, v in meta["index"]}
-        learner.table.overflowed = (
-            weights.size == learner.weights.size
-            and len(learner.table.indices) >= learner.table.size
-        )
-        learner.weights[: weights.size] = weights
-        return learner
 
 
 @dataclass
@@ -337,3 +470,57 @@ class ChainWorld:
         if nxt == self.length - 1:
             return None, 1.0
         return nxt, 0.0
+
+
+class RobotLearner:
+    """A `learn` assignment step as one robot runs it: when to decide, what it earns, its role.
+
+    Robots of a team share the learner's weights; each has its own agent (traces). A decision
+    is due every `every_steps`, at once when the robot comes back to the step (it was the
+    attacker, say) or starts a new episode. A goal ends the episode of every robot whose episode
+    is open, with `goal_for` or `goal_against` as the last reward; `shaping` is added at each
+    decision.
+    """
+
+    __slots__ = (
+        "agent",
+        "actions",
+        "every_steps",
+        "goal_for",
+        "goal_against",
+        "role",
+        "_last",
+        "_seen",
+    )
+
+    def __init__(
+        self,
+        agent: Agent,
+        actions: Sequence[int],
+        every_steps: int,
+        goal_for: float,
+        goal_against: float,
+    ):
+        self.agent = agent
+        self.actions = tuple(actions)  # action index -> role index
+        self.every_steps = max(1, every_steps)
+        self.goal_for = goal_for
+        self.goal_against = goal_against
+        self.role = self.actions[0]
+        self._last = -(10**9)  # the step of the last decision
+        self._seen = -(10**9)  # the last step this robot was covered by the learn step
+
+    def goal(self, just_scored: int) -> None:
+        if self.agent.active:
+            self.agent.step(self.goal_for if just_scored > 0 else self.goal_against, None)
+
+    def due(self, step: int) -> bool:
+        seen, self._seen = self._seen, step
+        return seen != step - 1 or step - self._last >= self.every_steps or not self.agent.active
+
+    def decide(self, step: int, state: tuple, shaping: float) -> int:
+        self._last = step
+        agent = self.agent
+        action = agent.step(shaping, state) if agent.active else agent.start(state)
+        self.role = self.actions[action]
+        return self.role

@@ -42,6 +42,26 @@ BEHAVIOUR_KEYS = {
 ASSIGN_MODES = ("player", "players", "closest", "lowest", "rest")
 ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below", "hysteresis", "fallback"}
 PARAM_KEYS = {"value", "range", "unit", "doc"}
+LEARN_KEYS = {
+    "actions": "the roles the learner chooses between (its actions)",
+    "state": "the state vector: named formulas, each a number, in order",
+    "reward": "{goal_for, goal_against, shaping}: what a decision earns",
+    "every": "seconds between decisions (default 0.5); a goal or a return ends one early",
+    "learner": "Q(λ) settings: alpha, gamma, lam, epsilon, traces, approximator, tilings, "
+    "table_size",
+    "model": "the trained model file (.npz) that playing loads, relative to this file",
+}
+FEATURE_KEYS = {
+    "value": "a formula, a number",
+    "each": "a robot set: one value per robot, with `it` the robot (player order)",
+    "range": "[low, high]: what the tile coder spans (values outside are clamped)",
+    "tiles": "how many tiles span the range (default 8)",
+}
+REWARD_KEYS = {
+    "goal_for": "reward when we score (default 1)",
+    "goal_against": "reward when they score (default -1)",
+    "shaping": "a formula added to the reward at every decision (default none)",
+}
 UNITS = ("m", "s", "rad")
 
 
@@ -127,6 +147,36 @@ class AssignStep:
     hysteresis: Formula | None = None
     fallback: Formula | None = None  # `lowest`: decide by sensing when a cost is unheard
     optimal: list[tuple[Named, Named]] = field(default_factory=list)  # (role, cost let)
+    learn: LearnDef | None = None
+
+
+@dataclass
+class StateFeature:
+    """One entry of a `learn` step's state: a formula, or one per robot of a set (`each`)."""
+
+    name: str
+    place: Place
+    formula: Formula
+    each: Named | None = None
+    range: tuple[float, float] | None = None
+    tiles: int = 8
+
+
+@dataclass
+class LearnDef:
+    """A `learn` assignment step: Q(λ) chooses a role for each robot the earlier steps left."""
+
+    place: Place
+    actions: list[Named] = field(default_factory=list)
+    state: list[StateFeature] = field(default_factory=list)
+    every: float = 0.5
+    goal_for: float = 1.0
+    goal_against: float = -1.0
+    shaping: Formula | None = None
+    learner: dict[str, object] = field(default_factory=dict)
+    learner_places: dict[str, Place] = field(default_factory=dict)
+    model: str | None = None
+    model_place: Place | None = None
 
 
 @dataclass
@@ -155,6 +205,10 @@ class Strategy:
                 yield step.key
             if step.below is not None:
                 yield step.below
+            if step.learn is not None:
+                yield from (f.formula for f in step.learn.state)
+                if step.learn.shaping is not None:
+                    yield step.learn.shaping
 
 
 _FLOW_HINT = (
@@ -534,8 +588,9 @@ class _Loader:
                 continue
             ((role, how),) = item.items()
             role_named = Named(str(role), item.key_place(role))
-            if role == "optimal":
-                step = self.optimal(how, role_named, place, item.value_place(role))
+            if role in ("optimal", "learn"):
+                read = self.optimal if role == "optimal" else self.learn
+                step = read(how, role_named, place, item.value_place(role))
                 if step is not None:
                     out.append(step)
                 continue
@@ -642,6 +697,136 @@ class _Loader:
                 (Named(str(role), how.key_place(role)), Named(cost, how.value_place(role)))
             )
         return step
+
+    def learn(self, how, role_named: Named, place: Place, value_place: Place):
+        """`- learn: {actions, state, reward, every, learner, model}`: Q(λ) picks the roles."""
+        if not isinstance(how, YamlMap):
+            self.report(
+                "TP002",
+                "`learn` takes a mapping: {actions: [roles], state: {...}, learner: {...}}",
+                value_place,
+            )
+            return None
+        self.unknown_keys(how, LEARN_KEYS, "unknown field `{}` in a learn step", "a learn step")
+        learn = LearnDef(place)
+        step = AssignStep(role_named, "learn", place, learn=learn)
+        actions = how.get("actions")
+        if isinstance(actions, YamlList) and all(isinstance(a, str) for a in actions):
+            learn.actions = [Named(a, actions.item_place(i)) for i, a in enumerate(actions)]
+        else:
+            where = how.value_place("actions") if "actions" in how else how.place
+            self.report("TP002", "`learn` needs `actions`: a list of role names", where)
+        state = how.get("state")
+        if isinstance(state, YamlMap) and state:
+            for name, item, fplace, _ in self.entries(how, "state"):
+                feature = self.feature(state, name, item, fplace)
+                if feature is not None:
+                    learn.state.append(feature)
+        else:
+            where = how.value_place("state") if "state" in how else how.place
+            self.report(
+                "TP002", "`learn` needs `state`: a mapping of names to number formulas", where
+            )
+        if "every" in how:
+            every = how["every"]
+            if isinstance(every, int | float) and not isinstance(every, bool) and every > 0:
+                learn.every = float(every)
+            else:
+                self.report(
+                    "TP113",
+                    "`every` must be a number of seconds, more than 0",
+                    how.value_place("every"),
+                )
+        if "reward" in how:
+            reward = how["reward"]
+            if isinstance(reward, YamlMap):
+                self.unknown_keys(reward, REWARD_KEYS, "unknown field `{}` in `reward`", "reward")
+                for key in ("goal_for", "goal_against"):
+                    if key in reward:
+                        value = reward[key]
+                        if isinstance(value, int | float) and not isinstance(value, bool):
+                            setattr(learn, key, float(value))
+                        else:
+                            self.report(
+                                "TP002", f"`{key}` must be a number", reward.value_place(key)
+                            )
+                if "shaping" in reward:
+                    learn.shaping = self.formula(reward, "shaping", "`shaping`")
+            else:
+                self.report(
+                    "TP002",
+                    "`reward` takes {goal_for: 1, goal_against: -1, shaping: formula}",
+                    how.value_place("reward"),
+                )
+        if "learner" in how:
+            settings = how["learner"]
+            if isinstance(settings, YamlMap):
+                for key, value in settings.items():
+                    learn.learner[str(key)] = value
+                    learn.learner_places[str(key)] = settings.key_place(key)
+            else:
+                self.report(
+                    "TP002",
+                    "`learner` takes a mapping of settings such as {alpha: 0.1, lam: 0.8}",
+                    how.value_place("learner"),
+                )
+        if "model" in how:
+            if isinstance(how["model"], str) and how["model"].strip():
+                learn.model = how["model"]
+                learn.model_place = how.value_place("model")
+            else:
+                self.report(
+                    "TP002", "`model` takes the path of a .npz model file", how.value_place("model")
+                )
+        return step
+
+    def feature(self, state: YamlMap, name: str, item, place: Place) -> StateFeature | None:
+        if not isinstance(item, YamlMap):
+            formula = self.formula(state, name, f"state `{name}`")
+            return None if formula is None else StateFeature(name, place, formula)
+        self.unknown_keys(item, FEATURE_KEYS, "unknown field `{}` in a state entry", "an entry")
+        if "value" not in item:
+            self.report("TP002", f"state `{name}` needs a `value` formula", item.place)
+            return None
+        formula = self.formula(item, "value", f"state `{name}`")
+        if formula is None:
+            return None
+        feature = StateFeature(name, place, formula)
+        if "each" in item:
+            if isinstance(item["each"], str) and item["each"].isidentifier():
+                feature.each = Named(item["each"], item.value_place("each"))
+            else:
+                self.report(
+                    "TP002",
+                    "`each` takes a robot set such as `opponents`",
+                    item.value_place("each"),
+                )
+        if "range" in item:
+            low_high = item["range"]
+            if (
+                isinstance(low_high, YamlList)
+                and len(low_high) == 2
+                and all(isinstance(v, int | float) and not isinstance(v, bool) for v in low_high)
+                and math.isfinite(low_high[0])
+                and math.isfinite(low_high[1])
+                and low_high[0] < low_high[1]
+            ):
+                feature.range = (float(low_high[0]), float(low_high[1]))
+            else:
+                self.report(
+                    "TP113",
+                    "`range` takes [low, high] with low < high",
+                    item.value_place("range"),
+                )
+        if "tiles" in item:
+            tiles = item["tiles"]
+            if isinstance(tiles, int) and not isinstance(tiles, bool) and 1 <= tiles <= 1000:
+                feature.tiles = tiles
+            else:
+                self.report(
+                    "TP113", "`tiles` must be a whole number, 1 to 1000", item.value_place("tiles")
+                )
+        return feature
 
 
 def load_strategy(path: str | Path) -> tuple[Strategy, list[Diagnostic]]:

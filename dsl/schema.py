@@ -6,7 +6,17 @@ checker is the authority: a file the schema accepts can still have formula error
 
 from __future__ import annotations
 
-from .loader import ASSIGN_KEYS, BEHAVIOUR_KEYS, PARAM_KEYS, TOP_LEVEL, UNITS
+from .learning import Settings
+from .loader import (
+    ASSIGN_KEYS,
+    BEHAVIOUR_KEYS,
+    FEATURE_KEYS,
+    LEARN_KEYS,
+    PARAM_KEYS,
+    REWARD_KEYS,
+    TOP_LEVEL,
+    UNITS,
+)
 
 _FORMULA = {"type": ["string", "number", "boolean"], "description": "a formula"}
 _NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
@@ -58,6 +68,77 @@ _STEP_MODES = {
     "below": {**_FORMULA, "description": "only robots whose value is below this"},
 }
 assert set(_STEP_MODES) == ASSIGN_KEYS
+
+_SETTING_KINDS = {float: {"type": "number"}, int: {"type": "integer"}, str: {"type": "string"}}
+_LEARN = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["actions", "state"],
+    "description": "Q(λ) chooses a role for each robot the steps before it leave",
+    "properties": {
+        "actions": {
+            "type": "array",
+            "minItems": 2,
+            "items": _NAME,
+            "description": LEARN_KEYS["actions"],
+        },
+        "state": {
+            "type": "object",
+            "minProperties": 1,
+            "propertyNames": _NAME,
+            "description": LEARN_KEYS["state"],
+            "additionalProperties": {
+                "oneOf": [
+                    _FORMULA,
+                    {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["value"],
+                        "properties": {
+                            "value": {**_FORMULA, "description": FEATURE_KEYS["value"]},
+                            "each": {**_NAME, "description": FEATURE_KEYS["each"]},
+                            "range": {
+                                "type": "array",
+                                "items": {"type": "number"},
+                                "minItems": 2,
+                                "maxItems": 2,
+                                "description": FEATURE_KEYS["range"],
+                            },
+                            "tiles": {
+                                "type": "integer",
+                                "minimum": 1,
+                                "description": FEATURE_KEYS["tiles"],
+                            },
+                        },
+                    },
+                ]
+            },
+        },
+        "reward": {
+            "type": "object",
+            "additionalProperties": False,
+            "description": LEARN_KEYS["reward"],
+            "properties": {
+                "goal_for": {"type": "number", "description": REWARD_KEYS["goal_for"]},
+                "goal_against": {"type": "number", "description": REWARD_KEYS["goal_against"]},
+                "shaping": {**_FORMULA, "description": REWARD_KEYS["shaping"]},
+            },
+        },
+        "every": {"type": "number", "exclusiveMinimum": 0, "description": LEARN_KEYS["every"]},
+        "learner": {
+            "type": "object",
+            "additionalProperties": False,
+            "description": LEARN_KEYS["learner"],
+            "properties": {
+                name: _SETTING_KINDS[type(getattr(Settings(), name))]
+                for name in Settings.__dataclass_fields__
+            },
+        },
+        "model": {"type": "string", "description": LEARN_KEYS["model"]},
+    },
+}
+assert set(_LEARN["properties"]) == set(LEARN_KEYS)
+assert set(_LEARN["properties"]["reward"]["properties"]) == set(REWARD_KEYS)
 
 SCHEMA = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -131,7 +212,8 @@ SCHEMA = {
                         "description": "roles to broadcast cost lets: least total cost wins",
                         "propertyNames": _NAME,
                         "additionalProperties": _NAME,
-                    }
+                    },
+                    "learn": _LEARN,
                 },
                 "additionalProperties": {
                     "type": "object",

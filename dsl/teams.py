@@ -63,8 +63,13 @@ def check_file(path: str | Path, team_size: int = 5) -> Checked:
     return checked
 
 
-def compile_file(path: str | Path, team_size: int = 5) -> CompiledTeam:
-    """Load, check and compile a strategy file; errors raise `StrategyError`."""
+def compile_file(
+    path: str | Path, team_size: int = 5, model: str | Path | None = None
+) -> CompiledTeam:
+    """Load, check and compile a strategy file; errors raise `StrategyError`.
+
+    `model`: for a team with a `learn` step, the trained model to play with instead of the
+    one its file names."""
     checked = check_file(path, team_size)
     errors = [d for d in checked.diagnostics if d.severity == ERROR]
     if errors:
@@ -73,8 +78,31 @@ def compile_file(path: str | Path, team_size: int = 5) -> CompiledTeam:
         raise StrategyError(
             f"{path}: {count} (listed below; `teamplay lint {path}` shows warnings too)", rendered
         )
-    return compile_strategy(checked)
+    return compile_strategy(checked, model)
+
+
+def split_spec(spec: str) -> tuple[str, str | None]:
+    """`TEAM=MODEL.npz` names a learning team and the model to play it with."""
+    team, sep, model = spec.rpartition("=")
+    if sep and team and model.endswith(".npz"):
+        return team, model
+    return spec, None
+
+
+def canonical_spec(spec: str) -> str:
+    """A team spec with the shipped name or path resolved: `PATH` or `PATH=MODEL.npz`."""
+    name, model = split_spec(spec)
+    path = str(find_strategy(name))
+    if model is None:
+        return path
+    if not Path(model).exists():
+        raise TeamplayError("no such model file", Place(model))
+    return f"{path}={model}"
 
 
 def resolve_team(spec: str) -> CompiledTeam:
-    return compile_file(find_strategy(spec))
+    """A path or a shipped name, optionally `=MODEL.npz` for a learning team's model."""
+    name, model = split_spec(spec)
+    if model is not None and not Path(model).exists():
+        raise TeamplayError("no such model file", Place(model))
+    return compile_file(find_strategy(name), model=model)

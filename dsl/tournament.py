@@ -28,11 +28,42 @@ class Fixture:
     """One match to play: everything that decides its result."""
 
     index: int
-    home: str  # strategy file path
+    home: str  # strategy file path, or PATH=MODEL.npz for a learning team
     away: str
     seed: int
     rules: Rules = field(default_factory=Rules)
     faults: tuple[Fault, ...] = ()
+    watch: str | None = None  # "west"/"east": count that team's opponents in its 12 cells
+
+
+@dataclass
+class CellCounter:
+    """A recorder that counts, every step, the robots of one team in each of the 12 cells
+    (`cell(point)` of the language) as the other team sees the field."""
+
+    watch: str  # the side from whose view cells are numbered; its opponents are counted
+    rules: Rules
+    counts: list[int] = field(default_factory=lambda: [0] * 12)
+
+    def start(self, header) -> None:
+        pass
+
+    def frame(self, world, step, time, score, events) -> None:
+        from .vocabulary import RUNTIME
+
+        n = self.rules.team_size
+        cell = RUNTIME["cell"]
+        attack = 1.0 if self.watch == "west" else -1.0
+        first = n if self.watch == "west" else 0
+        hl, hw = self.rules.half_length, self.rules.half_width
+        for i in range(first, first + n):
+            self.counts[int(cell(complex(world.x[i], world.y[i]), attack, hl, hw))] += 1
+
+    def finish(self, result) -> None:
+        pass
+
+    def abort(self) -> None:
+        pass
 
 
 @dataclass(frozen=True)
@@ -44,20 +75,30 @@ class Played:
     away_goals: int
     steps: int
     result: dict[str, Any]
+    cells: tuple[int, ...] | None = None  # with `Fixture.watch`: robot-steps in each cell
 
 
 @lru_cache(maxsize=32)
-def compiled(path: str):
-    """A strategy file compiled once per process (forked workers inherit the parent's)."""
-    from .teams import compile_file
+def compiled(spec: str):
+    """A strategy file (`PATH` or `PATH=MODEL.npz`) compiled once per process (forked workers
+    inherit the parent's)."""
+    from .teams import resolve_team
 
-    return compile_file(path)
+    return resolve_team(spec)
 
 
 def play_fixture(fixture: Fixture) -> Played:
     """Play one fixture (in whatever process runs it)."""
     home, away = compiled(fixture.home), compiled(fixture.away)
-    result = Match(home, away, rules=fixture.rules, seed=fixture.seed, faults=fixture.faults).run()
+    counter = CellCounter(fixture.watch, fixture.rules) if fixture.watch else None
+    result = Match(
+        home,
+        away,
+        rules=fixture.rules,
+        seed=fixture.seed,
+        faults=fixture.faults,
+        recorder=counter,
+    ).run()
     return Played(
         fixture,
         result.home,
@@ -66,6 +107,7 @@ def play_fixture(fixture: Fixture) -> Played:
         result.away_goals,
         result.steps,
         result.as_dict(),
+        None if counter is None else tuple(counter.counts),
     )
 
 
@@ -83,7 +125,7 @@ class Serial:
             yield play_fixture(fixture)
 
 
-def _ignore_interrupts() -> None:
+def ignore_interrupts() -> None:
     """In a worker: Ctrl-C is the parent's to handle, so it can cancel cleanly."""
     import signal
 
@@ -102,7 +144,7 @@ class LocalPool:
             return
         import multiprocessing
 
-        pool = multiprocessing.Pool(self.workers, initializer=_ignore_interrupts)
+        pool = multiprocessing.Pool(self.workers, initializer=ignore_interrupts)
         try:
             yield from pool.imap(play_fixture, fixtures, chunksize=1)
         except BaseException:

@@ -225,18 +225,23 @@ def _walls(position: complex, strength: float, half_length: float, half_width: f
     return complex(fx, fy) * strength
 
 
-def _clearance(v: complex, robots: list, radius: float, cap: float) -> float:
-    """Smallest gap between the path from me to v and the surface of any robot of the set."""
-    length2 = v.real * v.real + v.imag * v.imag
+def _clearance(v: complex, robots: list, start: complex, radius: float, cap: float) -> float:
+    """Smallest gap between the path from `start` to v and the surface of any robot of the set."""
+    if start:
+        v = v - start
+        robots = [r - start for r in robots]
+    vx, vy = v.real, v.imag
+    length2 = vx * vx + vy * vy
     best = cap
     for r in robots:
         if length2 == 0.0:
             d = abs(r)
         else:
-            t = max(0.0, min(1.0, (r.real * v.real + r.imag * v.imag) / length2))
-            d = abs(r - v * t)
-        best = min(best, d - radius)
-    return max(best, 0.0)
+            t = (r.real * vx + r.imag * vy) / length2
+            d = abs(r - v * (0.0 if t < 0.0 else 1.0 if t > 1.0 else t))
+        if d < best + radius:
+            best = d - radius
+    return best if best > 0.0 else 0.0
 
 
 def _free_direction(
@@ -462,11 +467,12 @@ _function(
 )
 _function(
     "clearance",
-    [_p("v", V), _p("robots", R)],
+    [_p("v", V), _p("robots", R), _p("start", V, "me")],
     N,
     "m",
-    "The paper's clearance: the smallest gap between the straight path from me to v and "
-    "any robot of the set (field length when the set is empty).",
+    "The paper's clearance: the smallest gap between the straight path from `start` (default: "
+    "me) to v and any robot of the set (field length when the set is empty); "
+    "`clearance(opp_goal, opponents, start=ball)` is the ball's lane to their goal.",
 )
 _function(
     "free_direction",

@@ -19,13 +19,13 @@ params:
   pass_margin: {value: 1.0, range: [0, 10], doc: a pass must beat shooting by this much}
 let:
   # the paper's clearances, as costs: how much of a lane of width `lane` is blocked
-  blocked_goal: max(0, lane - clearance(opp_goal - ball, opponents))
+  blocked_goal: max(0, lane - clearance(opp_goal, opponents, start=ball))
   blocked_defence: max(0, lane - clearance(defence_point, others))
   c_es: mu1 * t_dist(push_point) + mu2 * t_align(ball, then=opp_goal) + mu3 * blocked_goal
   c_defend: mu7 * t_dist(defence_point) + mu8 * t_align(defence_point) + mu9 * blocked_defence
   # the auctioneer's view of each teammate's bid: C_bidder(i) = pass terms + C_ES(i)
-  best_bid: min_of(teammates, mu4 * dist(it - ball) / kick_speed + mu5 * t_align(ball, then=it) + mu6 * max(0, lane - clearance(it - ball, opponents)) + it.c_es)
-  receiver: lowest_of(teammates, mu4 * dist(it - ball) / kick_speed + mu5 * t_align(ball, then=it) + mu6 * max(0, lane - clearance(it - ball, opponents)) + it.c_es)
+  best_bid: min_of(teammates, mu4 * dist(it - ball) / kick_speed + mu5 * t_align(ball, then=it) + mu6 * max(0, lane - clearance(it, opponents, start=ball)) + it.c_es)
+  receiver: lowest_of(teammates, mu4 * dist(it - ball) / kick_speed + mu5 * t_align(ball, then=it) + mu6 * max(0, lane - clearance(it, opponents, start=ball)) + it.c_es)
 broadcast: [c_es, c_defend]
 roles:
   attacker:

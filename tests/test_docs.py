@@ -34,11 +34,19 @@ def test_every_rule_and_name_is_on_its_page():
 def test_language_reference_mentions_every_section():
     import re
 
-    from teamplay.dsl.loader import ASSIGN_KEYS, BEHAVIOUR_KEYS, TOP_LEVEL
+    from teamplay.dsl.loader import (
+        ASSIGN_KEYS,
+        BEHAVIOUR_KEYS,
+        FEATURE_KEYS,
+        LEARN_KEYS,
+        REWARD_KEYS,
+        TOP_LEVEL,
+    )
 
     prose = re.sub(r"```.*?```", "", (DOCS / "language.md").read_text(), flags=re.S)
     spans = " ".join(re.findall(r"`[^`\n]+`", prose))
-    for key in [*TOP_LEVEL, *BEHAVIOUR_KEYS, *ASSIGN_KEYS]:
+    keys = [*TOP_LEVEL, *BEHAVIOUR_KEYS, *ASSIGN_KEYS, *LEARN_KEYS, *FEATURE_KEYS, *REWARD_KEYS]
+    for key in keys:
         assert re.search(rf"\b{key}\b", spans), f"docs/language.md does not explain `{key}`"
 
 

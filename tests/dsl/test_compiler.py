@@ -39,6 +39,7 @@ let:
   push: sum_of(opponents, inverse_square(it, -1.0))
   pick: if d_ball < 0.5 and not any_behind then 1 else max(2, crowd) ^ 2
   clear: clearance(opp_goal, opponents)
+  lane: clearance(opp_goal, opponents, start=ball)
   closest_opp: closest(opponents, to=ball)
   spot_x: spot(0.5, -0.2).x
   wall: walls(0.01)
@@ -48,7 +49,7 @@ roles:
   r:
     move: >-
       toward(ball) + 0 * (field + attract + push + wall + closest_opp)
-      * (pick + clear + spot_x + bits + cost + align_only + a_goal + ratio)
+      * (pick + clear + lane + spot_x + bits + cost + align_only + a_goal + ratio)
 assign:
   - r: {rest: true}
 """
@@ -106,6 +107,12 @@ def reference(p) -> dict:
         t = max(0.0, min(1.0, (o.real * opp.real + o.imag * opp.imag) / abs(opp) ** 2))
         gaps.append(abs(o - opp * t) - 0.06)
     out["clear"] = max(min([RULES.field_length, *gaps]), 0.0)
+    lane = opp - ball  # the same test from the ball: everything measured from it
+    gaps = []
+    for o in (o - ball for o in opps):
+        t = max(0.0, min(1.0, (o.real * lane.real + o.imag * lane.imag) / abs(lane) ** 2))
+        gaps.append(abs(o - lane * t) - 0.06)
+    out["lane"] = max(min([RULES.field_length, *gaps]), 0.0)
     out["closest_opp"] = min(opps, key=lambda o: abs(o - ball))
     attack = 1.0 if p.side == "west" else -1.0
     out["spot_x"] = (complex(attack * 0.5, -0.2) - pos).real

@@ -144,7 +144,19 @@ def test_a_full_index_table_falls_back_to_a_stable_hash():
     again = IndexTable(4)
     for i in range(4):
         again.index((i,))
-    assert [again.index((i,)) for i in range(4, 40)] == spill  # same in every process
+    assert [again.index((i,)) for i in range(4, 40)] == spill
+    import subprocess
+    import sys
+
+    code = (
+        "from teamplay.dsl.learning import IndexTable\n"
+        "t = IndexTable(4)\n"
+        "print([t.index((i,)) for i in range(40)][4:])"
+    )
+    for seed in ("1", "2"):  # Python's own hash differs per process; ours must not
+        env = {"PYTHONHASHSEED": seed, "PATH": ""}
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+        assert out.stdout.strip() == str(spill), out.stderr
 
 
 @pytest.mark.parametrize("content", [b"", b"not a model", b"PK\x03\x04junk"])

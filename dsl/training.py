@@ -1,0 +1,254 @@
+"""Training a team with a `learn` step: `teamplay train`.
+
+Match i of a run is against opponent i mod n (the `--against` list in turn); the learning team
+plays west in the first round of opponents, east in the next, and so on, and match i has its
+own seed drawn from (seed, i). The robots share one learner (weights and index table) across
+all matches, each robot with its own traces.
+
+The model file is the checkpoint: every `checkpoint_every` matches it is rewritten atomically
+with the weights and a training record (the options, and each match's opponent, side and
+score). Ctrl-C undoes the match in progress and writes what the finished ones taught. `resume`
+reads the record and plays on from the next match; since a match depends only on the weights
+before it and its own seed, a resumed run ends with the same bytes as an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from teamplay.engine.errors import Place, TeamplayError
+from teamplay.engine.files import write_text_atomically
+from teamplay.engine.match import Match
+from teamplay.engine.rules import Rules
+
+from .compiler import CompiledTeam
+from .learning import QLambda
+
+EPOCH = 50  # matches per point of the learning curve, as in the paper's Fig. 5
+
+
+class TrainingError(TeamplayError):
+    """Raised when a training run cannot start or resume as asked."""
+
+
+def match_seed(seed: int, index: int) -> int:
+    """The seed of match `index` of a run with `seed`: independent streams for every match."""
+    return int(np.random.SeedSequence([seed, index]).generate_state(1, np.uint64)[0] >> 1)
+
+
+@dataclass(frozen=True)
+class Played:
+    """One training match, from the learning team's side."""
+
+    index: int
+    opponent: str
+    side: str  # "west" or "east"
+    goals_for: int
+    goals_against: int
+
+    @property
+    def points(self) -> int:
+        return (
+            3 if self.goals_for > self.goals_against else int(self.goals_for == self.goals_against)
+        )
+
+    def as_list(self) -> list[Any]:
+        return [self.opponent, self.side, self.goals_for, self.goals_against]
+
+
+class Trainer:
+    """Plays a learning team against its opponents, learning as it goes; see the module doc."""
+
+    def __init__(
+        self,
+        team: CompiledTeam,
+        opponents: Sequence[CompiledTeam],
+        out: str | Path,
+        seed: int = 0,
+        rules: Rules | None = None,
+        resume: bool = False,
+        checkpoint_every: int = 10,
+    ):
+        if team.learn_step is None:
+            raise TrainingError(f"{team.path} has no `learn` step: there is nothing to train")
+        if not opponents:
+            raise TrainingError("training needs at least one opponent (--against TEAM)")
+        self.team = team
+        self.opponents = list(opponents)
+        self.out = Path(out)
+        self.seed = seed
+        self.rules = rules or Rules()
+        self.checkpoint_every = max(1, checkpoint_every)
+        self.history: list[Played] = []
+        record = self._record()
+        if resume:
+            if not self.out.exists():
+                raise TrainingError(
+                    "nothing to resume: no model file here yet (drop --resume to start)",
+                    Place(str(self.out)),
+                )
+            learner = QLambda.load(self.out)
+            self._check_resumable(learner, record)
+            self.history = [
+                Played(i, o, side, gf, ga)
+                for i, (o, side, gf, ga) in enumerate(learner.extra["training"]["history"])
+            ]
+        else:
+            if self.out.exists():
+                raise TrainingError(
+                    "a model file is already here: pass --resume to continue training it, or "
+                    "choose another --out",
+                    Place(str(self.out)),
+                )
+            if not self.out.parent.exists():
+                raise TrainingError(f"folder {str(self.out.parent)!r} does not exist")
+            learner = team.new_learner(self.rules)
+        self.learner = learner
+        team.learner = learner
+        team.training = True
+
+    def _record(self) -> dict[str, Any]:
+        return {
+            "team": self.team.name,
+            "opponents": [o.name for o in self.opponents],
+            "seed": self.seed,
+            "duration": self.rules.duration,
+        }
+
+    def _check_resumable(self, learner: QLambda, record: dict[str, Any]) -> None:
+        saved = learner.extra.get("training")
+        if not isinstance(saved, dict) or "history" not in saved:
+            raise TrainingError("this model has no training record to resume", Place(str(self.out)))
+        for key, value in record.items():
+            if saved.get(key) != value:
+                raise TrainingError(
+                    f"this model was trained with {key} {saved.get(key)!r}, not {value!r}: "
+                    "resume with the same options",
+                    Place(str(self.out)),
+                )
+        expected = self.team.new_learner(self.rules)
+        if learner.actions != expected.actions or learner.features != expected.features:
+            raise TrainingError(
+                "this model was trained for another state or action set", Place(str(self.out))
+            )
+
+    # ------------------------------------------------------------------ running
+
+    def fixture(self, index: int) -> tuple[CompiledTeam, str]:
+        opponent = self.opponents[index % len(self.opponents)]
+        side = "west" if (index // len(self.opponents)) % 2 == 0 else "east"
+        return opponent, side
+
+    def play(self, index: int) -> Played:
+        opponent, side = self.fixture(index)
+        home, away = (self.team, opponent) if side == "west" else (opponent, self.team)
+        result = Match(home, away, rules=self.rules, seed=match_seed(self.seed, index)).run()
+        ours, theirs = (
+            (result.home_goals, result.away_goals)
+            if side == "west"
+            else (result.away_goals, result.home_goals)
+        )
+        return Played(index, opponent.name, side, ours, theirs)
+
+    def run(self, matches: int, progress: Callable[[Played], None] | None = None) -> list[Played]:
+        """Play on until `matches` have been played in all; returns the whole history."""
+        snapshot = self.learner.snapshot()
+        since = 0
+        try:
+            while len(self.history) < matches:
+                played = self.play(len(self.history))
+                self.history.append(played)
+                snapshot = self.learner.snapshot()
+                since += 1
+                if since >= self.checkpoint_every:
+                    self.checkpoint()
+                    since = 0
+                if progress is not None:
+                    progress(played)
+        except KeyboardInterrupt:
+            self.learner.restore(snapshot)  # undo the match that was cut short
+            self.checkpoint()
+            raise
+        if since or not self.out.exists():
+            self.checkpoint()
+        return self.history
+
+    def checkpoint(self) -> None:
+        """The model with its training record, and the learning curve beside it."""
+        self.learner.extra = {
+            "training": {**self._record(), "history": [p.as_list() for p in self.history]}
+        }
+        self.learner.save(self.out)
+        write_curve(self.history, curve_path(self.out))
+
+
+# ---------------------------------------------------------------------- the learning curve
+
+
+def curve_path(model: Path) -> Path:
+    return model.with_name(model.name.removesuffix(".npz") + ".curve.csv")
+
+
+def epochs(history: Sequence[Played], size: int = EPOCH) -> list[dict[str, int]]:
+    """Per block of `size` matches: won, drawn, lost, goals, and points 3-1-0."""
+    out = []
+    for start in range(0, len(history), size):
+        block = history[start : start + size]
+        out.append(
+            {
+                "epoch": start // size + 1,
+                "matches": len(block),
+                "won": sum(p.goals_for > p.goals_against for p in block),
+                "drawn": sum(p.goals_for == p.goals_against for p in block),
+                "lost": sum(p.goals_for < p.goals_against for p in block),
+                "goals_for": sum(p.goals_for for p in block),
+                "goals_against": sum(p.goals_against for p in block),
+                "points": sum(p.points for p in block),
+            }
+        )
+    return out
+
+
+def write_curve(history: Sequence[Played], path: Path, size: int = EPOCH) -> Path | None:
+    """The curve as CSV, and as a PNG when matplotlib is installed; returns the PNG's path."""
+    rows = epochs(history, size)
+    buffer = io.StringIO()
+    fields = ["epoch", "matches", "won", "drawn", "lost", "goals_for", "goals_against", "points"]
+    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    write_text_atomically(path, buffer.getvalue())
+    return plot_curve(rows, path.with_suffix(".png"), size)
+
+
+def plot_curve(rows: Sequence[dict[str, int]], path: Path, size: int = EPOCH) -> Path | None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from matplotlib import pyplot as plt
+    except ImportError:
+        return None
+    from teamplay.engine.files import atomic_output
+
+    figure, axes = plt.subplots(figsize=(6, 3.5), dpi=100)
+    full = [r for r in rows if r["matches"] == size]
+    axes.plot([r["epoch"] for r in full], [r["points"] for r in full], marker="o")
+    axes.set_xlabel(f"epoch ({size} matches)")
+    axes.set_ylabel("points in the epoch (3-1-0)")
+    axes.set_ylim(0, 3 * size)
+    axes.axhline(size, color="grey", linewidth=0.8, linestyle="--", label="all draws")
+    axes.legend(loc="upper left")
+    axes.grid(alpha=0.3)
+    figure.tight_layout()
+    with atomic_output(path, suffix=".png") as temp:
+        figure.savefig(temp, format="png", metadata={"Software": None})
+    plt.close(figure)
+    return path
