@@ -485,8 +485,29 @@ def _reproduce(args: argparse.Namespace) -> int:
     else:
         from tqdm import tqdm
 
-        with tqdm(total=5 * args.matches, unit="match", file=sys.stderr, leave=False) as bar:
-            path = run(options, say, lambda played: bar.update(1))
+        bars: dict[str, tqdm] = {}
+
+        def bar(name: str, total: int) -> tqdm:
+            if name not in bars:
+                for other in bars.values():
+                    other.close()
+                bars[name] = tqdm(total=total, unit="match", desc=name, file=sys.stderr)
+            return bars[name]
+
+        def training(done: int, total: int) -> None:
+            b = bar("training", total)
+            b.update(done - b.n)
+
+        try:
+            path = run(
+                options,
+                say,
+                lambda played: bar("evaluation", 5 * args.matches).update(1),
+                training,
+            )
+        finally:
+            for b in bars.values():
+                b.close()
     print(f"report written to {path}")
     return EXIT_OK
 

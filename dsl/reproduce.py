@@ -86,28 +86,46 @@ def _train_one(job: tuple[str, str, tuple[str, ...], int, int, Rules]) -> list[P
     return trainer.run(matches)
 
 
-def train_models(options: Options, rules: Rules, say: Callable[[str], None]) -> dict[str, Path]:
+def _trained_so_far(path: Path) -> int:
+    """Matches in a model's checkpoint so far, from the curve beside it (cheap to read)."""
+    try:
+        lines = curve_path(path).read_text().splitlines()[1:]
+    except OSError:
+        return 0
+    return sum(int(line.split(",")[1]) for line in lines if line)
+
+
+def train_models(
+    options: Options, rules: Rules, say: Callable[[str], None], progress=None
+) -> dict[str, Path]:
+    """Train both learning teams, side by side with two workers; `progress(done, total)` is
+    called as checkpoints land."""
     models = options.out / "models"
     models.mkdir(parents=True, exist_ok=True)
+    paths = {name: models / f"{name}.npz" for name in LEARNERS}
     jobs = [
-        (
-            name,
-            str(models / f"{name}.npz"),
-            TRAINING_OPPONENTS,
-            options.train_matches,
-            options.seed,
-            rules,
-        )
+        (name, str(paths[name]), TRAINING_OPPONENTS, options.train_matches, options.seed, rules)
         for name in LEARNERS
     ]
     say(
         f"training {' and '.join(LEARNERS)}: {options.train_matches} matches each against "
         f"{', '.join(TRAINING_OPPONENTS)} (checkpoints in {models}; run again to resume)"
     )
+    total = options.train_matches * len(LEARNERS)
+
+    def report() -> None:
+        if progress is not None:
+            progress(sum(_trained_so_far(p) for p in paths.values()), total)
+
     if options.workers >= 2:
         pool = multiprocessing.Pool(2, initializer=t.ignore_interrupts)  # Ctrl-C is ours
         try:
-            pool.map(_train_one, jobs, chunksize=1)
+            pending = pool.map_async(_train_one, jobs, chunksize=1)
+            while not pending.ready():
+                pending.wait(2.0)
+                report()
+            pending.get()
+            report()
         except BaseException:
             pool.terminate()
             raise
@@ -118,7 +136,8 @@ def train_models(options: Options, rules: Rules, say: Callable[[str], None]) -> 
     else:
         for job in jobs:
             _train_one(job)
-    return {name: models / f"{name}.npz" for name in LEARNERS}
+            report()
+    return paths
 
 
 # ---------------------------------------------------------------------- evaluation
@@ -336,8 +355,13 @@ The paper's Fig. 6 (averages of three matches; it does not say which way its tab
 """
 
 
-def run(options: Options, say: Callable[[str], None], progress=None) -> Path:
-    """Train (or take the shipped models), evaluate, and write the report; returns its path."""
+def run(
+    options: Options, say: Callable[[str], None], progress=None, training_progress=None
+) -> Path:
+    """Train (or take the shipped models), evaluate, and write the report; returns its path.
+
+    `training_progress(done, total)` follows the training, `progress(played)` each evaluation
+    match."""
     import time
 
     rules = Rules() if options.duration is None else Rules(duration=options.duration)
@@ -348,7 +372,7 @@ def run(options: Options, say: Callable[[str], None], progress=None) -> Path:
         folder = strategies_folder() / "models"
         models = {name: folder / f"{name}.npz" for name in LEARNERS}
     else:
-        models = train_models(options, rules, say)
+        models = train_models(options, rules, say, training_progress)
         minutes["training"] = (time.perf_counter() - started) / 60
     from .learning import QLambda
 
