@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow bench lint docs clean
+.PHONY: demo test test-slow bench lint docs reproduce clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,12 @@ test-slow: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/engine_speed.py
 	$(BIN)/python benchmarks/compile_speed.py
+	$(BIN)/python benchmarks/match_speed.py
+	$(BIN)/python benchmarks/train_speed.py
+
+# the paper's experiments: train both learning teams, play Table 1, write out/reproduce/report.md
+reproduce: $(STAMP)
+	$(BIN)/teamplay reproduce --out out/reproduce
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -59,7 +59,11 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="examples:  teamplay match market aik-homog --seed 3 --replay m.jsonl.gz\n"
         "           teamplay lint my-team.yaml\n"
         "           teamplay tournament market riy static --seeds 3 --both-sides\n"
-        "docs: docs/language.md (the language), docs/teams.md (the shipped teams)",
+        "           teamplay train market-ql-grid --against riy market --matches 100\n"
+        "           teamplay reproduce --out out/reproduce\n"
+        "a learning team plays another model as TEAM=MODEL.npz\n"
+        "docs: docs/language.md (the language), docs/teams.md (the shipped teams), "
+        "docs/learning.md",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     from importlib.metadata import PackageNotFoundError, version
@@ -72,7 +76,11 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     match = commands.add_parser("match", help="play one match and print the score")
-    match.add_argument("home", help="strategy file or shipped team name; plays west, kicks off")
+    match.add_argument(
+        "home",
+        help="strategy file or shipped team name (TEAM=MODEL.npz: a learning team with "
+        "that model); plays west, kicks off",
+    )
     match.add_argument("away", help="strategy file or shipped team name; plays east")
     match.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
     match.add_argument("--duration", type=_seconds, help="match length in seconds (default 600)")
@@ -147,7 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", metavar="DIR", default="out/reproduce", help="(out/reproduce)")
     rep.add_argument("--matches", type=_positive_int, default=90, help="per opponent (90)")
     rep.add_argument(
-        "--train-matches", type=_positive_int, default=400, help="per learning team (400)"
+        "--train-matches", type=_positive_int, default=300, help="per learning team (300)"
     )
     rep.add_argument("--seed", type=_seed, default=1, help="random seed (default 1)")
     rep.add_argument("--workers", type=_positive_int, default=os.cpu_count() or 1, help="processes")

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from teamplay.engine.errors import Place, TeamplayError
-from teamplay.engine.files import write_text_atomically
+from teamplay.engine.files import interrupts_deferred, write_text_atomically
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 
@@ -181,12 +181,14 @@ class Trainer:
         return self.history
 
     def checkpoint(self) -> None:
-        """The model with its training record, and the learning curve beside it."""
-        self.learner.extra = {
-            "training": {**self._record(), "history": [p.as_list() for p in self.history]}
-        }
-        self.learner.save(self.out)
-        write_curve(self.history, curve_path(self.out))
+        """The model with its training record, and the learning curve beside it; a Ctrl-C
+        while they are written waits until they are."""
+        with interrupts_deferred():
+            self.learner.extra = {
+                "training": {**self._record(), "history": [p.as_list() for p in self.history]}
+            }
+            self.learner.save(self.out)
+            write_curve(self.history, curve_path(self.out))
 
 
 # ---------------------------------------------------------------------- the learning curve

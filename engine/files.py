@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import os
+import signal
 import tempfile
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -37,3 +39,22 @@ def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
 def write_text_atomically(path: str | Path, text: str) -> None:
     with atomic_output(path) as temp, open(temp, "w", encoding="utf-8", newline="") as handle:
         handle.write(text)
+
+
+@contextmanager
+def interrupts_deferred() -> Iterator[None]:
+    """Hold Ctrl-C until the block is done, then raise it: for writes that must finish.
+
+    Outside the main thread (where signals cannot be handled) the block simply runs.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda number, frame: caught.append(number))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught and previous not in (signal.SIG_IGN, None):
+        raise KeyboardInterrupt

@@ -326,3 +326,75 @@ def test_learning_teams_have_the_papers_state_sizes():
     rules = Rules()
     assert len(resolve_team("market-ql").features(rules)) == 33
     assert len(resolve_team("market-ql-grid").features(rules)) == 18
+
+
+def test_a_tournament_plays_a_learning_team_with_the_model_it_is_given(tmp_path, capsys):
+    model = tmp_path / "grid.npz"
+    train = ["train", "market-ql-grid", "--against", "go-to-ball", "--matches", "1"]
+    assert main([*train, "--duration", "5", "--out", str(model), "--quiet"]) == 0
+    capsys.readouterr()
+    code, out, err = _cli(
+        capsys,
+        "tournament",
+        f"market-ql-grid={model}",
+        "go-to-ball",
+        "--seeds",
+        "1",
+        "--duration",
+        "5",
+        "--workers",
+        "1",
+        "--quiet",
+    )
+    assert code == 0, err
+    assert "MarketQLGrid" in out and "GoToBall" in out
+    code, _, err = _cli(
+        capsys, "tournament", f"market-ql-grid={tmp_path / 'none.npz'}", "go-to-ball", "--quiet"
+    )
+    assert code == 2 and "no such model file" in err
+
+
+def test_ctrl_c_in_teamplay_train_keeps_the_finished_matches(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    model = tmp_path / "grid.npz"
+    command = [
+        sys.executable,
+        "-m",
+        "teamplay.dsl.cli",
+        "train",
+        "market-ql-grid",
+        "--against",
+        "go-to-ball",
+        "--matches",
+        "500",
+        "--duration",
+        "20",
+        "--checkpoint-every",
+        "1",
+        "--out",
+        str(model),
+        "--quiet",
+    ]
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while not model.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        os.killpg(process.pid, signal.SIGINT)
+        _, err = process.communicate(timeout=30)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    assert process.returncode == 130
+    text = err.decode()
+    assert "kept in" in text and "--resume" in text and "Traceback" not in text
+    kept = len(QLambda.load(model).extra["training"]["history"])
+    assert 1 <= kept < 500
+    assert f"{kept} finished match" in text
