@@ -242,7 +242,20 @@ def plot_curve(rows: Sequence[dict[str, int]], path: Path, size: int = EPOCH) ->
 
     figure, axes = plt.subplots(figsize=(6, 3.5), dpi=100)
     full = [r for r in rows if r["matches"] == size]
-    axes.plot([r["epoch"] for r in full], [r["points"] for r in full], marker="o")
+    axes.plot([r["epoch"] for r in full], [r["points"] for r in full], marker="o", label="points")
+    for r in rows:
+        if r["matches"] < size:  # the epoch under way: hollow, and how far it has got
+            axes.plot([r["epoch"]], [r["points"]], marker="o", fillstyle="none", color="C0")
+            axes.annotate(
+                f"{r['matches']} of {size}",
+                (r["epoch"], r["points"]),
+                textcoords="offset points",
+                xytext=(6, -4),
+                fontsize=8,
+            )
+    from matplotlib.ticker import MaxNLocator
+
+    axes.xaxis.set_major_locator(MaxNLocator(integer=True))
     axes.set_xlabel(f"epoch ({size} matches)")
     axes.set_ylabel("points in the epoch (3-1-0)")
     axes.set_ylim(0, 3 * size)

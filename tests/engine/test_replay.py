@@ -118,3 +118,24 @@ def test_written_files_get_ordinary_permissions(tmp_path):
     write_text_atomically(text, "a,b\n")
     for written in (path, text):
         assert stat.S_IMODE(os.stat(written).st_mode) == ordinary_mode()
+
+
+def test_a_ctrl_c_during_a_deferred_write_arrives_after_it_finishes():
+    import os
+    import signal
+
+    from teamplay.engine.files import interrupts_deferred
+
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal
+    try:
+        finished = []
+        with pytest.raises(KeyboardInterrupt):
+            with interrupts_deferred():
+                os.kill(os.getpid(), signal.SIGINT)
+                finished.append(True)  # still runs: the interrupt waits for the block
+        assert finished == [True]
+        with interrupts_deferred():  # no Ctrl-C, no exception
+            finished.append(True)
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, before)
