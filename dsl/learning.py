@@ -6,7 +6,7 @@ replacing traces and ε-greedy actions. The action values come from a `Tabular` 
 per distinct state and action) or a `TileCoder` (CMAC: several offset grids over the state, each
 feature with its own resolution, tiles hashed into a fixed-size table through an index table
 that is saved with the weights, so a loaded model sees the same tiles). The step size is divided
-by the number of tilings, so α means the same for both.
+by the number of tiles a state touches, so α means the same for both.
 
 Everything is seeded: same seed and same experience, same weights to the bit.
 """
@@ -61,6 +61,7 @@ class Settings:
     approximator: str = "cmac"  # or "tabular"
     tilings: int = 8
     table_size: int = 1 << 16
+    coding: str = "joint"  # CMAC: "joint" tiles the whole state, "separate" each value alone
 
     def __post_init__(self):
         for name, low, high in (("alpha", 0, 1), ("gamma", 0, 1), ("lam", 0, 1), ("epsilon", 0, 1)):
@@ -71,6 +72,8 @@ class Settings:
             raise ValueError(f"traces must be watkins or peng, got {self.traces!r}")
         if self.approximator not in ("cmac", "tabular"):
             raise ValueError(f"approximator must be cmac or tabular, got {self.approximator!r}")
+        if self.coding not in ("joint", "separate"):
+            raise ValueError(f"coding must be joint or separate, got {self.coding!r}")
         if self.tilings < 1 or self.table_size < 1:
             raise ValueError("tilings and table_size must be 1 or more")
 
@@ -109,13 +112,25 @@ def _stable_hash(key: tuple[int, ...]) -> int:
 class TileCoder:
     """CMAC: `tilings` grids over the features, each offset by a fraction of a tile.
 
-    Tiling t is displaced by t·(1, 3, 5, ...)/tilings tiles along the features (the asymmetric
-    offsets recommended for tile coding), so tilings do not line up along diagonals.
+    Joint coding tiles the whole state: tiling t is displaced by t·(1, 3, 5, ...)/tilings tiles
+    along the features (the asymmetric offsets recommended for tile coding), so tilings do not
+    line up along diagonals; a value is one tile per tiling. Separate coding tiles each feature
+    on its own (tiling t displaced by t/tilings of a tile), as in Stone and Sutton's keepaway:
+    a value is the sum over features, which generalises across everything else in the state.
+    `active` is the number of tiles a (state, action) touches.
     """
 
-    def __init__(self, features: Sequence[Feature], tilings: int, table: IndexTable):
+    def __init__(
+        self,
+        features: Sequence[Feature],
+        tilings: int,
+        table: IndexTable,
+        separate: bool = False,
+    ):
         self.features = tuple(features)
         self.tilings = tilings
+        self.separate = separate
+        self.active = tilings * len(self.features) if separate else tilings
         self.table = table
         self._scale = [f.tiles / (f.high - f.low) for f in self.features]
         self._low = [f.low for f in self.features]
@@ -142,14 +157,31 @@ class TileCoder:
                 x = (value - low) * scale
                 scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan, out of range
             floor = math.floor
-            coords = [
-                tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets
-            ]
+            if self.separate:
+                tilings = self.tilings
+                coords = [
+                    (k, floor(x + t / tilings))
+                    for k, x in enumerate(scaled)
+                    for t in range(tilings)
+                ]
+            else:
+                coords = [
+                    tuple([floor(x + o) for x, o in zip(scaled, offsets)])
+                    for offsets in self._offsets
+                ]
             if len(self._coords) >= 16:
                 self._coords.clear()
             self._coords[key[1:]] = coords
         index = self.table.index
-        out = [index((t, action, *c)) for t, c in enumerate(coords)]
+        if self.separate:
+            tilings = self.tilings
+            keys = [(k, i % tilings, action, c) for i, (k, c) in enumerate(coords)]
+        else:
+            keys = [(t, action, *c) for t, c in enumerate(coords)]
+        get = self.table.indices.get
+        out = [get(key) for key in keys]
+        if None in out:  # tiles seen for the first time
+            out = [index(key) for key in keys]
         if len(self._memo) >= 64:
             self._memo.clear()
         self._memo[key] = out
@@ -162,6 +194,7 @@ class Tabular:
     def __init__(self, table: IndexTable, digits: int = 6):
         self.table = table
         self.tilings = 1
+        self.active = 1
         self.digits = digits
 
     def tiles(self, state: Sequence[float], action: int) -> list[int]:
@@ -211,7 +244,9 @@ class QLambda:
         if settings.approximator == "cmac":
             if not self.features:
                 raise ValueError("a CMAC learner needs its features")
-            self.coder: TileCoder | Tabular = TileCoder(self.features, settings.tilings, self.table)
+            self.coder: TileCoder | Tabular = TileCoder(
+                self.features, settings.tilings, self.table, settings.coding == "separate"
+            )
         else:
             self.coder = Tabular(self.table)
         self.weights = np.zeros(settings.table_size)
@@ -221,8 +256,7 @@ class QLambda:
     # ----------------------------------------------------------------- values
 
     def value(self, state: Sequence[float], action: int) -> float:
-        weights = self.weights
-        return float(sum(weights[i] for i in self.coder.tiles(state, action)))
+        return float(self.weights.take(self.coder.tiles(state, action)).sum())
 
     def values(self, state: Sequence[float]) -> list[float]:
         return [self.value(state, a) for a in range(self.actions)]
@@ -402,7 +436,7 @@ class Agent:
             return self._action
         learner = self.learner
         s = learner.settings
-        step_size = s.alpha / learner.coder.tilings
+        step_size = s.alpha / learner.coder.active
         previous, action = self._state, self._action
         current = learner.value(previous, action)
         if state is None:

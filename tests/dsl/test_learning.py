@@ -18,13 +18,16 @@ from teamplay.dsl.learning import (
 )
 
 
-def test_tile_coding_approximates_a_known_function():
-    """Supervised updates of a CMAC toward f(x, y) = sin(x) + cos(y) on [0, 2π]²."""
+@pytest.mark.parametrize("separate", [False, True], ids=["joint", "separate"])
+def test_tile_coding_approximates_a_known_function(separate):
+    """Supervised updates of a CMAC toward f(x, y) = sin(x) + cos(y) on [0, 2π]² (a sum, so
+    tiling each feature separately can represent it too)."""
     features = [Feature(0, 2 * math.pi, 10), Feature(0, 2 * math.pi, 10)]
-    coder = TileCoder(features, tilings=8, table=IndexTable(1 << 14))
+    coder = TileCoder(features, tilings=8, table=IndexTable(1 << 14), separate=separate)
+    assert coder.active == (16 if separate else 8)
     weights = np.zeros(1 << 14)
     rng = np.random.default_rng(3)
-    step = 0.2 / 8
+    step = 0.2 / coder.active
     for _ in range(30000):
         x, y = rng.uniform(0, 2 * math.pi, 2)
         tiles = coder.tiles((x, y), 0)
@@ -60,9 +63,11 @@ def _learn_chain(settings: Settings, episodes: int, seed: int = 1) -> QLambda:
 
 
 @pytest.mark.parametrize("traces", ["watkins", "peng"])
-@pytest.mark.parametrize("approximator", ["tabular", "cmac"])
+@pytest.mark.parametrize("approximator", ["tabular", "cmac", "cmac-separate"])
 def test_q_lambda_finds_the_optimal_policy_of_a_chain(traces, approximator):
+    approximator, _, coding = approximator.partition("-")
     settings = Settings(
+        coding=coding or "joint",
         alpha=0.3,
         gamma=0.9,
         lam=0.8,

@@ -129,10 +129,9 @@ def test_a_ctrl_c_during_a_deferred_write_arrives_after_it_finishes():
     before = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal
     try:
         finished = []
-        with pytest.raises(KeyboardInterrupt):
-            with interrupts_deferred():
-                os.kill(os.getpid(), signal.SIGINT)
-                finished.append(True)  # still runs: the interrupt waits for the block
+        with pytest.raises(KeyboardInterrupt), interrupts_deferred():
+            os.kill(os.getpid(), signal.SIGINT)
+            finished.append(True)  # still runs: the interrupt waits for the block
         assert finished == [True]
         with interrupts_deferred():  # no Ctrl-C, no exception
             finished.append(True)
