@@ -398,3 +398,19 @@ def test_ctrl_c_in_teamplay_train_keeps_the_finished_matches(tmp_path):
     kept = len(QLambda.load(model).extra["training"]["history"])
     assert 1 <= kept < 500
     assert f"{kept} finished match" in text
+
+
+@pytest.mark.parametrize("name", ["market-ql", "market-ql-grid"])
+def test_shipped_models_fit_their_teams_and_record_the_documented_command(name):
+    from teamplay.dsl.reproduce import TRAINING_OPPONENTS
+    from teamplay.dsl.teams import strategies_folder
+
+    team = resolve_team(name)
+    learner = QLambda.load(strategies_folder() / "models" / f"{name}.npz")
+    assert learner.features == team.new_learner().features
+    record = learner.extra["training"]
+    opponents = [resolve_team(o).name for o in TRAINING_OPPONENTS]
+    assert (record["team"], record["opponents"], record["seed"]) == (team.name, opponents, 1)
+    assert record["duration"] == Rules().duration and len(record["history"]) == 300
+    docs = (Path(__file__).parents[2] / "docs" / "learning.md").read_text()
+    assert "--against " + " ".join(TRAINING_OPPONENTS) + " --matches 300 --seed 1" in docs
