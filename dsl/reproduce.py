@@ -40,6 +40,16 @@ PAPER = {
     "market": (90, 36, 48, 6, 56, 15),
     "market-ql": (90, 33, 50, 7, 53, 17),
 }
+TABLE_HEADER = (
+    "opponent",
+    "played",
+    "won",
+    "drawn",
+    "lost",
+    "goals for",
+    "goals against",
+    "win rate (95% CI)",
+)
 # the paper's Fig. 6: opponents' share of time (%) per cell, rows as printed, columns as printed
 PAPER_CELLS = ((2.31, 3.99, 3.95, 4.74), (4.17, 13.68, 16.66, 37.71), (1.26, 3.80, 4.03, 3.70))
 
@@ -252,30 +262,7 @@ def report(
     grid_name = compiled(f"{find_strategy(GRID)}={models[GRID]}").name
     names = {n: compiled(str(find_strategy(n))).name for n in TABLE_OPPONENTS}
     rows = table(results, grid_name)
-    ours = [
-        [
-            "opponent",
-            "played",
-            "won",
-            "drawn",
-            "lost",
-            "goals for",
-            "goals against",
-            "win rate (95% CI)",
-        ]
-    ]
-    paper = [
-        [
-            "opponent",
-            "played",
-            "won",
-            "drawn",
-            "lost",
-            "goals for",
-            "goals against",
-            "win rate (95% CI)",
-        ]
-    ]
+    ours, paper = [list(TABLE_HEADER)], [list(TABLE_HEADER)]
     for key in TABLE_OPPONENTS:
         row = rows.get(names[key], Row(names[key]))
         low, high = wilson(row.won, row.played)
@@ -315,11 +302,16 @@ def report(
         f"{', '.join(TRAINING_OPPONENTS)}, seed {options.seed}"
     )
     timing = ", ".join(f"{k} {v:.1f} min" for k, v in minutes.items())
+    extra = "".join(
+        [
+            f" --duration {options.duration:g}" if options.duration else "",
+            " --shipped-models" if options.shipped_models else "",
+        ]
+    )
     return f"""# The paper's experiments, reproduced
 
 Command: `teamplay reproduce --out {options.out} --matches {options.matches} \\
---train-matches {options.train_matches} --seed {options.seed}\
-{" --shipped-models" if options.shipped_models else ""}` ({how}).
+--train-matches {options.train_matches} --seed {options.seed}{extra}` ({how}).
 Match length {(options.duration or Rules().duration):.0f} s. Time taken: {timing}.
 
 ## Table 1: {grid_name} against each opponent
