@@ -257,8 +257,7 @@ def report(
     history: Sequence[Played],
     minutes: dict[str, float],
 ) -> str:
-    from .tournament import compiled
-
+    compiled = t.compiled
     grid_name = compiled(f"{find_strategy(GRID)}={models[GRID]}").name
     names = {n: compiled(str(find_strategy(n))).name for n in TABLE_OPPONENTS}
     rows = table(results, grid_name)
@@ -397,6 +396,3 @@ def run(
     path = out / "report.md"
     write_text_atomically(path, report(options, models, results, history, minutes))
     return path
-
-
-__all__ = ["Options", "run", "wilson", "curve_path"]

@@ -414,3 +414,26 @@ def test_shipped_models_fit_their_teams_and_record_the_documented_command(name):
     assert record["duration"] == Rules().duration and len(record["history"]) == 300
     docs = (Path(__file__).parents[2] / "docs" / "learning.md").read_text()
     assert "--against " + " ".join(TRAINING_OPPONENTS) + " --matches 300 --seed 1" in docs
+
+
+def test_reproduce_with_the_shipped_models_skips_training(tmp_path, capsys):
+    out = tmp_path / "shipped"
+    code, text, _ = _cli(
+        capsys,
+        "reproduce",
+        "--out",
+        str(out),
+        "--matches",
+        "2",
+        "--duration",
+        "8",
+        "--workers",
+        "1",
+        "--shipped-models",
+        "--quiet",
+    )
+    assert code == 0, text
+    report = (out / "report.md").read_text()
+    assert "the models shipped with teamplay" in report and "--shipped-models" in report
+    assert "| 6 | 50 |" in report  # the shipped model's own training record: six epochs
+    assert not (out / "models").exists()
