@@ -47,8 +47,8 @@ LEARN_KEYS = {
     "state": "the state vector: named formulas, each a number, in order",
     "reward": "{goal_for, goal_against, shaping}: what a decision earns",
     "every": "seconds between decisions (default 0.5); a goal or a return ends one early",
-    "learner": "Q(λ) settings: alpha, gamma, lam, epsilon, traces, approximator, tilings, "
-    "table_size",
+    "learner": "Q(λ) settings: alpha, gamma, lam, epsilon, traces, approximator, coding, "
+    "tilings, table_size",
     "model": "the trained model file (.npz) that playing loads, relative to this file",
 }
 FEATURE_KEYS = {
