@@ -7,7 +7,8 @@ all matches, each robot with its own traces.
 
 The model file is the checkpoint: every `checkpoint_every` matches it is rewritten atomically
 with the weights and a training record (the options, and each match's opponent, side and
-score). Ctrl-C undoes the match in progress and writes what the finished ones taught. `resume`
+score). Ctrl-C (or any failure) undoes the match in progress and writes what the finished
+ones taught. `resume`
 reads the record and plays on from the next match; since a match depends only on the weights
 before it and its own seed, a resumed run ends with the same bytes as an uninterrupted one.
 """
@@ -172,7 +173,7 @@ class Trainer:
                     since = 0
                 if progress is not None:
                     progress(played)
-        except KeyboardInterrupt:
+        except BaseException:  # Ctrl-C, or a strategy failing mid-match: keep what was learned
             self.learner.restore(snapshot)  # undo the match that was cut short
             self.checkpoint()
             raise
