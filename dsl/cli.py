@@ -398,12 +398,15 @@ def _tournament(args: argparse.Namespace) -> int:
 def _train(args: argparse.Namespace) -> int:
     from teamplay.engine.rules import Rules
 
-    from .teams import find_strategy, resolve_team
+    from .teams import find_strategy, resolve_team, split_spec
     from .training import Trainer, curve_path, epochs
 
-    team = resolve_team(args.team) if "=" not in args.team else None
-    if team is None:
-        raise TeamplayError("train a team by its file or name; --out names the model")
+    if split_spec(args.team)[1] is not None:
+        raise TeamplayError(
+            f"train takes the team alone, not {args.team!r}: --out names the model "
+            "(and --resume continues it)"
+        )
+    team = resolve_team(args.team)
     opponents = [resolve_team(spec) for spec in args.against]
     out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
     rules = Rules() if args.duration is None else Rules(duration=args.duration)
