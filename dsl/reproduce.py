@@ -170,30 +170,14 @@ def evaluation_fixtures(models: dict[str, Path], options: Options, rules: Rules)
     return out
 
 
-@dataclass
-class Row:
-    opponent: str
-    played: int = 0
-    won: int = 0
-    drawn: int = 0
-    lost: int = 0
-    goals_for: int = 0
-    goals_against: int = 0
-
-
-def table(results: Sequence[t.Played], grid_name: str) -> dict[str, Row]:
-    rows: dict[str, Row] = {}
+def table(results: Sequence[t.Played], grid_name: str) -> dict[str, t.Standing]:
+    """The grid team's record against each opponent (`Standing.team` names the opponent)."""
+    rows: dict[str, t.Standing] = {}
     for r in results:
         west = r.home_team == grid_name and r.fixture.watch == "west"
         ours, theirs = (r.home_goals, r.away_goals) if west else (r.away_goals, r.home_goals)
         opponent = r.away_team if west else r.home_team
-        row = rows.setdefault(opponent, Row(opponent))
-        row.played += 1
-        row.goals_for += ours
-        row.goals_against += theirs
-        row.won += ours > theirs
-        row.drawn += ours == theirs
-        row.lost += ours < theirs
+        rows.setdefault(opponent, t.Standing(opponent)).add(ours, theirs)
     return rows
 
 
@@ -263,7 +247,7 @@ def report(
     rows = table(results, grid_name)
     ours, paper = [list(TABLE_HEADER)], [list(TABLE_HEADER)]
     for key in TABLE_OPPONENTS:
-        row = rows.get(names[key], Row(names[key]))
+        row = rows.get(names[key], t.Standing(names[key]))
         low, high = wilson(row.won, row.played)
         rate = row.won / row.played if row.played else 0.0
         ours.append(
