@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from . import ast
 from .ast import Span
@@ -362,6 +363,15 @@ class _Checker:
                     "or use `approximator: tabular` in `learner`",
                 )
         self.formula(learn.shaping, NUMBER, "`shaping`")
+        if learn.model is not None and learn.model_place is not None:
+            path = Path(step.place.path).parent / learn.model
+            if not path.is_file():
+                self.report(
+                    "TP117",
+                    f"no trained model at `{learn.model}` yet: matches cannot play this team",
+                    Span.at(learn.model_place, len(learn.model)),
+                    f"train one: teamplay train {self.s.path} --against TEAM --out {path}",
+                )
 
     def _role(self, ref) -> None:
         """TP108 when an assignment step names a role that is not defined."""

@@ -253,6 +253,18 @@ _rule(
     "        ball_distance: dist(ball)\n",
 )
 
+_rule(
+    "TP117",
+    "missing-model",
+    WARNING,
+    "A `learn` step names a `model` file that does not exist (yet).",
+    "Training writes the model; until then the team lints clean but a match cannot play it.",
+    _HEAD + "roles:\n  chase: {move: toward(ball)}\n  guard: {move: toward(own_goal)}\n"
+    "assign:\n  - learn:\n      actions: [chase, guard]\n      state:\n"
+    "        near: {value: dist(ball) < 0.5, range: [0, 2], tiles: 2}\n"
+    "      model: not-trained-yet.npz\n",
+)
+
 
 def diagnostic(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:
     return Diagnostic(code, RULES[code].severity, message, span, hint)
