@@ -148,11 +148,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="the paper's experiments: train, play Table 1, write a report",
         description="Train market-ql and market-ql-grid (or take the shipped models), play "
         "the grid team against schema-new-hetero, aik-homog, riy, market and market-ql, and "
-        "write DIR/report.md: Table 1 with 95%% intervals, the learning curve and the "
+        "write DIR/report.md: Table 1 with 95% intervals, the learning curve and the "
         "opponents' cells (Fig. 6), with PNGs and CSVs. Training checkpoints in DIR/models; "
         "run the same command again to resume.",
     )
-    rep.add_argument("--out", metavar="DIR", default="out/reproduce", help="(out/reproduce)")
+    rep.add_argument(
+        "--out", metavar="DIR", default="out/reproduce", help="output folder (out/reproduce)"
+    )
     rep.add_argument("--matches", type=_positive_int, default=90, help="per opponent (90)")
     rep.add_argument(
         "--train-matches", type=_positive_int, default=300, help="per learning team (300)"
