@@ -53,7 +53,7 @@ def evaluation_rate(matches: int, workers: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--matches", type=int, default=6, help="matches per measurement")
-    parser.add_argument("--train-matches", type=int, default=300, help="as `reproduce` uses")
+    parser.add_argument("--train-matches", type=int, default=500, help="as `reproduce` uses")
     args = parser.parse_args()
     learning = training_rate(args.matches, learning=True)
     playing = training_rate(args.matches, learning=False)

@@ -157,7 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rep.add_argument("--matches", type=_positive_int, default=90, help="per opponent (90)")
     rep.add_argument(
-        "--train-matches", type=_positive_int, default=300, help="per learning team (300)"
+        "--train-matches", type=_positive_int, default=500, help="per learning team (500)"
     )
     rep.add_argument("--seed", type=_seed, default=1, help="random seed (default 1)")
     rep.add_argument("--workers", type=_positive_int, default=os.cpu_count() or 1, help="processes")

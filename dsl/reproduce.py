@@ -57,7 +57,7 @@ PAPER_CELLS = ((2.31, 3.99, 3.95, 4.74), (4.17, 13.68, 16.66, 37.71), (1.26, 3.8
 @dataclass(frozen=True)
 class Options:
     out: Path
-    train_matches: int = 300
+    train_matches: int = 500
     matches: int = 90
     seed: int = 1
     workers: int = 2

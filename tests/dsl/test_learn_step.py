@@ -411,9 +411,9 @@ def test_shipped_models_fit_their_teams_and_record_the_documented_command(name):
     record = learner.extra["training"]
     opponents = [resolve_team(o).name for o in TRAINING_OPPONENTS]
     assert (record["team"], record["opponents"], record["seed"]) == (team.name, opponents, 1)
-    assert record["duration"] == Rules().duration and len(record["history"]) == 300
+    assert record["duration"] == Rules().duration and len(record["history"]) == 500
     docs = (Path(__file__).parents[2] / "docs" / "learning.md").read_text()
-    assert "--against " + " ".join(TRAINING_OPPONENTS) + " --matches 300 --seed 1" in docs
+    assert "--against " + " ".join(TRAINING_OPPONENTS) + " --matches 500 --seed 1" in docs
 
 
 def test_reproduce_with_the_shipped_models_skips_training(tmp_path, capsys):
