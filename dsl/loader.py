@@ -217,6 +217,16 @@ _FLOW_HINT = (
 )
 
 
+def _is_number(value: object) -> bool:
+    """A YAML number: an int or a float, not a boolean (to Python, `true` is an int)."""
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _is_whole(value: object) -> bool:
+    """A YAML whole number, not a boolean."""
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
 def _split_formula(key: object) -> bool:
     """Whether an unknown key looks like the tail of a formula split at a comma by YAML."""
     return isinstance(key, str) and not key.isidentifier()
@@ -347,7 +357,7 @@ class _Loader:
                 )
         if "memory" in data:
             value = data["memory"]
-            if isinstance(value, int | float) and not isinstance(value, bool) and value >= 0:
+            if _is_number(value) and value >= 0:
                 s.memory = float(value)
             else:
                 self.report(
@@ -414,7 +424,7 @@ class _Loader:
         return formula
 
     def param(self, name, value, place, vplace) -> ParamDef | None:
-        if isinstance(value, int | float) and not isinstance(value, bool):
+        if _is_number(value):
             return ParamDef(name, float(value), place)
         if not isinstance(value, YamlMap):
             self.report(
@@ -423,7 +433,7 @@ class _Loader:
             return None
         self.unknown_keys(value, PARAM_KEYS, f"unknown field `{{}}` in param `{name}`", "a param")
         number = value.get("value")
-        if isinstance(number, bool) or not isinstance(number, int | float):
+        if not _is_number(number):
             self.report("TP002", f"param `{name}` needs a numeric `value`", value.place)
             return None
         param = ParamDef(name, float(number), place, doc=str(value.get("doc", "")))
@@ -432,7 +442,7 @@ class _Loader:
             ok = (
                 isinstance(bounds, YamlList)
                 and len(bounds) == 2
-                and all(isinstance(b, int | float) and not isinstance(b, bool) for b in bounds)
+                and all(_is_number(b) for b in bounds)
             )
             if not ok or bounds[0] > bounds[1]:
                 self.report(
@@ -615,7 +625,7 @@ class _Loader:
             if mode in ("player", "players"):
                 raw = how[mode]
                 numbers = raw if isinstance(raw, YamlList) else [raw]
-                if not all(isinstance(n, int) and not isinstance(n, bool) for n in numbers):
+                if not all(_is_whole(n) for n in numbers):
                     self.report(
                         "TP113",
                         "`player` takes a player number (or `players`, a list)",
@@ -641,7 +651,7 @@ class _Loader:
                 continue
             if "count" in how:
                 count = how["count"]
-                if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+                if not _is_whole(count) or count < 1:
                     self.report(
                         "TP113",
                         "`count` must be a whole number, 1 or more",
@@ -729,7 +739,7 @@ class _Loader:
             )
         if "every" in how:
             every = how["every"]
-            if isinstance(every, int | float) and not isinstance(every, bool) and every > 0:
+            if _is_number(every) and every > 0:
                 learn.every = float(every)
             else:
                 self.report(
@@ -744,7 +754,7 @@ class _Loader:
                 for key in ("goal_for", "goal_against"):
                     if key in reward:
                         value = reward[key]
-                        if isinstance(value, int | float) and not isinstance(value, bool):
+                        if _is_number(value):
                             setattr(learn, key, float(value))
                         else:
                             self.report(
@@ -806,7 +816,7 @@ class _Loader:
             if (
                 isinstance(low_high, YamlList)
                 and len(low_high) == 2
-                and all(isinstance(v, int | float) and not isinstance(v, bool) for v in low_high)
+                and all(_is_number(v) for v in low_high)
                 and math.isfinite(low_high[0])
                 and math.isfinite(low_high[1])
                 and low_high[0] < low_high[1]
@@ -820,7 +830,7 @@ class _Loader:
                 )
         if "tiles" in item:
             tiles = item["tiles"]
-            if isinstance(tiles, int) and not isinstance(tiles, bool) and 1 <= tiles <= 1000:
+            if _is_whole(tiles) and 1 <= tiles <= 1000:
                 feature.tiles = tiles
             else:
                 self.report(
