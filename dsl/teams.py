@@ -89,20 +89,22 @@ def split_spec(spec: str) -> tuple[str, str | None]:
     return spec, None
 
 
+def _resolve_spec(spec: str) -> tuple[Path, str | None]:
+    """The strategy file and the model file (if any) a spec names; both must exist."""
+    name, model = split_spec(spec)
+    path = find_strategy(name)
+    if model is not None and not Path(model).exists():
+        raise TeamplayError("no such model file", Place(model))
+    return path, model
+
+
 def canonical_spec(spec: str) -> str:
     """A team spec with the shipped name or path resolved: `PATH` or `PATH=MODEL.npz`."""
-    name, model = split_spec(spec)
-    path = str(find_strategy(name))
-    if model is None:
-        return path
-    if not Path(model).exists():
-        raise TeamplayError("no such model file", Place(model))
-    return f"{path}={model}"
+    path, model = _resolve_spec(spec)
+    return str(path) if model is None else f"{path}={model}"
 
 
 def resolve_team(spec: str) -> CompiledTeam:
     """A path or a shipped name, optionally `=MODEL.npz` for a learning team's model."""
-    name, model = split_spec(spec)
-    if model is not None and not Path(model).exists():
-        raise TeamplayError("no such model file", Place(model))
-    return compile_file(find_strategy(name), model=model)
+    path, model = _resolve_spec(spec)
+    return compile_file(path, model=model)
