@@ -36,28 +36,28 @@ class Fixture:
     watch: str | None = None  # "west"/"east": count that team's opponents in its 12 cells
 
 
-@dataclass
 class CellCounter:
     """A recorder that counts, every step, the robots of one team in each of the 12 cells
     (`cell(point)` of the language) as the other team sees the field."""
 
-    watch: str  # the side from whose view cells are numbered; its opponents are counted
-    rules: Rules
-    counts: list[int] = field(default_factory=lambda: [0] * 12)
+    def __init__(self, watch: str, rules: Rules):
+        from .vocabulary import RUNTIME
+
+        self.watch = watch  # the side from whose view cells are numbered; its opponents count
+        self.counts = [0] * 12
+        self._cell = RUNTIME["cell"]
+        self._attack = 1.0 if watch == "west" else -1.0
+        first = rules.team_size if watch == "west" else 0
+        self._robots = range(first, first + rules.team_size)
+        self._half = (rules.half_length, rules.half_width)
 
     def start(self, header) -> None:
         pass
 
     def frame(self, world, step, time, score, events) -> None:
-        from .vocabulary import RUNTIME
-
-        n = self.rules.team_size
-        cell = RUNTIME["cell"]
-        attack = 1.0 if self.watch == "west" else -1.0
-        first = n if self.watch == "west" else 0
-        hl, hw = self.rules.half_length, self.rules.half_width
-        for i in range(first, first + n):
-            self.counts[int(cell(complex(world.x[i], world.y[i]), attack, hl, hw))] += 1
+        cell, attack, (hl, hw), counts = self._cell, self._attack, self._half, self.counts
+        for i in self._robots:
+            counts[int(cell(complex(world.x[i], world.y[i]), attack, hl, hw))] += 1
 
     def finish(self, result) -> None:
         pass
