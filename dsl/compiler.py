@@ -178,6 +178,17 @@ def _const(value) -> py.Constant:
     return py.Constant(value=value)
 
 
+def _robot_loop(set_name: str, depth: int, body: list[py.stmt]) -> py.For:
+    """`for it<depth>, it_pl<depth> in zip(T_<set>, P_<set>): body`: each robot of a set, with
+    its player number (what `it` and `it.<let>` read at that depth)."""
+    return py.For(
+        target=py.Tuple(elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()),
+        iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
+        body=body,
+        orelse=[],
+    )
+
+
 def _assign_stmt(target: str, value: py.expr, line: int) -> py.Assign:
     node = py.Assign(targets=[_store(target)], value=value)
     node.lineno = line
@@ -384,12 +395,10 @@ class _Generator:
         self.used_sets.add(set_name)
         per_robot = next(p for p in fn.params if p.per_robot)
         depth = self.loop_depth
-        self.loop_depth += 1
         if per_robot.name in bound:
-            inner_pre, inner = self.capture(bound[per_robot.name])
+            inner_pre, inner = self._per_robot(bound[per_robot.name])
         else:
             inner_pre, inner = [], self._default(per_robot.default)
-        self.loop_depth -= 1
         self.loops += 1
         acc, value, best = f"_a{self.loops}", f"_v{self.loops}", f"_b{self.loops}"
         kind = fn.aggregate
@@ -442,14 +451,16 @@ class _Generator:
             vector = self.checked.types.get(id(bound[per_robot.name])) in (VECTOR, "robot")
             before.append(assign(acc, _const(0j if vector else 0.0)))
             body.append(py.AugAssign(target=_store(acc), op=py.Add(), value=inner))
-        loop = py.For(
-            target=py.Tuple(elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()),
-            iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
-            body=body,
-            orelse=[],
-        )
-        self.pending.extend([*before, loop, *after])
+        self.pending.extend([*before, _robot_loop(set_name, depth, body), *after])
         return _name(acc)
+
+    def _per_robot(self, node: tp.Node) -> tuple[list[py.stmt], py.expr]:
+        """`node` with `it` bound to the robot of a loop one level deeper (see _robot_loop)."""
+        self.loop_depth += 1
+        try:
+            return self.capture(node)
+        finally:
+            self.loop_depth -= 1
 
     # -------------------------------------------------------------- behaviours
 
@@ -605,9 +616,7 @@ class _Generator:
             set_name = feature.each.name
             self.used_sets.add(set_name)
             depth = self.loop_depth
-            self.loop_depth += 1
-            inner_pre, inner = self.capture(feature.formula.node)
-            self.loop_depth -= 1
+            inner_pre, inner = self._per_robot(feature.formula.node)
             items = f"_each{k}"
             decide.append(_assign_stmt(items, py.List(elts=[], ctx=py.Load()), line))
             append = py.Expr(
@@ -617,16 +626,7 @@ class _Generator:
                     keywords=[],
                 )
             )
-            decide.append(
-                py.For(
-                    target=py.Tuple(
-                        elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()
-                    ),
-                    iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
-                    body=[*inner_pre, append],
-                    orelse=[],
-                )
-            )
+            decide.append(_robot_loop(set_name, depth, [*inner_pre, append]))
             values.append(py.Starred(value=_name(items), ctx=py.Load()))
         shaping: py.expr = _const(0.0)
         if learn.shaping is not None:
@@ -1050,6 +1050,18 @@ class CompiledTeam:
         actions = len(self.learn_step.learn.actions)
         return QLambda(self.settings(), actions, self.features(rules))
 
+    def misfit(self, learner: QLambda, rules: Rules) -> str | None:
+        """Why a learner does not fit this team's `learn` step under `rules` (None if it does)."""
+        actions = len(self.learn_step.learn.actions)
+        features = tuple(self.features(rules))
+        if learner.actions == actions and learner.features == features:
+            return None
+        return (
+            f"this model was trained for another state or action set than the `learn` step of "
+            f"{self.path} ({learner.actions} actions and {len(learner.features)} state values, "
+            f"where the step has {actions} and {len(features)})"
+        )
+
     def _learner_for(self, rules: Rules) -> QLambda:
         if self.learner is None:
             path = self.model_path
@@ -1066,15 +1078,9 @@ class CompiledTeam:
                     self.learn_step.learn.model_place or self.learn_step.place,
                 )
             learner = QLambda.load(path)
-            expected = self.new_learner(rules)
-            if learner.actions != expected.actions or learner.features != expected.features:
-                raise ModelError(
-                    f"this model was trained for another state or action set than the `learn` "
-                    f"step of {self.path} ({learner.actions} actions and {len(learner.features)} "
-                    f"state values, where the step has {expected.actions} and "
-                    f"{len(expected.features)}); train it again",
-                    Place(str(path)),
-                )
+            misfit = self.misfit(learner, rules)
+            if misfit is not None:
+                raise ModelError(f"{misfit}; train it again", Place(str(path)))
             self.learner = learner
         return self.learner
 

@@ -21,12 +21,12 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from teamplay.engine.files import atomic_output, write_text_atomically
+from teamplay.engine.files import write_text_atomically
 from teamplay.engine.rules import Rules
 
 from . import tournament as t
 from .teams import find_strategy, strategies_folder
-from .training import EPOCH, Played, Trainer, curve_path, epochs, plot_curve
+from .training import EPOCH, Played, Trainer, curve_path, epochs, pyplot, save_png, write_curve
 
 GRID = "market-ql-grid"
 LEARNERS = ("market-ql", GRID)
@@ -208,12 +208,8 @@ def cell_grid(shares: Sequence[float]) -> list[list[float]]:
 
 
 def plot_cells(shares: Sequence[float], path: Path) -> Path | None:
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        from matplotlib import pyplot as plt
-    except ImportError:
+    plt = pyplot()
+    if plt is None:
         return None
     grid = cell_grid(shares)
     figure, axes = plt.subplots(figsize=(6, 3.4), dpi=100)
@@ -228,10 +224,7 @@ def plot_cells(shares: Sequence[float], path: Path) -> Path | None:
     axes.set_title("opponents' share of time per cell (grid team attacking right)")
     figure.colorbar(image, ax=axes, label="%")
     figure.tight_layout()
-    with atomic_output(path, suffix=".png") as temp:
-        figure.savefig(temp, format="png", metadata={"Software": None})
-    plt.close(figure)
-    return path
+    return save_png(figure, path)
 
 
 def report(
@@ -361,13 +354,7 @@ def run(
     minutes["in all"] = (time.perf_counter() - started) / 60
     out = options.out
     if history:
-        rows = epochs(history)
-        buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-        write_text_atomically(out / "learning-curve.csv", buffer.getvalue())
-        plot_curve(rows, out / "learning-curve.png")
+        write_curve(history, out / "learning-curve.csv")  # and learning-curve.png
     shares = cell_shares(results)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")

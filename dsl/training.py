@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from teamplay.engine.errors import Place, TeamplayError
-from teamplay.engine.files import interrupts_deferred, write_text_atomically
+from teamplay.engine.files import atomic_output, interrupts_deferred, write_text_atomically
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 
@@ -134,11 +134,9 @@ class Trainer:
                     "resume with the same options",
                     Place(str(self.out)),
                 )
-        expected = self.team.new_learner(self.rules)
-        if learner.actions != expected.actions or learner.features != expected.features:
-            raise TrainingError(
-                "this model was trained for another state or action set", Place(str(self.out))
-            )
+        misfit = self.team.misfit(learner, self.rules)
+        if misfit is not None:
+            raise TrainingError(misfit, Place(str(self.out)))
 
     # ------------------------------------------------------------------ running
 
@@ -231,7 +229,8 @@ def write_curve(history: Sequence[Played], path: Path, size: int = EPOCH) -> Pat
     return plot_curve(rows, path.with_suffix(".png"), size)
 
 
-def plot_curve(rows: Sequence[dict[str, int]], path: Path, size: int = EPOCH) -> Path | None:
+def pyplot():
+    """matplotlib's pyplot drawing off-screen, or None when matplotlib is not installed."""
     try:
         import matplotlib
 
@@ -239,8 +238,23 @@ def plot_curve(rows: Sequence[dict[str, int]], path: Path, size: int = EPOCH) ->
         from matplotlib import pyplot as plt
     except ImportError:
         return None
-    from teamplay.engine.files import atomic_output
+    return plt
 
+
+def save_png(figure, path: Path) -> Path:
+    """Write a figure as a PNG atomically (same data, same bytes: no software stamp)."""
+    with atomic_output(path, suffix=".png") as temp:
+        figure.savefig(temp, format="png", metadata={"Software": None})
+    from matplotlib import pyplot as plt
+
+    plt.close(figure)  # pyplot keeps every figure it made until it is closed
+    return path
+
+
+def plot_curve(rows: Sequence[dict[str, int]], path: Path, size: int = EPOCH) -> Path | None:
+    plt = pyplot()
+    if plt is None:
+        return None
     figure, axes = plt.subplots(figsize=(6, 3.5), dpi=100)
     full = [r for r in rows if r["matches"] == size]
     axes.plot([r["epoch"] for r in full], [r["points"] for r in full], marker="o", label="points")
@@ -264,7 +278,4 @@ def plot_curve(rows: Sequence[dict[str, int]], path: Path, size: int = EPOCH) ->
     axes.legend(loc="upper left")
     axes.grid(alpha=0.3)
     figure.tight_layout()
-    with atomic_output(path, suffix=".png") as temp:
-        figure.savefig(temp, format="png", metadata={"Software": None})
-    plt.close(figure)
-    return path
+    return save_png(figure, path)
