@@ -398,14 +398,16 @@ class Agent:
         """True between `start` and the terminal `step`."""
         return self._state is not None
 
-    def greedy(self, state: Sequence[float]) -> int:
-        values = self.learner.values(state)
+    def greedy(self, state: Sequence[float], values: Sequence[float] | None = None) -> int:
+        """The best action in `state` (ties at random); `values`: the state's, if known."""
+        if values is None:
+            values = self.learner.values(state)
         best = max(values)
         ties = [a for a, v in enumerate(values) if v == best]
         return ties[0] if len(ties) == 1 else int(ties[self.rng.integers(len(ties))])
 
-    def _choose(self, state) -> tuple[int, bool]:
-        greedy = self.greedy(state)
+    def _choose(self, state, values: Sequence[float] | None = None) -> tuple[int, bool]:
+        greedy = self.greedy(state, values)
         epsilon = self.learner.settings.epsilon if self.learning else 0.0
         if epsilon and self.rng.random() < epsilon:
             action = int(self.rng.integers(self.learner.actions))
@@ -446,7 +448,7 @@ class Agent:
             state = tuple(state)
             values = learner.values(state)
             target_value = max(values)
-            next_action, greedy = self._choose(state)
+            next_action, greedy = self._choose(state, values)  # the values before learning
         one_step = reward + s.gamma * target_value - current
         tiles = learner.coder.tiles(previous, action)
         weights = learner.weights
