@@ -13,6 +13,7 @@ from __future__ import annotations
 import ast as py
 import cmath
 import copy
+import itertools
 import traceback
 from functools import lru_cache
 from pathlib import Path
@@ -26,7 +27,7 @@ from . import ast as tp
 from .checker import Checked
 from .learning import Feature, ModelError, QLambda, RobotLearner, Settings
 from .loader import AssignStep, Behaviour, Formula
-from .vocabulary import FUNCTIONS, INF, ROBOTS, RUNTIME, VALUES, VECTOR, wrap
+from .vocabulary import FUNCTIONS, INF, NUMBER, ROBOTS, RUNTIME, VALUES, VECTOR, wrap
 
 
 class StrategyRuntimeError(TeamplayError):
@@ -51,19 +52,59 @@ def _heard(state, player, name):
 _BIG = 1e12  # an unknown (inf) cost in a team-profit sum: never chosen over a known one
 
 
-def _assign(me, mates, steps, memory=None):
+def _keys(data, mates, state, robots):
+    """A key list aligned with [me, *mates]: given as a list, or described by a tuple and worked
+    out here, only when a step needs it: ("heard", name, mine) is my value of a broadcast let and
+    each teammate's as last heard; ("dist", point) is each robot's sensed distance to a point."""
+    if type(data) is not tuple:
+        return data
+    if data[0] == "dist":
+        point = data[1]
+        keys = [abs(point)]
+        for m in robots:
+            keys.append(abs(point - m))
+        return keys
+    name = data[1]
+    keys = [data[2]]
+    heard, now, memory_steps = state.heard, state.step, state.memory_steps
+    for q in mates:
+        entry = heard.get(q)
+        if entry is None or now - entry[0] > memory_steps:
+            keys.append(INF)
+        else:
+            keys.append(entry[1].get(name, INF))
+    return keys
+
+
+def _cheapest(keys, everyone, free, below, previous, margin, me):
+    """(the free robot with the lowest key below `below`, or none; whether some free teammate's
+    key is known). Last step's winners get `margin` off; ties go to the lower player number."""
+    best_q, best_k, known = None, 0.0, False
+    for k, q in zip(keys, everyone):
+        if q in free:
+            if not known and k != INF and q != me:
+                known = True
+            if k < below:
+                if q in previous:
+                    k -= margin
+                if best_q is None or k < best_k or (k == best_k and q < best_q):
+                    best_q, best_k = q, k
+    return (() if best_q is None else (best_q,)), known
+
+
+def _assign(me, mates, steps, memory=None, state=None, robots=()):
     """Ordered assignment over this robot's view of the team; returns the index of my role.
 
-    Each step is (kind, role, data, count, below, margin) over the robots not yet assigned:
-    kind "players" gives `role` to the player numbers in `data`; "rest" to everyone left;
-    "keys" to the `count` robots with the lowest keys (`data` aligned with [me, *mates]) below
-    `below`, last step's winners of this step getting `margin` off (hysteresis); a robot whose
-    key is unknown (inf: unheard, perhaps failed) cannot win, and when no free teammate's key is
-    known the step ranks by the `fallback` keys (sensing) instead; "optimal"
-    gives the roles in `role` to the robots whose costs (`data`, one key list per role) add up
-    to the least. Ties go to the lower player number. `memory` keeps each step's winners.
-    A robot that no step assigns takes the last step's role (a final "rest" step with role -1
-    hands the robots left to a `learn` step).
+    Each step is (kind, role, data, count, below, margin, fallback) over the robots not yet
+    assigned: kind "players" gives `role` to the player numbers in `data`; "rest" to everyone
+    left; "keys" to the `count` robots with the lowest keys (`data`, see `_keys`; `state` and the
+    sensed teammates `robots` resolve it) below `below`, last step's winners of this step getting
+    `margin` off (hysteresis); a robot whose key is unknown (inf: unheard, perhaps failed) cannot
+    win, and when no free teammate's key is known the step ranks by the `fallback` keys (sensing)
+    instead; "optimal" gives the roles in `role` to the robots whose costs (`data`, one key list
+    per role) add up to the least. Ties go to the lower player number. `memory` keeps each
+    step's winners. A robot that no step assigns takes the last step's role (a final "rest"
+    step with role -1 hands the robots left to a `learn` step).
     """
     everyone = (me, *mates)
     free = set(everyone)
@@ -73,43 +114,44 @@ def _assign(me, mates, steps, memory=None):
         if not free:
             break
         if kind == "optimal":
-            chosen = _optimal(role, data, everyone, free)
+            costs = [_keys(d, mates, state, robots) for d in data]
+            chosen = _optimal(role, costs, everyone, free)
             if me in chosen and mine is None:
                 mine = chosen[me]
             free.difference_update(chosen)
             last = role[-1]
             continue
         last = role
+        if kind == "rest":  # everyone left
+            if mine is None and me in free:
+                mine = role
+            free.clear()
+            continue
         if kind == "players":
-            winners = [q for q in data if q in free]
-        elif kind == "rest":
-            winners = sorted(free)
+            winners = tuple(filter(free.__contains__, data))
         else:
-            if fallback is not None:
-                for k, q in zip(data, everyone):
-                    if k != INF and q != me and q in free:
-                        break
-                else:  # I hear no free teammate: my radio is out, decide by what I sense
-                    data = fallback
+            data = _keys(data, mates, state, robots)
             previous = memory.get(index, ()) if memory is not None and margin else ()
             if count == 1:  # the common case: the one cheapest, ties to the lower number
-                best_q, best_k = None, 0.0
-                for k, q in zip(data, everyone):
-                    if q in free and k < below:
-                        if q in previous:
-                            k -= margin
-                        if best_q is None or k < best_k or (k == best_k and q < best_q):
-                            best_q, best_k = q, k
-                winners = [] if best_q is None else [best_q]
+                winners, known = _cheapest(data, everyone, free, below, previous, margin, me)
+                if not known and fallback is not None:  # I hear no free teammate: my radio is
+                    data = _keys(fallback, mates, state, robots)  # out, decide by what I sense
+                    winners, _ = _cheapest(data, everyone, free, below, previous, margin, me)
             else:
+                if fallback is not None:
+                    for k, q in zip(data, everyone):
+                        if k != INF and q != me and q in free:
+                            break
+                    else:  # as above
+                        data = _keys(fallback, mates, state, robots)
                 ranked = sorted(
                     (k - margin if q in previous else k, q)
                     for k, q in zip(data, everyone)
                     if q in free and k < below
                 )
-                winners = [q for _, q in ranked[:count]]
+                winners = tuple(q for _, q in ranked[:count])
             if memory is not None:
-                memory[index] = tuple(winners)
+                memory[index] = winners
         if me in winners and mine is None:
             mine = role
         free.difference_update(winners)
@@ -118,8 +160,6 @@ def _assign(me, mates, steps, memory=None):
 
 def _optimal(roles, costs, everyone, free):
     """The injective roles-to-robots assignment of least total cost (the paper's team profit)."""
-    import itertools
-
     position = {q: i for i, q in enumerate(everyone)}
     robots = sorted(free)
     size = min(len(roles), len(robots))
@@ -135,8 +175,6 @@ def _optimal(roles, costs, everyone, free):
 
 
 def _t_align(v, then, heading, turn_rate):
-    import cmath
-
     if then is None:
         return abs(wrap(cmath.phase(v) - heading)) / turn_rate
     return abs(wrap(cmath.phase(then - v) - cmath.phase(v))) / turn_rate
@@ -180,9 +218,15 @@ def _const(value) -> py.Constant:
 
 def _robot_loop(set_name: str, depth: int, body: list[py.stmt]) -> py.For:
     """`for it<depth>, it_pl<depth> in zip(T_<set>, P_<set>): body`: each robot of a set, with
-    its player number (what `it` and `it.<let>` read at that depth)."""
+    its player number (what `it` and `it.<let>` read at that depth); `for it<depth> in T_<set>`
+    when the body never reads the number."""
+    number = f"it_pl{depth}"
+    if not any(isinstance(n, py.Name) and n.id == number for b in body for n in py.walk(b)):
+        return py.For(
+            target=_store(f"it{depth}"), iter=_name(f"T_{set_name}"), body=body, orelse=[]
+        )
     return py.For(
-        target=py.Tuple(elts=[_store(f"it{depth}"), _store(f"it_pl{depth}")], ctx=py.Store()),
+        target=py.Tuple(elts=[_store(f"it{depth}"), _store(number)], ctx=py.Store()),
         iter=_call("zip", _name(f"T_{set_name}"), _name(f"P_{set_name}")),
         body=body,
         orelse=[],
@@ -297,7 +341,7 @@ class _Generator:
         if op in compare:
             return py.Compare(left=left, ops=[compare[op]()], comparators=[right])
         if op == "/":
-            if isinstance(node.right, tp.Number) and node.right.value != 0:
+            if _nonzero_constant(right):  # a literal, a param or a rule: no zero to guard
                 return py.BinOp(left=left, op=py.Div(), right=right)
             return _call("_divide", left, right)
         if op == "%":
@@ -306,6 +350,12 @@ class _Generator:
             if isinstance(node.right, tp.Number) and node.right.value == 2:
                 return py.BinOp(left=left, op=py.Mult(), right=self.expr(node.left))
             return _call("_power", left, right)
+        if op == "*" and self.checked.types.get(id(node)) == NUMBER:
+            # a weight of 1 (a param at its default): x * 1.0 is x exactly for every float
+            if _is_one(left):
+                return right
+            if _is_one(right):
+                return left
         ops = {"+": py.Add, "-": py.Sub, "*": py.Mult}
         return py.BinOp(left=left, op=ops[op](), right=right)
 
@@ -371,6 +421,10 @@ class _Generator:
             )
         if name == "dist":
             return _call("abs", a[0])
+        if all(isinstance(arg, py.Constant) for arg in a):
+            folded = _fold(fn.impl, [arg.value for arg in a])
+            if folded is not None:
+                return folded
         return _call(f"F_{name}", *a)
 
     def _default(self, default):
@@ -586,12 +640,15 @@ class _Generator:
                 )
             )
         memory = py.Attribute(value=_name("S"), attr="winners", ctx=py.Load())
+        self.used_sets.add("teammates")
         call = _call(
             "_assign",
             _name("V_player_int"),
             _name("P_teammates"),
             py.Tuple(elts=steps, ctx=py.Load()),
             memory,
+            _name("S"),
+            _name("T_teammates"),
         )
         line = self.s.assign[0].place.line
         body.append(_assign_stmt("ROLE", call, line))
@@ -658,24 +715,16 @@ class _Generator:
         return [py.If(test=scored, body=[py.Expr(value=call)], orelse=[])]
 
     def _keys(self, name: str) -> py.expr:
-        """[my value of a broadcast let, each teammate's as last heard]."""
+        """("heard", name, my value): my broadcast let and each teammate's as last heard."""
         self.listens = True
-        mates = py.ListComp(
-            elt=_call("_heard", _name("S"), _name("q"), _const(name)),
-            generators=[
-                py.comprehension(target=_store("q"), iter=_name("P_teammates"), ifs=[], is_async=0)
-            ],
-        )
-        return py.BinOp(
-            left=py.List(elts=[_name(f"L_{name}")], ctx=py.Load()), op=py.Add(), right=mates
-        )
+        return py.Tuple(elts=[_const("heard"), _const(name), _name(f"L_{name}")], ctx=py.Load())
 
     def _step(self, k: int, step: AssignStep, roles: list[str], body: list[py.stmt]) -> py.expr:
         if step.mode == "optimal":
             role_indexes = py.Tuple(
                 elts=[_const(roles.index(r.name)) for r, _ in step.optimal], ctx=py.Load()
             )
-            costs = py.List(elts=[self._keys(c.name) for _, c in step.optimal], ctx=py.Load())
+            costs = py.Tuple(elts=[self._keys(c.name) for _, c in step.optimal], ctx=py.Load())
             return py.Tuple(
                 elts=[
                     _const("optimal"),
@@ -719,18 +768,10 @@ class _Generator:
         )
 
     def _distances(self, local: str, point: Formula, body: list[py.stmt]) -> py.expr:
-        """[my distance to a point, each teammate's distance to it, by sensing]."""
+        """("dist", point): each robot's distance to a point, by sensing."""
         self.used_sets.add("teammates")
         body += self.assign_to(local, point.node, point.origin.line)
-        mates = py.ListComp(
-            elt=_call("abs", py.BinOp(left=_name(local), op=py.Sub(), right=_name("m"))),
-            generators=[
-                py.comprehension(target=_store("m"), iter=_name("T_teammates"), ifs=[], is_async=0)
-            ],
-        )
-        return py.BinOp(
-            left=py.List(elts=[_call("abs", _name(local))], ctx=py.Load()), op=py.Add(), right=mates
-        )
+        return py.Tuple(elts=[_const("dist"), _name(local)], ctx=py.Load())
 
     # -------------------------------------------------------------- the function
 
@@ -747,7 +788,8 @@ class _Generator:
                 values=[_name(f"L_{n}") for n in self.checked.let_order],
             )
             flat = [statement for statements in lets for statement in statements]
-            return self._module(self._prologue(), [*flat, py.Return(value=values)])
+            body = [*flat, py.Return(value=values)]
+            return self._module(_prune(self._prologue(), body), body)
         assign = self.assignment()
         roles = list(s.roles.values())
         dispatch: list[py.stmt] = self.behaviour(roles[-1])
@@ -769,7 +811,7 @@ class _Generator:
         )
         let_statements = {name: stmt for name, stmt in zip(self.checked.let_order, lets)}
         body = _place_lets([*self.goals(), *assign, *dispatch, record, ret], let_statements, set())
-        return self._module(self._prologue(), body)
+        return self._module(_prune(self._prologue(), body), body)
 
     def _prologue(self) -> list[py.stmt]:
         """Fetch from the percept only what the generated body uses (known once it is built)."""
@@ -784,8 +826,7 @@ class _Generator:
             if name == "ball":  # the engine's complex form of the sensed vector
                 value = py.Attribute(value=_name("p"), attr="ball_z", ctx=py.Load())
             elif name in ("own_goal", "opp_goal", "position"):
-                field = py.Attribute(value=_name("p"), attr=name, ctx=py.Load())
-                value = _call("complex", py.Starred(value=field, ctx=py.Load()))
+                value = py.Attribute(value=_name("p"), attr=f"{name}_z", ctx=py.Load())
             elif name in ("heading", "time", "can_kick"):
                 value = py.Attribute(value=_name("p"), attr=name, ctx=py.Load())
             elif name == "attack":
@@ -871,6 +912,38 @@ class _Generator:
             ):
                 node.end_col_offset = node.col_offset
         return module
+
+
+def _nonzero_constant(node: py.expr) -> bool:
+    return isinstance(node, py.Constant) and type(node.value) is float and node.value != 0.0
+
+
+def _is_one(node: py.expr) -> bool:
+    return isinstance(node, py.Constant) and type(node.value) is float and node.value == 1.0
+
+
+def _fold(impl, values: list) -> py.Constant | None:
+    """A pure function of constants, computed once here: the value it would give every step."""
+    if any(type(v) not in (float, complex, bool) for v in values):
+        return None
+    try:
+        value = impl(*values)
+    except (ArithmeticError, ValueError):
+        return None
+    return _const(value) if type(value) in (float, complex, bool) else None
+
+
+def _prune(prologue: list[py.stmt], body: list[py.stmt]) -> list[py.stmt]:
+    """The prologue without the percept fetches that neither the body nor a kept fetch reads."""
+    read = {n.id for statement in body for n in py.walk(statement) if isinstance(n, py.Name)}
+    kept: list[py.stmt] = []
+    for statement in reversed(prologue):
+        target = statement.targets[0]
+        if isinstance(target, py.Name) and target.id != "_" and target.id not in read:
+            continue
+        read.update(n.id for n in py.walk(statement.value) if isinstance(n, py.Name))
+        kept.append(statement)
+    return kept[::-1]
 
 
 def _let_names(node: py.AST) -> set[str]:

@@ -227,20 +227,23 @@ def _walls(position: complex, strength: float, half_length: float, half_width: f
 
 def _clearance(v: complex, robots: list, start: complex, radius: float, cap: float) -> float:
     """Smallest gap between the path from `start` to v and the surface of any robot of the set."""
-    if start:
-        v = v - start
-        robots = [r - start for r in robots]
+    v = v - start  # (z - 0j is z exactly, so no test for the common start at me)
     vx, vy = v.real, v.imag
     length2 = vx * vx + vy * vy
     best = cap
-    for r in robots:
-        if length2 == 0.0:
-            d = abs(r)
-        else:
-            t = (r.real * vx + r.imag * vy) / length2
+    if length2 == 0.0:
+        for r in robots:
+            d = abs(r - start)
+            if d < best + radius:
+                best = d - radius
+    else:
+        conjugate = v.conjugate()  # (r · conj(v)).real is the dot product r·v, bit for bit
+        for r in robots:
+            r = r - start
+            t = (r * conjugate).real / length2
             d = abs(r - v * (0.0 if t < 0.0 else 1.0 if t > 1.0 else t))
-        if d < best + radius:
-            best = d - radius
+            if d < best + radius:
+                best = d - radius
     return best if best > 0.0 else 0.0
 
 

@@ -150,8 +150,8 @@ class Match:
         goals = {side: rules.goal_point(side) for side in SIDES}
         sides = [SIDES[i // n] for i in range(count)]
         players = [i % n for i in range(count)]
-        own_goal = [goals[side] for side in sides]
-        opp_goal = [goals[SIDES[1 - i // n]] for i in range(count)]
+        own_goal = [complex(*goals[side]) for side in sides]
+        opp_goal = [complex(*goals[SIDES[1 - i // n]]) for i in range(count)]
         mate_players = [tuple(p for p in range(n) if p != i % n) for i in range(count)]
         controllers = self.controllers
         stop_at, mute_at = self._stop_at, self._mute_at
@@ -159,6 +159,7 @@ class Match:
         score = [0, 0]
         just_scored = [0, 0]
         messages: list[dict] = [{}, {}]
+        silence = [_NO_MESSAGES] * count  # every inbox, on a step when no robot broadcast
         headings = [0.0] * count
         speeds = [0.0] * count
         kicks = [False] * count
@@ -201,9 +202,9 @@ class Match:
             # rel[i][j]: robot i's noisy vector to robot j (j < count) or to the ball (j == count),
             # as complex numbers x + yj
             points = np.array(xs + [bx]) + 1j * np.array(ys + [by])
-            rel = (points[None, :] - points[:count, None] + noise).tolist()
+            rel = (points - points[:count, None] + noise).tolist()
             step_events: list[Event] = []
-            inboxes = self._deliver(messages, loss)
+            inboxes = self._deliver(messages, loss) if messages[0] or messages[1] else silence
             new_messages: list[dict] = [{}, {}]
             for i in range(count):
                 s = i // n
@@ -219,7 +220,7 @@ class Match:
                 row = rel[i]
                 start = s * n
                 other = n - start
-                og, tg = own_goal[i], opp_goal[i]
+                here = complex(x, y)
                 # the ball's centre within kick_spot_radius of the spot just ahead of me
                 # (the same arithmetic as World.can_kick, so both always agree)
                 h = hs[i]
@@ -232,11 +233,11 @@ class Match:
                     t,
                     sides[i],
                     players[i],
-                    (x, y),
-                    hs[i],
+                    here,
+                    h,
                     row[count],
-                    (og[0] - x, og[1] - y),
-                    (tg[0] - x, tg[1] - y),
+                    own_goal[i] - here,
+                    opp_goal[i] - here,
                     row[start:i] + row[i + 1 : start + n],
                     mate_players[i],
                     row[other : other + n],
@@ -260,8 +261,8 @@ class Match:
                     speed = 0.0
                 elif speed > 1.0:
                     speed = 1.0
-                if heading != heading or heading in (math.inf, -math.inf):
-                    heading = hs[i]
+                if heading - heading != 0.0:  # nan or ±inf
+                    heading = h
                 headings[i], speeds[i], kicks[i] = heading, speed, bool(kick)
                 if k < mute_at[i]:
                     if message is not None:

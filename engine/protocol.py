@@ -38,8 +38,8 @@ class Percept:
     Vectors are egocentric (from the robot's centre) in the field's global orientation, to the
     centre of each object, with Gaussian noise of standard deviation `rules.noise` on each axis
     for the ball and the other robots; goals are exact because each robot knows where it is.
-    `ball`, `teammates` and `opponents` are (x, y) pairs; `ball_z`, `teammates_z` and
-    `opponents_z` are the same vectors as complex numbers x + yj, which is how the engine
+    `position`, `own_goal`, `opp_goal`, `ball`, `teammates` and `opponents` are (x, y) pairs;
+    the `_z` slots hold the same vectors as complex numbers x + yj, which is how the engine
     computes them and how compiled strategies use them. The constructor takes either form.
     """
 
@@ -48,11 +48,11 @@ class Percept:
         "time",
         "side",
         "player",
-        "position",
+        "position_z",
         "heading",
         "ball_z",
-        "own_goal",
-        "opp_goal",
+        "own_goal_z",
+        "opp_goal_z",
         "teammates_z",
         "teammate_players",
         "opponents_z",
@@ -69,11 +69,11 @@ class Percept:
         time: float,
         side: str,
         player: int,
-        position: Vector,
+        position: Vector | complex,
         heading: float,
         ball: Vector | complex,
-        own_goal: Vector,
-        opp_goal: Vector,
+        own_goal: Vector | complex,
+        opp_goal: Vector | complex,
         teammates: Sequence[Vector] | Sequence[complex],
         teammate_players: Sequence[int],
         opponents: Sequence[Vector] | Sequence[complex],
@@ -87,11 +87,11 @@ class Percept:
         self.time = time
         self.side = side
         self.player = player
-        self.position = position
+        self.position_z = position if type(position) is complex else complex(*position)
         self.heading = heading
         self.ball_z = ball if type(ball) is complex else complex(*ball)
-        self.own_goal = own_goal
-        self.opp_goal = opp_goal
+        self.own_goal_z = own_goal if type(own_goal) is complex else complex(*own_goal)
+        self.opp_goal_z = opp_goal if type(opp_goal) is complex else complex(*opp_goal)
         self.teammates_z = _complex_list(teammates)
         self.teammate_players = teammate_players
         self.opponents_z = _complex_list(opponents)
@@ -100,6 +100,18 @@ class Percept:
         self.goals_for = goals_for
         self.goals_against = goals_against
         self.rules = rules
+
+    @property
+    def position(self) -> tuple[float, float]:
+        return (self.position_z.real, self.position_z.imag)
+
+    @property
+    def own_goal(self) -> tuple[float, float]:
+        return (self.own_goal_z.real, self.own_goal_z.imag)
+
+    @property
+    def opp_goal(self) -> tuple[float, float]:
+        return (self.opp_goal_z.real, self.opp_goal_z.imag)
 
     @property
     def ball(self) -> tuple[float, float]:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import pymunk
 
 from .rules import SIDES, Rules
@@ -25,7 +24,8 @@ class _Bodies:
     pymunk 7 routes every property assignment through a Python-level ``__setattr__``; on the hot
     path (30 assignments a step) that doubles the engine's cost. The C calls below are the ones
     pymunk's own property setters make, so behaviour is identical; without them we fall back to
-    the public properties.
+    the public properties. `handle(body)` is what the raw setters take: the C pointer, or the
+    body itself on the fallback.
     """
 
     def __init__(self) -> None:
@@ -34,18 +34,21 @@ class _Bodies:
         except ImportError:  # pragma: no cover - depends on pymunk's build
             lib = None
         self.lib = lib
+        if lib is not None:
+            self.raw_set_velocity = lib.cpBodySetVelocity
+            self.raw_set_position = lib.cpBodySetPosition
+        else:  # pragma: no cover
+            self.raw_set_velocity = _fallback_set_velocity
+            self.raw_set_position = _fallback_set_position
+
+    def handle(self, body: pymunk.Body):
+        return body._body if self.lib is not None else body
 
     def set_velocity(self, body: pymunk.Body, vx: float, vy: float) -> None:
-        if self.lib is not None:
-            self.lib.cpBodySetVelocity(body._body, (vx, vy))
-        else:  # pragma: no cover
-            body.velocity = (vx, vy)
+        self.raw_set_velocity(self.handle(body), (vx, vy))
 
     def set_position(self, body: pymunk.Body, x: float, y: float) -> None:
-        if self.lib is not None:
-            self.lib.cpBodySetPosition(body._body, (x, y))
-        else:  # pragma: no cover
-            body.position = (x, y)
+        self.raw_set_position(self.handle(body), (x, y))
 
     def state(self, body: pymunk.Body) -> tuple[float, float, float, float]:
         if self.lib is not None:
@@ -54,6 +57,14 @@ class _Bodies:
             return p.x, p.y, v.x, v.y
         p, v = body.position, body.velocity  # pragma: no cover
         return p.x, p.y, v.x, v.y  # pragma: no cover
+
+
+def _fallback_set_velocity(body: pymunk.Body, v: tuple[float, float]) -> None:  # pragma: no cover
+    body.velocity = v
+
+
+def _fallback_set_position(body: pymunk.Body, p: tuple[float, float]) -> None:  # pragma: no cover
+    body.position = p
 
 
 _bodies = _Bodies()
@@ -91,6 +102,10 @@ class World:
             shape.friction = 0.0
             self.space.add(body, shape)
             self.robot_bodies.append(body)
+        self._handles = [_bodies.handle(body) for body in self.robot_bodies]
+        # the velocity each robot body was last given: a step that gives the same one skips the
+        # call, and a still robot's position needs no resetting after pymunk's step
+        self._velocity = [(0.0, 0.0)] * self.count
         mass = 0.046
         self.ball = pymunk.Body(mass, pymunk.moment_for_circle(mass, 0, rules.ball_radius))
         ball_shape = pymunk.Circle(self.ball, rules.ball_radius)
@@ -101,8 +116,8 @@ class World:
         self.ball_y = 0.0
         self.ball_vx = 0.0
         self.ball_vy = 0.0
-        corner_x, corner_y = rules.corner_centre
-        self._corners = [(sx * corner_x, sy * corner_y) for sx in (-1, 1) for sy in (-1, 1)]
+        # the four corner circles sit at (±x, ±y): the nearest is the one in the robot's quadrant
+        self._corner = (abs(rules.corner_centre[0]), abs(rules.corner_centre[1]))
         self._x_limit = rules.half_length - rules.robot_radius
         self._y_limit = rules.half_width - rules.robot_radius
 
@@ -152,6 +167,7 @@ class World:
                 body = self.robot_bodies[i]
                 body.position = (x, y)
                 body.velocity = (0.0, 0.0)
+                self._velocity[i] = (0.0, 0.0)
         self.place_ball(0.0, 0.0)
 
     def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
@@ -166,6 +182,7 @@ class World:
         self.x[i], self.y[i], self.heading[i], self.speed[i] = x, y, wrap_angle(heading), 0.0
         self.robot_bodies[i].position = (x, y)
         self.robot_bodies[i].velocity = (0.0, 0.0)
+        self._velocity[i] = (0.0, 0.0)
 
     def kick_ball(self, direction: float) -> None:
         speed = self.rules.kick_speed
@@ -196,17 +213,15 @@ class World:
         x_limit, y_limit = self._x_limit, self._y_limit
         min_gap2 = (2 * r.robot_radius) ** 2
         corner_gap2 = (r.corner_radius + r.robot_radius) ** 2
-        corners = self._corners
+        corner_x, corner_y = self._corner
         xs, ys, hs, moved = self.x, self.y, self.heading, self.speed
         count = self.count
         pi, two_pi, fmod, cos, sin = math.pi, TWO_PI, math.fmod, math.cos, math.sin
-        set_velocity = _bodies.set_velocity
-        # A robot farther than 2 radii + 2 step lengths from every other cannot touch one this
-        # step: only the rest need the sequential pairwise test.
-        points = np.array((xs, ys))
-        gap = 2 * r.robot_radius + 2 * step_length + 1e-9
-        d2 = ((points[:, :, None] - points[:, None, :]) ** 2).sum(axis=0)
-        crowded = ((d2 < gap * gap).sum(axis=1) > 1).tolist()
+        set_velocity, handles, velocity = _bodies.raw_set_velocity, self._handles, self._velocity
+        still = (0.0, 0.0)
+        # a robot whose x is farther than this from mine cannot overlap my new spot (the margin
+        # keeps the cheap test on the safe side of the exact one's rounding)
+        window = 2 * r.robot_radius * (1.0 + 1e-6) + 1e-12
         for i in range(count):
             h0 = hs[i]
             turn = fmod(headings[i] - h0 + pi, two_pi)  # wrap the turn to (-pi, pi]
@@ -225,38 +240,41 @@ class World:
             hs[i] = h
             x0, y0 = xs[i], ys[i]
             length = speeds[i] * step_length
-            if length == 0.0:
-                moved[i] = 0.0
-                set_velocity(self.robot_bodies[i], 0.0, 0.0)
-                continue
-            nx = x0 + length * cos(h)
-            ny = y0 + length * sin(h)
-            if nx > x_limit:
-                nx = x_limit
-            elif nx < -x_limit:
-                nx = -x_limit
-            if ny > y_limit:
-                ny = y_limit
-            elif ny < -y_limit:
-                ny = -y_limit
-            blocked = False
-            for cx, cy in corners:
-                if (nx - cx) ** 2 + (ny - cy) ** 2 < corner_gap2:
-                    blocked = True
-                    break
-            if not blocked and crowded[i]:
-                for j in range(count):
-                    dx = nx - xs[j]
-                    if -0.5 < dx < 0.5 and j != i and dx * dx + (ny - ys[j]) ** 2 < min_gap2:
-                        blocked = True
-                        break
+            blocked = length == 0.0
+            if not blocked:
+                nx = x0 + length * cos(h)
+                ny = y0 + length * sin(h)
+                if nx > x_limit:
+                    nx = x_limit
+                elif nx < -x_limit:
+                    nx = -x_limit
+                if ny > y_limit:
+                    ny = y_limit
+                elif ny < -y_limit:
+                    ny = -y_limit
+                blocked = (abs(nx) - corner_x) ** 2 + (abs(ny) - corner_y) ** 2 < corner_gap2
+                if not blocked:
+                    for j, xj in enumerate(xs):
+                        dx = nx - xj
+                        if (
+                            -window < dx < window
+                            and j != i
+                            and dx * dx + (ny - ys[j]) ** 2 < min_gap2
+                        ):
+                            blocked = True
+                            break
             if blocked:
                 moved[i] = 0.0
-                set_velocity(self.robot_bodies[i], 0.0, 0.0)
+                if velocity[i] != still:
+                    velocity[i] = still
+                    set_velocity(handles[i], still)
                 continue
             xs[i], ys[i] = nx, ny
             moved[i] = math.hypot(nx - x0, ny - y0) / dt
-            set_velocity(self.robot_bodies[i], (nx - x0) / dt, (ny - y0) / dt)
+            v = ((nx - x0) / dt, (ny - y0) / dt)
+            if v != velocity[i]:
+                velocity[i] = v
+                set_velocity(handles[i], v)
 
     def advance(self) -> None:
         """Brake the ball, let pymunk move it against walls, corners and robots, then settle."""
@@ -269,11 +287,14 @@ class World:
             scale = slower / speed if slower > 0.0 else 0.0
             _bodies.set_velocity(self.ball, vx * scale, vy * scale)
         self.space.step(dt)
-        set_position = _bodies.set_position
+        set_position, handles, velocity = _bodies.raw_set_position, self._handles, self._velocity
+        still = (0.0, 0.0)
         xs, ys = self.x, self.y
-        for i, body in enumerate(self.robot_bodies):
-            # Our kinematics is the truth; overwrite pymunk's integration rounding.
-            set_position(body, xs[i], ys[i])
+        for i in range(self.count):
+            # Our kinematics is the truth; overwrite pymunk's integration rounding (a still
+            # robot's position p + 0·dt is already exact).
+            if velocity[i] != still:
+                set_position(handles[i], (xs[i], ys[i]))
         bx, by, vx, vy = _bodies.state(self.ball)
         bx, by, vx, vy = self._keep_ball_inside(bx, by, vx, vy)
         self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = bx, by, vx, vy
