@@ -14,6 +14,7 @@ import ast as py
 import cmath
 import copy
 import itertools
+import math
 import traceback
 from functools import lru_cache
 from pathlib import Path
@@ -175,9 +176,14 @@ def _optimal(roles, costs, everyone, free):
 
 
 def _t_align(v, then, heading, turn_rate):
+    """|wrap(turn)| / turn_rate, with `wrap` (vocabulary.wrap) written out: it runs a lot."""
     if then is None:
-        return abs(wrap(cmath.phase(v) - heading)) / turn_rate
-    return abs(wrap(cmath.phase(then - v) - cmath.phase(v))) / turn_rate
+        a = math.fmod(cmath.phase(v) - heading + math.pi, 2 * math.pi)
+    else:
+        a = math.fmod(cmath.phase(then - v) - cmath.phase(v) + math.pi, 2 * math.pi)
+    if a <= 0.0:
+        a += 2 * math.pi
+    return abs(a - math.pi) / turn_rate
 
 
 class _State:
@@ -250,6 +256,7 @@ class _Generator:
         self.tables = 0
         self.pending: list[py.stmt] | None = None  # where hoisted aggregate loops go
         self.loops = 0
+        self.inlined = 0  # small functions written out in place, each with its own temporaries
         self.listens = False  # whether the code reads teammates' broadcasts
         self.player_used = False  # whether a formula reads `player`
         self.known = {**self.s.behaviours, **self.s.roles}
@@ -425,6 +432,9 @@ class _Generator:
             folded = _fold(fn.impl, [arg.value for arg in a])
             if folded is not None:
                 return folded
+        if name in _INLINE:
+            self.inlined += 1
+            return _INLINE[name](f"_i{self.inlined}", *a)
         return _call(f"F_{name}", *a)
 
     def _default(self, default):
@@ -914,6 +924,80 @@ class _Generator:
         return module
 
 
+def _bind(name: str, value: py.expr) -> tuple[py.expr, py.expr]:
+    """(the first use of a value, each later use): `(name := value)`, then `name`; a plain
+    name or constant is used as it is."""
+    if isinstance(value, (py.Name, py.Constant)):
+        return value, value
+    return py.NamedExpr(target=_store(name), value=value), _name(name)
+
+
+def _part(value: py.expr, part: str) -> py.Attribute:
+    return py.Attribute(value=value, attr=part, ctx=py.Load())
+
+
+def _inline_unit(t: str, v: py.expr) -> py.expr:
+    """`u / d if (d := abs(u)) > 0.0 else 0j`: unit_vector written out."""
+    first, u = _bind(f"{t}u", v)
+    length = py.NamedExpr(target=_store(f"{t}d"), value=_call("abs", first))
+    return py.IfExp(
+        test=py.Compare(left=length, ops=[py.Gt()], comparators=[_const(0.0)]),
+        body=py.BinOp(left=u, op=py.Div(), right=_name(f"{t}d")),
+        orelse=_const(0j),
+    )
+
+
+def _inline_inverse_square(t: str, v: py.expr, strength: py.expr) -> py.expr:
+    """`0j if (d2 := u.real * u.real + u.imag * u.imag) == 0.0 else u / sqrt(d2) *
+    (strength / d2)`, as the built-in."""
+    first, u = _bind(f"{t}u", v)
+    squares = py.BinOp(
+        left=py.BinOp(left=_part(first, "real"), op=py.Mult(), right=_part(u, "real")),
+        op=py.Add(),
+        right=py.BinOp(left=_part(u, "imag"), op=py.Mult(), right=_part(u, "imag")),
+    )
+    d2 = py.NamedExpr(target=_store(f"{t}d"), value=squares)
+    scaled = py.BinOp(
+        left=py.BinOp(left=u, op=py.Div(), right=_call("_sqrt", _name(f"{t}d"))),
+        op=py.Mult(),
+        right=py.BinOp(left=strength, op=py.Div(), right=_name(f"{t}d")),
+    )
+    return py.IfExp(
+        test=py.Compare(left=d2, ops=[py.Eq()], comparators=[_const(0.0)]),
+        body=_const(0j),
+        orelse=scaled,
+    )
+
+
+def _inline_dot(t: str, a: py.expr, b: py.expr) -> py.expr:
+    """`a.real * b.real + a.imag * b.imag`."""
+    a_first, a_later = _bind(f"{t}a", a)
+    b_first, b_later = _bind(f"{t}b", b)
+    return py.BinOp(
+        left=py.BinOp(left=_part(a_first, "real"), op=py.Mult(), right=_part(b_first, "real")),
+        op=py.Add(),
+        right=py.BinOp(left=_part(a_later, "imag"), op=py.Mult(), right=_part(b_later, "imag")),
+    )
+
+
+def _inline_angle_between(t: str, a: py.expr, b: py.expr) -> py.expr:
+    """`abs(wrap(phase(b) - phase(a)))`."""
+    difference = py.BinOp(left=_call("_phase", b), op=py.Sub(), right=_call("_phase", a))
+    return _call("abs", _call("_wrap", difference))
+
+
+# Small pure built-ins the compiler writes out in place of a call (the call costs more than
+# the body): each template does exactly the operations of the built-in's implementation, so
+# the values are the same bit for bit. `t` names the site's temporaries.
+_INLINE = {
+    "unit": _inline_unit,
+    "toward": _inline_unit,
+    "inverse_square": _inline_inverse_square,
+    "dot": _inline_dot,
+    "angle_between": _inline_angle_between,
+}
+
+
 def _nonzero_constant(node: py.expr) -> bool:
     return isinstance(node, py.Constant) and type(node.value) is float and node.value != 0.0
 
@@ -1010,6 +1094,8 @@ _NAMESPACE = {
     "_t_align": _t_align,
     "_listen": _listen,
     "_phase": cmath.phase,
+    "_sqrt": math.sqrt,
+    "_wrap": wrap,
     "_clamp_index": _clamp_index,
     "__builtins__": {
         "complex": complex,

@@ -30,6 +30,8 @@ from teamplay.engine.files import atomic_output
 FORMAT = "teamplay-model"
 VERSION = 2
 TRACE_FLOOR = 1e-4  # traces below this are dropped: Q(λ)'s cost stays bounded
+_NO_INDEX = np.zeros(0, dtype=np.intp)
+_NO_TRACE = np.zeros(0)
 
 
 class ModelError(TeamplayError):
@@ -382,16 +384,27 @@ class QLambda:
 class Agent:
     """One decision maker's episode over a (possibly shared) learner: traces, state, action."""
 
-    __slots__ = ("learner", "rng", "learning", "traces", "_state", "_action", "last")
+    __slots__ = ("learner", "rng", "learning", "_index", "_trace", "_state", "_action", "last")
 
     def __init__(self, learner: QLambda, rng: np.random.Generator, learning: bool = True):
         self.learner = learner
         self.rng = rng
         self.learning = learning
-        self.traces: dict[int, float] = {}
+        # the eligibility traces, sparse: weight indices (each once) and their traces
+        self._index, self._trace = _NO_INDEX, _NO_TRACE
         self._state: tuple[float, ...] | None = None
         self._action = 0
         self.last: Transition | None = None
+
+    @property
+    def traces(self) -> dict[int, float]:
+        """The eligibility traces as {weight index: trace} (a copy)."""
+        return dict(zip(self._index.tolist(), self._trace.tolist()))
+
+    @traces.setter
+    def traces(self, value: dict[int, float]) -> None:
+        self._index = np.fromiter(value.keys(), dtype=np.intp, count=len(value))
+        self._trace = np.fromiter(value.values(), dtype=float, count=len(value))
 
     @property
     def active(self) -> bool:
@@ -416,7 +429,7 @@ class Agent:
 
     def start(self, state: Sequence[float]) -> int:
         """Begin an episode in `state`; returns the action to take."""
-        self.traces.clear()
+        self._index, self._trace = _NO_INDEX, _NO_TRACE
         self._state = tuple(state)
         self._action, _ = self._choose(self._state)
         return self._action
@@ -453,8 +466,7 @@ class Agent:
         tiles = learner.coder.tiles(previous, action)
         weights = learner.weights
         if s.traces == "watkins":
-            for i in tiles:  # replacing traces
-                self.traces[i] = 1.0
+            self._replace(tiles)
             self._apply(step_size * one_step)
             decay = s.gamma * s.lam if greedy else 0.0  # cut after an exploratory action
             self._decay(decay)
@@ -463,28 +475,44 @@ class Agent:
             difference = reward + s.gamma * target_value - best_previous
             self._decay(s.gamma * s.lam)
             self._apply(step_size * difference)
-            for i in tiles:
-                weights[i] += step_size * one_step
-            for i in tiles:
-                self.traces[i] = 1.0
-        self.last = Transition(action, greedy, one_step, len(self.traces))
+            # one addition per tile in order, as often as a tile repeats (a hashed table can)
+            np.add.at(weights, tiles, step_size * one_step)
+            self._replace(tiles)
+        self.last = Transition(action, greedy, one_step, self._index.size)
         if state is None:
-            self.traces.clear()
+            self._index, self._trace = _NO_INDEX, _NO_TRACE
             self._state = None
             return None
         self._state, self._action = state, next_action
         return next_action
 
+    def _replace(self, tiles: list[int]) -> None:
+        """Replacing traces: the traces of these tiles become 1."""
+        fresh = np.unique(np.asarray(tiles, dtype=np.intp))
+        index = self._index
+        if index.size:
+            at = np.searchsorted(fresh, index).clip(max=fresh.size - 1)
+            old = fresh[at] != index
+            self._index = np.concatenate((index[old], fresh))
+            self._trace = np.concatenate((self._trace[old], np.ones(fresh.size)))
+        else:
+            self._index, self._trace = fresh, np.ones(fresh.size)
+
     def _apply(self, amount: float) -> None:
-        weights = self.learner.weights
-        for i, e in self.traces.items():
-            weights[i] += amount * e
+        """Every traced weight moves by `amount` times its trace (each index is there once)."""
+        if self._index.size:
+            self.learner.weights[self._index] += amount * self._trace
 
     def _decay(self, factor: float) -> None:
         if factor == 0.0:
-            self.traces.clear()
+            self._index, self._trace = _NO_INDEX, _NO_TRACE
             return
-        self.traces = {i: e * factor for i, e in self.traces.items() if e * factor >= TRACE_FLOOR}
+        trace = self._trace * factor
+        keep = trace >= TRACE_FLOOR
+        if keep.all():
+            self._trace = trace
+        else:
+            self._index, self._trace = self._index[keep], trace[keep]
 
 
 @dataclass

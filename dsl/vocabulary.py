@@ -182,7 +182,9 @@ def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex
         centre = abs(v)
         if centre == 0.0:
             continue
-        d = max(centre - radius, 0.0)  # to the robot's surface
+        d = centre - radius  # to the robot's surface, 0 when touching
+        if d < 0.0:
+            d = 0.0
         if d < safety:
             strength = 1e14
         elif d < sphere:
@@ -190,7 +192,8 @@ def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex
         else:
             continue
         total -= v / centre * strength
-        biggest = max(biggest, strength)
+        if strength > biggest:
+            biggest = strength
     length = abs(total)
     if length > 1.0:
         total = total / length * biggest
