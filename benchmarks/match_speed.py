@@ -27,7 +27,7 @@ from teamplay.engine.rules import Rules  # noqa: E402
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=9)
     parser.add_argument("--matches", type=int, default=8, help="matches per throughput run")
     args = parser.parse_args()
     teams = shipped_teams()
@@ -42,8 +42,9 @@ def main() -> None:
     m = statistics.median(times)
     print(
         f"AIKHomoG v SchemaNewHetero, full match ({steps} steps): median {m:.3f} s "
-        f"({steps / m:,.0f} steps/s) over {args.repeat} runs; bare pymunk {physics:.3f} s; "
-        f"ratio {m / physics:.1f}x; target < 1.5 s: {'met' if m < 1.5 else 'NOT met'}"
+        f"({steps / m:,.0f} steps/s), best {min(times):.3f} s, over {args.repeat} runs; "
+        f"bare pymunk {physics:.3f} s; ratio {m / physics:.1f}x; "
+        f"target < 1.5 s (median): {'met' if m < 1.5 else 'NOT met'}"
     )
 
     paths = [str(teams["aik-homog"]), str(teams["schema-new-hetero"])]

@@ -19,6 +19,7 @@ import zipfile
 import zlib
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
+from itertools import repeat
 from pathlib import Path
 from typing import Any
 
@@ -143,7 +144,7 @@ class TileCoder:
         self._coords: dict[tuple, list[tuple[int, ...]]] = {}  # state -> each tiling's tile
 
     def tiles(self, state: Sequence[float], action: int) -> list[int]:
-        """The weight indices active for (state, action): one per tiling.
+        """The weight indices active for (state, action): one per tiling (and feature).
 
         A learning step asks for the same few (state, action) pairs several times, so the
         last ones are remembered (a tile's index never changes once given).
@@ -154,40 +155,43 @@ class TileCoder:
             return found
         coords = self._coords.get(key[1:])
         if coords is None:
-            scaled = []
-            for value, low, scale, top in zip(state, self._low, self._scale, self._top):
-                x = (value - low) * scale
-                scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan, out of range
-            floor = math.floor
-            if self.separate:
-                tilings = self.tilings
-                coords = [
-                    (k, floor(x + t / tilings))
-                    for k, x in enumerate(scaled)
-                    for t in range(tilings)
-                ]
-            else:
-                coords = [
-                    tuple([floor(x + o) for x, o in zip(scaled, offsets)])
-                    for offsets in self._offsets
-                ]
+            coords = self._coordinates(state)
             if len(self._coords) >= 16:
                 self._coords.clear()
             self._coords[key[1:]] = coords
-        index = self.table.index
+        # each tile's key: (feature, tiling, action, tile) separate, (tiling, action, *tiles)
+        # joint; built and looked up by zip and map, which loop in C
+        first, second, rest = coords
         if self.separate:
-            tilings = self.tilings
-            keys = [(k, i % tilings, action, c) for i, (k, c) in enumerate(coords)]
+            keys = list(zip(first, second, repeat(action), rest))
         else:
-            keys = [(t, action, *c) for t, c in enumerate(coords)]
-        get = self.table.indices.get
-        out = [get(key) for key in keys]
+            keys = [(t, action, *c) for t, c in zip(first, rest)]
+        out = list(map(self.table.indices.get, keys))
         if None in out:  # tiles seen for the first time
-            out = [index(key) for key in keys]
+            out = list(map(self.table.index, keys))
         if len(self._memo) >= 64:
             self._memo.clear()
         self._memo[key] = out
         return out
+
+    def _coordinates(self, state: Sequence[float]) -> tuple:
+        """Each tiling's tile of a state: (features, tilings, tiles) in parallel when
+        separate, (tilings, unused, tile tuples) when joint."""
+        scaled = []
+        for value, low, scale, top in zip(state, self._low, self._scale, self._top):
+            x = (value - low) * scale
+            scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan, out of range
+        floor = math.floor
+        tilings = self.tilings
+        if self.separate:
+            features = [k for k in range(len(scaled)) for _ in range(tilings)]
+            shifts = list(range(tilings)) * len(scaled)
+            tiles = [floor(x + t / tilings) for x in scaled for t in range(tilings)]
+            return features, shifts, tiles
+        tiles = [
+            tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets
+        ]
+        return range(tilings), None, tiles
 
 
 class Tabular:

@@ -265,9 +265,10 @@ def _free_direction(
         return target
     bearing = cmath.phase(target)
     arcs = []
+    far = clearance if clearance > reach else reach  # beyond both tests below
     for r in robots:
         d = abs(r)
-        if d == 0.0:
+        if d > far or d == 0.0:
             continue
         if d <= clearance:
             half = 1.1 * math.pi / 2

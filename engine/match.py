@@ -154,6 +154,24 @@ class Match:
         opp_goal = [complex(*goals[SIDES[1 - i // n]]) for i in range(count)]
         mate_players = [tuple(p for p in range(n) if p != i % n) for i in range(count)]
         controllers = self.controllers
+        # what the loop over robots needs of robot i that never changes, in one tuple:
+        # (i, team, first teammate's index, first opponent's index, side, player number,
+        # teammates' numbers, own goal, their goal, controller's step)
+        robots = [
+            (
+                i,
+                i // n,
+                (i // n) * n,
+                n - (i // n) * n,
+                sides[i],
+                players[i],
+                mate_players[i],
+                own_goal[i],
+                opp_goal[i],
+                controllers[i].step,
+            )
+            for i in range(count)
+        ]
         stop_at, mute_at = self._stop_at, self._mute_at
         events: list[Event] = []
         score = [0, 0]
@@ -206,20 +224,15 @@ class Match:
             step_events: list[Event] = []
             inboxes = self._deliver(messages, loss) if messages[0] or messages[1] else silence
             new_messages: list[dict] = [{}, {}]
-            for i in range(count):
-                s = i // n
+            for i, s, start, other, side, player, mates, og, tg, step in robots:
                 if k >= stop_at[i]:
                     if not faulted[i]:
                         faulted[i] = True
-                        step_events.append(
-                            Event(k, t, "fault", sides[i], players[i], {"fault": "stop"})
-                        )
+                        step_events.append(Event(k, t, "fault", side, player, {"fault": "stop"}))
                     headings[i], speeds[i], kicks[i] = hs[i], 0.0, False
                     continue
                 x, y = xs[i], ys[i]
                 row = rel[i]
-                start = s * n
-                other = n - start
                 here = complex(x, y)
                 # the ball's centre within kick_spot_radius of the spot just ahead of me
                 # (the same arithmetic as World.can_kick, so both always agree)
@@ -231,15 +244,15 @@ class Match:
                 percept = Percept(
                     k,
                     t,
-                    sides[i],
-                    players[i],
+                    side,
+                    player,
                     here,
                     h,
                     row[count],
-                    own_goal[i] - here,
-                    opp_goal[i] - here,
+                    og - here,
+                    tg - here,
                     row[start:i] + row[i + 1 : start + n],
-                    mate_players[i],
+                    mates,
                     row[other : other + n],
                     kickable,
                     just_scored[s],
@@ -248,12 +261,11 @@ class Match:
                     rules,
                 )
                 try:
-                    command = controllers[i].step(percept, inboxes[i])
-                    heading, speed, kick, message = command
+                    heading, speed, kick, message = step(percept, inboxes[i])
                     heading, speed = float(heading), float(speed)
                 except Exception as exc:
                     raise ControllerError(
-                        f"{self.teams[s].name}, player {players[i]}, step {k}: "
+                        f"{self.teams[s].name}, player {player}, step {k}: "
                         f"{type(exc).__name__}: {exc}"
                         + ("" if isinstance(exc, ControllerError) else _COMMAND_HINT)
                     ) from exc
@@ -266,12 +278,10 @@ class Match:
                 headings[i], speeds[i], kicks[i] = heading, speed, bool(kick)
                 if k < mute_at[i]:
                     if message is not None:
-                        new_messages[s][players[i]] = message
+                        new_messages[s][player] = message
                 elif not muted[i]:
                     muted[i] = True
-                    step_events.append(
-                        Event(k, t, "fault", sides[i], players[i], {"fault": "mute"})
-                    )
+                    step_events.append(Event(k, t, "fault", side, player, {"fault": "mute"}))
             just_scored = [0, 0]
 
             for i in range(count):
