@@ -134,3 +134,37 @@ def test_no_kick_from_afar():
         _kicker_team(lambda p: math.hypot(*p.ball) > 0.1), still(), rules=Rules(duration=3)
     ).run()
     assert result.count("kick") == 0
+
+
+class _BodyCheck:
+    """A recorder that compares, after every step, each robot's pymunk body with the kinematics."""
+
+    def __init__(self):
+        self.steps = 0
+        self.stopped = self.mismatches = 0
+
+    def start(self, header):
+        pass
+
+    def frame(self, world, step, time, score, events):
+        self.steps += 1
+        for i, body in enumerate(world.robot_bodies):
+            if tuple(body.position) != (world.x[i], world.y[i]):
+                self.mismatches += 1
+            if world.speed[i] == 0.0:
+                self.stopped += 1
+                if tuple(body.velocity) != (0.0, 0.0):
+                    self.mismatches += 1
+
+    def finish(self, result):
+        pass
+
+
+def test_physics_bodies_stay_exactly_where_the_kinematics_put_them():
+    """The engine skips unchanged velocity updates and the position reset of still robots; the
+    bodies pymunk pushes the ball with must still match the robots bit for bit."""
+    check = _BodyCheck()
+    Match(chasers("a"), still("b"), rules=Rules(duration=30), seed=3, recorder=check).run()
+    assert check.steps == Rules(duration=30).steps
+    assert check.stopped > 1000  # the still team, and chasers blocked by one another
+    assert check.mismatches == 0
