@@ -93,6 +93,33 @@ def _cheapest(keys, everyone, free, below, previous, margin, me):
     return (() if best_q is None else (best_q,)), known
 
 
+def _cheapest_heard(data, mates, state, free, below, previous, margin, me):
+    """`_cheapest` over ("heard", name, mine) keys, each read as it is ranked (no key list)."""
+    name = data[1]
+    heard, now, memory_steps = state.heard, state.step, state.memory_steps
+    best_q, best_k, known = None, 0.0, False
+    k = data[2]
+    if me in free and k < below:
+        if me in previous:
+            k -= margin
+        best_q, best_k = me, k
+    for q in mates:
+        if q in free:
+            entry = heard.get(q)
+            if entry is None or now - entry[0] > memory_steps:
+                k = INF
+            else:
+                k = entry[1].get(name, INF)
+                if not known and k != INF:
+                    known = True
+            if k < below:
+                if q in previous:
+                    k -= margin
+                if best_q is None or k < best_k or (k == best_k and q < best_q):
+                    best_q, best_k = q, k
+    return (() if best_q is None else (best_q,)), known
+
+
 def _assign(me, mates, steps, memory=None, state=None, robots=()):
     """Ordered assignment over this robot's view of the team; returns the index of my role.
 
@@ -131,14 +158,20 @@ def _assign(me, mates, steps, memory=None, state=None, robots=()):
         if kind == "players":
             winners = tuple(filter(free.__contains__, data))
         else:
-            data = _keys(data, mates, state, robots)
             previous = memory.get(index, ()) if memory is not None and margin else ()
             if count == 1:  # the common case: the one cheapest, ties to the lower number
-                winners, known = _cheapest(data, everyone, free, below, previous, margin, me)
+                if type(data) is tuple and data[0] == "heard":  # keys read as they are ranked
+                    winners, known = _cheapest_heard(
+                        data, mates, state, free, below, previous, margin, me
+                    )
+                else:
+                    data = _keys(data, mates, state, robots)
+                    winners, known = _cheapest(data, everyone, free, below, previous, margin, me)
                 if not known and fallback is not None:  # I hear no free teammate: my radio is
                     data = _keys(fallback, mates, state, robots)  # out, decide by what I sense
                     winners, _ = _cheapest(data, everyone, free, below, previous, margin, me)
             else:
+                data = _keys(data, mates, state, robots)
                 if fallback is not None:
                     for k, q in zip(data, everyone):
                         if k != INF and q != me and q in free:
@@ -980,6 +1013,17 @@ def _inline_dot(t: str, a: py.expr, b: py.expr) -> py.expr:
     )
 
 
+def _inline_behind(t: str, point: py.expr, target: py.expr, distance: py.expr) -> py.expr:
+    """`point + distance * unit(point - target)`."""
+    first, later = _bind(f"{t}p", point)
+    away = py.BinOp(left=later, op=py.Sub(), right=target)
+    return py.BinOp(
+        left=first,
+        op=py.Add(),
+        right=py.BinOp(left=distance, op=py.Mult(), right=_inline_unit(t, away)),
+    )
+
+
 def _inline_angle_between(t: str, a: py.expr, b: py.expr) -> py.expr:
     """`abs(wrap(phase(b) - phase(a)))`."""
     difference = py.BinOp(left=_call("_phase", b), op=py.Sub(), right=_call("_phase", a))
@@ -995,6 +1039,7 @@ _INLINE = {
     "inverse_square": _inline_inverse_square,
     "dot": _inline_dot,
     "angle_between": _inline_angle_between,
+    "behind": _inline_behind,
 }
 
 
@@ -1066,9 +1111,10 @@ def _place_lets(
 
 
 def _listen(state, percept, inbox):
-    state.step = percept.step
+    step = state.step = percept.step
+    heard = state.heard
     for player, message in inbox.items():
-        state.heard[player] = (percept.step, message)
+        heard[player] = (step, message)
 
 
 def _clamp_index(value, top):
