@@ -5,7 +5,8 @@
 (a) Training matches per minute: `market-ql-grid` learning against the training opponents in
 turn (schema-new-hetero, aik-homog, riy, market), full 10-minute matches, next to the same
 matches with the team playing its untrained values greedily (the baseline: what learning costs
-on top of playing). (b) Evaluation matches per minute, the grid team against Table 1's
+on top of playing), and `market-ql`'s rate (the slower of the two trainings decides how long
+`reproduce` trains). (b) Evaluation matches per minute, the grid team against Table 1's
 opponents, with 1 and 2 workers. From these, the time `teamplay reproduce` needs with its
 defaults (two trainings side by side, then 450 evaluation matches on two workers); target:
 under 30 minutes on 2 cores.
@@ -27,8 +28,8 @@ from teamplay.dsl.teams import find_strategy, resolve_team  # noqa: E402
 from teamplay.dsl.training import Trainer  # noqa: E402
 
 
-def training_rate(matches: int, learning: bool) -> float:
-    team = resolve_team("market-ql-grid")
+def training_rate(matches: int, learning: bool, name: str = "market-ql-grid") -> float:
+    team = resolve_team(name)
     opponents = [resolve_team(name) for name in TRAINING_OPPONENTS]
     with tempfile.TemporaryDirectory() as folder:
         trainer = Trainer(team, opponents, Path(folder) / "m.npz", seed=1, checkpoint_every=10)
@@ -62,14 +63,17 @@ def main() -> None:
         f"{playing:.1f} playing the same matches greedily (learning costs "
         f"{playing / learning:.2f}x)"
     )
+    other = training_rate(args.matches, learning=True, name="market-ql")
+    print(f"training market-ql (the 33-value state): {other:.1f} matches/min learning")
     one = evaluation_rate(args.matches * 2, 1)
     two = evaluation_rate(args.matches * 2, 2)
     print(
         f"evaluation, {args.matches * 2} full matches: {one:.1f} matches/min with 1 worker, "
         f"{two:.1f} with 2 ({two / one:.2f}x)"
     )
-    # reproduce: the two trainings run side by side (one core each), then 450 matches on two
-    training_minutes = args.train_matches / learning
+    # reproduce: the two trainings run side by side (one core each; the slower one decides),
+    # then 450 matches on two
+    training_minutes = args.train_matches / min(learning, other)
     evaluation_minutes = 5 * 90 / two
     total = training_minutes + evaluation_minutes
     print(
