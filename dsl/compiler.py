@@ -67,13 +67,8 @@ def _keys(data, mates, state, robots):
         return keys
     name = data[1]
     keys = [data[2]]
-    heard, now, memory_steps = state.heard, state.step, state.memory_steps
     for q in mates:
-        entry = heard.get(q)
-        if entry is None or now - entry[0] > memory_steps:
-            keys.append(INF)
-        else:
-            keys.append(entry[1].get(name, INF))
+        keys.append(_heard(state, q, name))
     return keys
 
 
@@ -94,7 +89,8 @@ def _cheapest(keys, everyone, free, below, previous, margin, me):
 
 
 def _cheapest_heard(data, mates, state, free, below, previous, margin, me):
-    """`_cheapest` over ("heard", name, mine) keys, each read as it is ranked (no key list)."""
+    """`_cheapest` over ("heard", name, mine) keys, each read as it is ranked (no key list):
+    the auction's hot path, written out; a test checks it ranks as `_cheapest` over `_keys`."""
     name = data[1]
     heard, now, memory_steps = state.heard, state.step, state.memory_steps
     best_q, best_k, known = None, 0.0, False

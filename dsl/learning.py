@@ -140,8 +140,11 @@ class TileCoder:
         self._top = [f.tiles for f in self.features]
         count = len(self.features)
         self._offsets = [[t * (2 * k + 1) / tilings for k in range(count)] for t in range(tilings)]
+        # separate coding: the feature and the tiling of each of a state's tiles, in order
+        self._tile_feature = [k for k in range(count) for _ in range(tilings)]
+        self._tile_tiling = list(range(tilings)) * count
         self._memo: dict[tuple, list[int]] = {}  # (action, *state) -> indices
-        self._coords: dict[tuple, list[tuple[int, ...]]] = {}  # state -> each tiling's tile
+        self._coords: dict[tuple, list] = {}  # state -> its tiles (see _coordinates)
 
     def tiles(self, state: Sequence[float], action: int) -> list[int]:
         """The weight indices active for (state, action): one per tiling (and feature).
@@ -161,11 +164,10 @@ class TileCoder:
             self._coords[key[1:]] = coords
         # each tile's key: (feature, tiling, action, tile) separate, (tiling, action, *tiles)
         # joint; built and looked up by zip and map, which loop in C
-        first, second, rest = coords
         if self.separate:
-            keys = list(zip(first, second, repeat(action), rest))
+            keys = list(zip(self._tile_feature, self._tile_tiling, repeat(action), coords))
         else:
-            keys = [(t, action, *c) for t, c in zip(first, rest)]
+            keys = [(t, action, *c) for t, c in enumerate(coords)]
         out = list(map(self.table.indices.get, keys))
         if None in out:  # tiles seen for the first time
             out = list(map(self.table.index, keys))
@@ -174,9 +176,9 @@ class TileCoder:
         self._memo[key] = out
         return out
 
-    def _coordinates(self, state: Sequence[float]) -> tuple:
-        """Each tiling's tile of a state: (features, tilings, tiles) in parallel when
-        separate, (tilings, unused, tile tuples) when joint."""
+    def _coordinates(self, state: Sequence[float]) -> list:
+        """A state's tiles: separate, each feature's tile in each tiling (feature by feature);
+        joint, each tiling's tuple of tiles."""
         scaled = []
         for value, low, scale, top in zip(state, self._low, self._scale, self._top):
             x = (value - low) * scale
@@ -184,14 +186,8 @@ class TileCoder:
         floor = math.floor
         tilings = self.tilings
         if self.separate:
-            features = [k for k in range(len(scaled)) for _ in range(tilings)]
-            shifts = list(range(tilings)) * len(scaled)
-            tiles = [floor(x + t / tilings) for x in scaled for t in range(tilings)]
-            return features, shifts, tiles
-        tiles = [
-            tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets
-        ]
-        return range(tilings), None, tiles
+            return [floor(x + t / tilings) for x in scaled for t in range(tilings)]
+        return [tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets]
 
 
 class Tabular:

@@ -47,9 +47,6 @@ class _Bodies:
     def set_velocity(self, body: pymunk.Body, vx: float, vy: float) -> None:
         self.raw_set_velocity(self.handle(body), (vx, vy))
 
-    def set_position(self, body: pymunk.Body, x: float, y: float) -> None:
-        self.raw_set_position(self.handle(body), (x, y))
-
     def state(self, body: pymunk.Body) -> tuple[float, float, float, float]:
         if self.lib is not None:
             p = self.lib.cpBodyGetPosition(body._body)
