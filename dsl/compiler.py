@@ -28,6 +28,7 @@ from . import ast as tp
 from .checker import Checked
 from .learning import Feature, ModelError, QLambda, RobotLearner, Settings
 from .loader import AssignStep, Behaviour, Formula
+from .native import native
 from .vocabulary import FUNCTIONS, INF, NUMBER, ROBOTS, RUNTIME, VALUES, VECTOR, wrap
 
 
@@ -1131,10 +1132,10 @@ _NAMESPACE = {
     "_closest": RUNTIME["closest"],
     "_free_direction": RUNTIME["free_direction"],
     "_cell": RUNTIME["cell"],
-    "_heard": _heard,
-    "_assign": _assign,
-    "_t_align": _t_align,
-    "_listen": _listen,
+    "_heard": native("heard", _heard),
+    "_assign": native("assign", _assign),
+    "_t_align": native("t_align", _t_align),
+    "_listen": native("listen", _listen),
     "_phase": cmath.phase,
     "_sqrt": math.sqrt,
     "_wrap": wrap,

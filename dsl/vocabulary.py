@@ -14,6 +14,8 @@ import cmath
 import math
 from dataclasses import dataclass, field
 
+from .native import native
+
 NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT = "number", "vector", "boolean", "robots", "robot"
 TYPES = (NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT)
 INF = math.inf
@@ -581,14 +583,14 @@ RUNTIME = {
     "power": power,
     "phase": cmath.phase,
     "linear_attraction": _linear_attraction,
-    "avoid": _avoid,
+    "avoid": native("avoid", _avoid),
     "swirl": _swirl,
     "inverse_square": _inverse_square,
     "walls": _walls,
-    "clearance": _clearance,
+    "clearance": native("clearance", _clearance),
     "closest": _closest,
     "free_direction": _free_direction,
-    "cell": _cell,
+    "cell": native("cell", _cell),
     "INF": INF,
 }
 

@@ -1,0 +1,613 @@
+/* Native versions of the vocabulary's hottest built-ins (dsl/vocabulary.py, dsl/compiler.py).
+
+   Each function does, operation for operation, what its Python reference does, with the
+   arithmetic CPython uses for complex numbers (complexobject.c: a float operand is made a
+   complex with imaginary part 0.0, abs() is the C library's hypot), so the two give the same
+   bits. Whenever an input is not what the fast path handles (not a complex or a float, a value
+   that is not finite, a result that overflows) the call is handed to the Python reference, which
+   then gives its result or raises its error. tests/dsl/test_kernels.py checks the two agree.
+
+   Built as an optional extension: without a C compiler teamplay runs the Python references. */
+
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <errno.h>
+#include <math.h>
+
+enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, KERNELS };
+static const char *const kernel_names[KERNELS] = {
+    "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign",
+};
+static PyObject *fallbacks[KERNELS];
+
+static PyObject *
+fall_back(int kernel, PyObject *const *args, Py_ssize_t nargs)
+{
+    PyObject *fn = fallbacks[kernel];
+    if (fn == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "teamplay kernels: no Python reference registered");
+        return NULL;
+    }
+    return PyObject_Vectorcall(fn, args, nargs, NULL);
+}
+
+/* a float argument (exactly a float: an int or a subclass goes to the reference) */
+static inline int
+get_float(PyObject *o, double *out)
+{
+    if (!PyFloat_CheckExact(o))
+        return 0;
+    *out = PyFloat_AS_DOUBLE(o);
+    return isfinite(*out);
+}
+
+static inline int
+get_complex(PyObject *o, double *re, double *im)
+{
+    if (!PyComplex_CheckExact(o))
+        return 0;
+    Py_complex z = ((PyComplexObject *)o)->cval;
+    *re = z.real;
+    *im = z.imag;
+    return isfinite(z.real) && isfinite(z.imag);
+}
+
+/* abs() of a complex with finite parts; 0 when the result overflows (Python raises there) */
+static inline int
+c_abs(double re, double im, double *out)
+{
+    *out = hypot(re, im);
+    return isfinite(*out);
+}
+
+/* clearance(v, robots, start, radius, cap): vocabulary._clearance */
+static PyObject *
+k_clearance(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double vx, vy, sx, sy, radius, cap;
+    if (nargs != 5 || !get_complex(args[0], &vx, &vy) || !get_complex(args[2], &sx, &sy) ||
+        !get_float(args[3], &radius) || !get_float(args[4], &cap))
+        return fall_back(CLEARANCE, args, nargs);
+    PyObject *robots = args[1];
+    if (!PyList_CheckExact(robots) && !PyTuple_CheckExact(robots))
+        return fall_back(CLEARANCE, args, nargs);
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(robots);
+    PyObject **items = PySequence_Fast_ITEMS(robots);
+    vx = vx - sx;
+    vy = vy - sy;
+    double length2 = vx * vx + vy * vy;
+    double best = cap;
+    if (!isfinite(length2))
+        return fall_back(CLEARANCE, args, nargs);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double rx, ry, d;
+        if (!get_complex(items[i], &rx, &ry))
+            return fall_back(CLEARANCE, args, nargs);
+        rx = rx - sx;
+        ry = ry - sy;
+        if (length2 == 0.0) {
+            if (!c_abs(rx, ry, &d))
+                return fall_back(CLEARANCE, args, nargs);
+        }
+        else {
+            /* t = (r * conj(v)).real / length2; conj(v) = (vx, -vy) */
+            double t = (rx * vx - ry * (-vy)) / length2;
+            double f = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
+            /* r - v * f, with f as the complex (f, 0.0) */
+            double px = vx * f - vy * 0.0;
+            double py = vx * 0.0 + vy * f;
+            if (!c_abs(rx - px, ry - py, &d))
+                return fall_back(CLEARANCE, args, nargs);
+        }
+        if (d < best + radius)
+            best = d - radius;
+    }
+    return PyFloat_FromDouble(best > 0.0 ? best : 0.0);
+}
+
+/* t_align(v, then, heading, turn_rate): compiler._t_align */
+static PyObject *
+k_t_align(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double vx, vy, heading, turn_rate, a;
+    if (nargs != 4 || !get_complex(args[0], &vx, &vy) || !get_float(args[2], &heading) ||
+        !get_float(args[3], &turn_rate) || turn_rate == 0.0)
+        return fall_back(T_ALIGN, args, nargs);
+    /* cmath.phase raises when atan2 reports a range error (an angle that underflows) */
+    errno = 0;
+    if (args[1] == Py_None) {
+        a = fmod(atan2(vy, vx) - heading + Py_MATH_PI, 2 * Py_MATH_PI);
+    }
+    else {
+        double tx, ty;
+        if (!get_complex(args[1], &tx, &ty))
+            return fall_back(T_ALIGN, args, nargs);
+        tx = tx - vx;
+        ty = ty - vy;
+        if (!isfinite(tx) || !isfinite(ty))
+            return fall_back(T_ALIGN, args, nargs);
+        a = fmod(atan2(ty, tx) - atan2(vy, vx) + Py_MATH_PI, 2 * Py_MATH_PI);
+    }
+    if (errno != 0 || !isfinite(a))
+        return fall_back(T_ALIGN, args, nargs);
+    if (a <= 0.0)
+        a += 2 * Py_MATH_PI;
+    return PyFloat_FromDouble(fabs(a - Py_MATH_PI) / turn_rate);
+}
+
+/* cell(point, attack, half_length, half_width): vocabulary._cell */
+static PyObject *
+k_cell(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double px, py, attack, half_length, half_width;
+    if (nargs != 4 || !get_complex(args[0], &px, &py) || !get_float(args[1], &attack) ||
+        !get_float(args[2], &half_length) || !get_float(args[3], &half_width) ||
+        half_length == 0.0 || half_width == 0.0)
+        return fall_back(CELL, args, nargs);
+    double x = px * attack, y = py * attack;
+    double column = floor((x + half_length) / (half_length / 2));
+    double row = floor((y + half_width) / (2 * half_width / 3));
+    if (!isfinite(column) || !isfinite(row))
+        return fall_back(CELL, args, nargs);
+    column = column < 0 ? 0 : column > 3 ? 3 : column;
+    row = row < 0 ? 0 : row > 2 ? 2 : row;
+    return PyFloat_FromDouble(4 * row + column);
+}
+
+/* avoid(robots, sphere, safety, radius): vocabulary._avoid */
+static PyObject *
+k_avoid(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double sphere, safety, radius;
+    if (nargs != 4 || !get_float(args[1], &sphere) || !get_float(args[2], &safety) ||
+        !get_float(args[3], &radius) || sphere == safety)
+        return fall_back(AVOID, args, nargs);
+    PyObject *robots = args[0];
+    if (!PyList_CheckExact(robots) && !PyTuple_CheckExact(robots))
+        return fall_back(AVOID, args, nargs);
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(robots);
+    PyObject **items = PySequence_Fast_ITEMS(robots);
+    double tx = 0.0, ty = 0.0, biggest = 0.0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double rx, ry, centre, d, strength;
+        if (!get_complex(items[i], &rx, &ry) || !c_abs(rx, ry, &centre))
+            return fall_back(AVOID, args, nargs);
+        if (centre == 0.0)
+            continue;
+        d = centre - radius;
+        if (d < 0.0)
+            d = 0.0;
+        if (d < safety)
+            strength = 1e14;
+        else if (d < sphere)
+            strength = (sphere - d) / (sphere - safety);
+        else
+            continue;
+        /* v / centre, with centre as the complex (centre, 0.0): CPython's quotient */
+        double ratio = 0.0 / centre;
+        double denom = centre + 0.0 * ratio;
+        double qx = (rx + ry * ratio) / denom;
+        double qy = (ry - rx * ratio) / denom;
+        /* times strength, as the complex (strength, 0.0) */
+        tx = tx - (qx * strength - qy * 0.0);
+        ty = ty - (qx * 0.0 + qy * strength);
+        if (strength > biggest)
+            biggest = strength;
+    }
+    double length;
+    if (!isfinite(tx) || !isfinite(ty) || !c_abs(tx, ty, &length))
+        return fall_back(AVOID, args, nargs);
+    if (length > 1.0) {
+        double ratio = 0.0 / length;
+        double denom = length + 0.0 * ratio;
+        double qx = (tx + ty * ratio) / denom;
+        double qy = (ty - tx * ratio) / denom;
+        tx = qx * biggest - qy * 0.0;
+        ty = qx * 0.0 + qy * biggest;
+    }
+    return PyComplex_FromDoubles(tx, ty);
+}
+
+/* ------------------------------------------------------------------ the auction's hot path */
+
+static PyObject *str_heard, *str_dist, *str_step, *str_memory_steps, *str_players, *str_keys,
+    *str_rest;
+
+/* a small non-negative int (a player number, a step count) */
+static inline int
+get_index(PyObject *o, long *out, long top)
+{
+    if (!PyLong_CheckExact(o))
+        return 0;
+    int overflow;
+    *out = PyLong_AsLongAndOverflow(o, &overflow);
+    return !overflow && *out >= 0 && *out < top;
+}
+
+/* the state's (heard, step, memory_steps); 0 (no error set) when they are not plain */
+static int
+get_state(PyObject *state, PyObject **heard, long *now, long *memory_steps)
+{
+    PyObject *h = PyObject_GetAttr(state, str_heard);
+    if (h == NULL)
+        return -1;
+    Py_DECREF(h); /* the state keeps it */
+    if (!PyDict_CheckExact(h))
+        return 0;
+    PyObject *s = PyObject_GetAttr(state, str_step);
+    if (s == NULL)
+        return -1;
+    int ok = get_index(s, now, LONG_MAX);
+    Py_DECREF(s);
+    if (!ok)
+        return 0;
+    PyObject *m = PyObject_GetAttr(state, str_memory_steps);
+    if (m == NULL)
+        return -1;
+    ok = get_index(m, memory_steps, LONG_MAX);
+    Py_DECREF(m);
+    *heard = h;
+    return ok;
+}
+
+/* the message a teammate broadcast within memory_steps, or NULL (borrowed; -1 on a shape the
+   fast path does not handle) */
+static int
+fresh_message(PyObject *heard, PyObject *player, long now, long memory_steps, PyObject **out)
+{
+    PyObject *entry = PyDict_GetItemWithError(heard, player);
+    *out = NULL;
+    if (entry == NULL)
+        return PyErr_Occurred() ? -1 : 1;
+    long at;
+    if (!PyTuple_CheckExact(entry) || PyTuple_GET_SIZE(entry) != 2 ||
+        !get_index(PyTuple_GET_ITEM(entry, 0), &at, LONG_MAX) ||
+        !PyDict_CheckExact(PyTuple_GET_ITEM(entry, 1)))
+        return -1;
+    if (now - at <= memory_steps)
+        *out = PyTuple_GET_ITEM(entry, 1);
+    return 1;
+}
+
+/* heard(state, player, name): compiler._heard */
+static PyObject *
+k_heard(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    PyObject *heard, *message;
+    long now, memory_steps;
+    if (nargs != 3)
+        return fall_back(HEARD, args, nargs);
+    int ok = get_state(args[0], &heard, &now, &memory_steps);
+    if (ok < 0)
+        return NULL;
+    if (ok == 0)
+        return fall_back(HEARD, args, nargs);
+    ok = fresh_message(heard, args[1], now, memory_steps, &message);
+    if (ok < 0) {
+        if (PyErr_Occurred())
+            return NULL;
+        return fall_back(HEARD, args, nargs);
+    }
+    if (message != NULL) {
+        PyObject *value = PyDict_GetItemWithError(message, args[2]);
+        if (value != NULL)
+            return Py_NewRef(value);
+        if (PyErr_Occurred())
+            return NULL;
+    }
+    return PyFloat_FromDouble(Py_HUGE_VAL);
+}
+
+/* listen(state, percept, inbox): compiler._listen */
+static PyObject *
+k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 3 || !PyDict_CheckExact(args[2]))
+        return fall_back(LISTEN, args, nargs);
+    PyObject *heard = PyObject_GetAttr(args[0], str_heard);
+    if (heard == NULL)
+        return NULL;
+    Py_DECREF(heard); /* the state keeps it */
+    if (!PyDict_CheckExact(heard))
+        return fall_back(LISTEN, args, nargs);
+    PyObject *step = PyObject_GetAttr(args[1], str_step);
+    if (step == NULL)
+        return NULL;
+    if (PyObject_SetAttr(args[0], str_step, step) < 0) {
+        Py_DECREF(step);
+        return NULL;
+    }
+    Py_ssize_t pos = 0;
+    PyObject *player, *message;
+    while (PyDict_Next(args[2], &pos, &player, &message)) {
+        PyObject *entry = PyTuple_Pack(2, step, message);
+        if (entry == NULL || PyDict_SetItem(heard, player, entry) < 0) {
+            Py_XDECREF(entry);
+            Py_DECREF(step);
+            return NULL;
+        }
+        Py_DECREF(entry);
+    }
+    Py_DECREF(step);
+    Py_RETURN_NONE;
+}
+
+#define MAX_PLAYERS 64
+#define MAX_STEPS 16
+
+/* assign(me, mates, steps, memory, state, robots): compiler._assign, for auctions made of
+   "players" steps, "rest" steps and "keys" steps that choose one robot by a broadcast let
+   (`_cheapest_heard`). Anything else (an "optimal" step, several winners, sensed keys, a
+   step where no free teammate is heard and the fallback keys decide) goes to the reference
+   before anything is written, so it starts from the same memory. */
+static PyObject *
+k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 6)
+        return fall_back(ASSIGN, args, nargs);
+    PyObject *mates = args[1], *steps = args[2], *memory = args[3], *state = args[4];
+    long me, players[MAX_PLAYERS];
+    if (!get_index(args[0], &me, MAX_PLAYERS) || !PyTuple_CheckExact(steps) ||
+        (memory != Py_None && !PyDict_CheckExact(memory)) ||
+        (!PyTuple_CheckExact(mates) && !PyList_CheckExact(mates)))
+        return fall_back(ASSIGN, args, nargs);
+    Py_ssize_t team = PySequence_Fast_GET_SIZE(mates);
+    if (team >= MAX_PLAYERS)
+        return fall_back(ASSIGN, args, nargs);
+    PyObject **mate_items = PySequence_Fast_ITEMS(mates);
+    unsigned long long free = 1ULL << me;
+    for (Py_ssize_t i = 0; i < team; i++) {
+        if (!get_index(mate_items[i], &players[i], MAX_PLAYERS))
+            return fall_back(ASSIGN, args, nargs);
+        free |= 1ULL << players[i];
+    }
+    Py_ssize_t count = PyTuple_GET_SIZE(steps);
+    if (count > MAX_STEPS)
+        return fall_back(ASSIGN, args, nargs);
+    PyObject *heard = NULL;
+    long now = 0, memory_steps = 0;
+    long written[MAX_STEPS]; /* the winner each keys step writes to memory, -1 for none */
+    int writes[MAX_STEPS] = {0};
+    PyObject *mine = NULL, *last = NULL;
+    for (Py_ssize_t index = 0; index < count; index++) {
+        if (!free)
+            break;
+        PyObject *step = PyTuple_GET_ITEM(steps, index);
+        if (!PyTuple_CheckExact(step) || PyTuple_GET_SIZE(step) != 7)
+            return fall_back(ASSIGN, args, nargs);
+        PyObject *kind = PyTuple_GET_ITEM(step, 0), *role = PyTuple_GET_ITEM(step, 1);
+        PyObject *data = PyTuple_GET_ITEM(step, 2);
+        unsigned long long winners = 0;
+        if (kind == str_rest || (PyUnicode_CheckExact(kind) &&
+                                 PyUnicode_Compare(kind, str_rest) == 0)) {
+            last = role;
+            if (mine == NULL && (free >> me & 1))
+                mine = role;
+            free = 0;
+            continue;
+        }
+        if (kind == str_players || (PyUnicode_CheckExact(kind) &&
+                                    PyUnicode_Compare(kind, str_players) == 0)) {
+            if (!PyTuple_CheckExact(data))
+                return fall_back(ASSIGN, args, nargs);
+            for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(data); i++) {
+                long q;
+                if (!get_index(PyTuple_GET_ITEM(data, i), &q, MAX_PLAYERS)) {
+                    /* a number no robot has: never free (the reference filters it out too) */
+                    if (PyLong_CheckExact(PyTuple_GET_ITEM(data, i)))
+                        continue;
+                    return fall_back(ASSIGN, args, nargs);
+                }
+                winners |= free & (1ULL << q);
+            }
+        }
+        else if (kind == str_keys || (PyUnicode_CheckExact(kind) &&
+                                      PyUnicode_Compare(kind, str_keys) == 0)) {
+            /* one winner, ranked by a broadcast let, ("heard", name, mine), or by sensed
+               distances to a point, ("dist", point) */
+            double below, margin, keys[MAX_PLAYERS + 1];
+            long want;
+            PyObject *margin_obj = PyTuple_GET_ITEM(step, 5);
+            if (!get_index(PyTuple_GET_ITEM(step, 3), &want, 2) || want != 1 ||
+                !PyTuple_CheckExact(data) || PyTuple_GET_SIZE(data) < 2 ||
+                !PyUnicode_CheckExact(PyTuple_GET_ITEM(data, 0)) ||
+                !PyFloat_CheckExact(PyTuple_GET_ITEM(step, 4)) || !PyFloat_CheckExact(margin_obj))
+                return fall_back(ASSIGN, args, nargs);
+            below = PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(step, 4));
+            margin = PyFloat_AS_DOUBLE(margin_obj);
+            Py_ssize_t ranked = 1 + team; /* keys[0] is mine, keys[1 + i] mate i's */
+            if (PyUnicode_Compare(PyTuple_GET_ITEM(data, 0), str_heard) == 0) {
+                if (PyTuple_GET_SIZE(data) != 3 || !PyFloat_CheckExact(PyTuple_GET_ITEM(data, 2)))
+                    return fall_back(ASSIGN, args, nargs);
+                keys[0] = PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(data, 2));
+                PyObject *name = PyTuple_GET_ITEM(data, 1);
+                if (heard == NULL) {
+                    int ok = get_state(state, &heard, &now, &memory_steps);
+                    if (ok < 0)
+                        return NULL;
+                    if (ok == 0)
+                        return fall_back(ASSIGN, args, nargs);
+                }
+                for (Py_ssize_t i = 0; i < team; i++) {
+                    PyObject *message;
+                    keys[1 + i] = Py_HUGE_VAL;
+                    if (!(free >> players[i] & 1))
+                        continue; /* (the reference does not read it) */
+                    int ok = fresh_message(heard, mate_items[i], now, memory_steps, &message);
+                    if (ok < 0) {
+                        if (PyErr_Occurred())
+                            return NULL;
+                        return fall_back(ASSIGN, args, nargs);
+                    }
+                    if (message != NULL) {
+                        PyObject *value = PyDict_GetItemWithError(message, name);
+                        if (value == NULL && PyErr_Occurred())
+                            return NULL;
+                        if (value != NULL) {
+                            if (!PyFloat_CheckExact(value))
+                                return fall_back(ASSIGN, args, nargs);
+                            keys[1 + i] = PyFloat_AS_DOUBLE(value);
+                        }
+                    }
+                }
+            }
+            else if (PyUnicode_Compare(PyTuple_GET_ITEM(data, 0), str_dist) == 0) {
+                double px, py;
+                PyObject *robots = args[5];
+                if (PyTuple_GET_SIZE(data) != 2 ||
+                    !get_complex(PyTuple_GET_ITEM(data, 1), &px, &py) ||
+                    (!PyList_CheckExact(robots) && !PyTuple_CheckExact(robots)) ||
+                    !c_abs(px, py, &keys[0]))
+                    return fall_back(ASSIGN, args, nargs);
+                Py_ssize_t sensed = PySequence_Fast_GET_SIZE(robots);
+                PyObject **items = PySequence_Fast_ITEMS(robots);
+                if (sensed < team)
+                    ranked = 1 + sensed; /* the reference zips keys with the team */
+                for (Py_ssize_t i = 0; i + 1 < ranked; i++) {
+                    double rx, ry;
+                    if (!get_complex(items[i], &rx, &ry) || !c_abs(px - rx, py - ry, &keys[1 + i]))
+                        return fall_back(ASSIGN, args, nargs);
+                }
+            }
+            else {
+                return fall_back(ASSIGN, args, nargs);
+            }
+            /* last step's winners of this step, when it has a margin */
+            unsigned long long previous = 0;
+            if (memory != Py_None && margin != 0.0) {
+                PyObject *key = PyLong_FromSsize_t(index);
+                if (key == NULL)
+                    return NULL;
+                PyObject *before = PyDict_GetItemWithError(memory, key);
+                Py_DECREF(key);
+                if (before == NULL && PyErr_Occurred())
+                    return NULL;
+                if (before != NULL) {
+                    if (!PyTuple_CheckExact(before))
+                        return fall_back(ASSIGN, args, nargs);
+                    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(before); i++) {
+                        long q;
+                        if (!get_index(PyTuple_GET_ITEM(before, i), &q, MAX_PLAYERS))
+                            return fall_back(ASSIGN, args, nargs);
+                        previous |= 1ULL << q;
+                    }
+                }
+            }
+            /* the free robot with the lowest key below `below`, last step's winners getting
+               `margin` off, ties to the lower number; whether a free teammate's key is known */
+            long best_q = -1;
+            double best_k = 0.0;
+            int known = 0;
+            for (Py_ssize_t j = 0; j < ranked; j++) {
+                long q = j == 0 ? me : players[j - 1];
+                double k = keys[j];
+                if (!(free >> q & 1))
+                    continue;
+                if (j > 0 && k != Py_HUGE_VAL)
+                    known = 1;
+                if (k < below) {
+                    if (previous >> q & 1)
+                        k -= margin;
+                    if (best_q < 0 || k < best_k || (k == best_k && q < best_q)) {
+                        best_q = q;
+                        best_k = k;
+                    }
+                }
+            }
+            if (!known && PyTuple_GET_ITEM(step, 6) != Py_None)
+                return fall_back(ASSIGN, args, nargs); /* decided by what I sense */
+            if (best_q >= 0)
+                winners = 1ULL << best_q;
+            if (memory != Py_None) {
+                writes[index] = 1;
+                written[index] = best_q;
+            }
+        }
+        else {
+            return fall_back(ASSIGN, args, nargs);
+        }
+        last = role;
+        if (mine == NULL && (winners >> me & 1))
+            mine = role;
+        free &= ~winners;
+    }
+    for (Py_ssize_t index = 0; index < count; index++) {
+        if (!writes[index])
+            continue;
+        PyObject *key = PyLong_FromSsize_t(index);
+        PyObject *winners = written[index] < 0 ? PyTuple_New(0)
+                                               : Py_BuildValue("(l)", written[index]);
+        if (key == NULL || winners == NULL || PyDict_SetItem(memory, key, winners) < 0) {
+            Py_XDECREF(key);
+            Py_XDECREF(winners);
+            return NULL;
+        }
+        Py_DECREF(key);
+        Py_DECREF(winners);
+    }
+    if (mine != NULL)
+        return Py_NewRef(mine);
+    if (last != NULL)
+        return Py_NewRef(last);
+    return PyLong_FromLong(0);
+}
+
+/* register(name, function): the Python reference to hand the inputs a fast path does not
+   handle to */
+static PyObject *
+k_register(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 2 || !PyUnicode_Check(args[0])) {
+        PyErr_SetString(PyExc_TypeError, "register(name, function)");
+        return NULL;
+    }
+    for (int i = 0; i < KERNELS; i++) {
+        if (PyUnicode_CompareWithASCIIString(args[0], kernel_names[i]) == 0) {
+            Py_XSETREF(fallbacks[i], Py_NewRef(args[1]));
+            Py_RETURN_NONE;
+        }
+    }
+    PyErr_Format(PyExc_KeyError, "no kernel named %R", args[0]);
+    return NULL;
+}
+
+static PyMethodDef methods[] = {
+    {"clearance", (PyCFunction)(void (*)(void))k_clearance, METH_FASTCALL,
+     "clearance(v, robots, start, radius, cap): vocabulary._clearance, natively."},
+    {"t_align", (PyCFunction)(void (*)(void))k_t_align, METH_FASTCALL,
+     "t_align(v, then, heading, turn_rate): compiler._t_align, natively."},
+    {"cell", (PyCFunction)(void (*)(void))k_cell, METH_FASTCALL,
+     "cell(point, attack, half_length, half_width): vocabulary._cell, natively."},
+    {"avoid", (PyCFunction)(void (*)(void))k_avoid, METH_FASTCALL,
+     "avoid(robots, sphere, safety, radius): vocabulary._avoid, natively."},
+    {"heard", (PyCFunction)(void (*)(void))k_heard, METH_FASTCALL,
+     "heard(state, player, name): compiler._heard, natively."},
+    {"listen", (PyCFunction)(void (*)(void))k_listen, METH_FASTCALL,
+     "listen(state, percept, inbox): compiler._listen, natively."},
+    {"assign", (PyCFunction)(void (*)(void))k_assign, METH_FASTCALL,
+     "assign(me, mates, steps, memory, state, robots): compiler._assign, natively."},
+    {"register", (PyCFunction)(void (*)(void))k_register, METH_FASTCALL,
+     "register(name, function): the Python reference for inputs a fast path does not handle."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_kernels",
+    "Native versions of the vocabulary's hottest built-ins, bit for bit the Python ones.", -1,
+    methods,
+};
+
+PyMODINIT_FUNC
+PyInit__kernels(void)
+{
+    str_heard = PyUnicode_InternFromString("heard");
+    str_dist = PyUnicode_InternFromString("dist");
+    str_step = PyUnicode_InternFromString("step");
+    str_memory_steps = PyUnicode_InternFromString("memory_steps");
+    str_players = PyUnicode_InternFromString("players");
+    str_keys = PyUnicode_InternFromString("keys");
+    str_rest = PyUnicode_InternFromString("rest");
+    if (!str_heard || !str_dist || !str_step || !str_memory_steps || !str_players || !str_keys || !str_rest)
+        return NULL;
+    return PyModule_Create(&module);
+}

@@ -1,0 +1,19 @@
+"""The optional native kernels (dsl/native.py); everything else is declared in pyproject.toml.
+
+`optional`: without a C compiler the install still works and teamplay runs the Python
+references. No floating-point contraction (fused multiply-add), so every operation rounds as
+CPython's own does.
+"""
+
+from setuptools import Extension, setup
+
+setup(
+    ext_modules=[
+        Extension(
+            "teamplay.dsl._kernels",
+            sources=["dsl/_kernels.c"],
+            optional=True,
+            extra_compile_args=["-ffp-contract=off"],
+        )
+    ]
+)

@@ -1,0 +1,234 @@
+"""The native kernels (dsl/_kernels.c) give what their Python references give, bit for bit:
+the same floats, the same complex numbers, the same auction winners and memory, the same errors;
+and a match played with them is the match played without them."""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import math
+import os
+import struct
+import subprocess
+import sys
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from teamplay.dsl import compiler, native, vocabulary
+
+pytestmark = pytest.mark.skipif(
+    not native.ACTIVE, reason="teamplay was installed without its native kernels (no C compiler)"
+)
+KERNELS = native._kernels
+
+
+def _outcome(fn, *args):
+    """What a call gives, in a form that compares bits: each float's IEEE bytes, or the error."""
+    try:
+        value = fn(*args)
+    except Exception as exc:  # the references' own errors: OverflowError, ValueError, ...
+        return ("raises", type(exc))
+    if type(value) is complex:
+        return ("complex", struct.pack("<dd", value.real, value.imag))
+    if type(value) is float:
+        return ("float", struct.pack("<d", value))
+    return (type(value).__name__, value)
+
+
+def _same(name, reference, *args):
+    assert _outcome(getattr(KERNELS, name), *args) == _outcome(reference, *args), args
+
+
+_ODD = st.sampled_from([0.0, -0.0, math.inf, -math.inf, math.nan, 1e308, -1e308, 5e-324, 1e-160])
+_COORD = st.one_of(st.floats(-3.0, 3.0), st.floats(-3.0, 3.0), st.floats(-3.0, 3.0), _ODD)
+_POINT = st.builds(complex, _COORD, _COORD)
+_NEAR = st.builds(complex, st.floats(-0.5, 0.5), st.floats(-0.5, 0.5))  # within avoid's reach
+_ROBOTS = st.one_of(
+    st.lists(_POINT, max_size=9),
+    st.lists(_NEAR, max_size=9),
+    st.lists(_POINT, max_size=4).map(tuple),
+    st.lists(st.one_of(_POINT, st.floats(-1, 1), st.integers(-1, 1)), max_size=4),  # not complex
+)
+_NUMBER = st.one_of(st.sampled_from([0.06, 2.74, 0.3, 0.13, 1.0, 0.0]), st.floats(-1, 3), _ODD)
+
+
+@settings(max_examples=600, deadline=None)
+@given(v=_POINT, robots=_ROBOTS, start=st.one_of(st.just(0j), _POINT), radius=_NUMBER, cap=_NUMBER)
+def test_clearance_is_its_reference(v, robots, start, radius, cap):
+    _same("clearance", vocabulary._clearance, v, robots, start, radius, cap)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    v=_POINT,
+    then=st.one_of(st.none(), _POINT),
+    heading=st.one_of(st.floats(-4, 4), _ODD, st.integers(-3, 3)),
+    rate=st.one_of(st.just(2 * math.pi), _NUMBER),
+)
+def test_t_align_is_its_reference(v, then, heading, rate):
+    _same("t_align", compiler._t_align, v, then, heading, rate)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    point=st.one_of(st.builds(complex, st.floats(-2, 2), st.floats(-1, 1)), _POINT),
+    attack=st.one_of(st.sampled_from([1.0, -1.0]), _NUMBER, st.just(1)),
+    half_length=st.one_of(st.just(1.37), _NUMBER),
+    half_width=st.one_of(st.just(0.7625), _NUMBER),
+)
+def test_cell_is_its_reference(point, attack, half_length, half_width):
+    _same("cell", vocabulary._cell, point, attack, half_length, half_width)
+
+
+@settings(max_examples=600, deadline=None)
+@given(robots=_ROBOTS, sphere=_NUMBER, safety=_NUMBER, radius=_NUMBER)
+def test_avoid_is_its_reference(robots, sphere, safety, radius):
+    _same("avoid", vocabulary._avoid, robots, sphere, safety, radius)
+    _same("avoid", vocabulary._avoid, robots, 0.3, 0.13, 0.06)
+
+
+# ------------------------------------------------------------------ the auction
+
+_KEY = st.one_of(st.floats(-3, 3), st.sampled_from([math.inf, math.nan, 1.0]), st.integers(0, 2))
+_MESSAGE = st.dictionaries(st.sampled_from(["c", "d"]), _KEY, max_size=2)
+_HEARD = st.dictionaries(
+    st.integers(0, 5), st.tuples(st.integers(90, 100), _MESSAGE), max_size=5
+)  # player -> (step heard, message); the state's step is 100 and its memory 5 steps
+_STEP = st.one_of(
+    st.tuples(
+        st.just("players"),
+        st.integers(0, 3),
+        st.lists(st.integers(-1, 6), max_size=3).map(tuple),
+        st.just(1000000),
+        st.just(math.inf),
+        st.just(0.0),
+        st.none(),
+    ),
+    st.tuples(
+        st.just("keys"),
+        st.integers(0, 3),
+        st.one_of(
+            st.tuples(st.just("heard"), st.sampled_from(["c", "d"]), _KEY),
+            st.tuples(st.just("dist"), _POINT),
+            st.lists(st.floats(0, 3), min_size=5, max_size=5),  # a key list: the reference's
+        ),
+        st.sampled_from([1, 1, 1, 2]),
+        st.one_of(st.just(math.inf), st.floats(-1, 3)),
+        st.sampled_from([0.0, 0.3, 0.05]),
+        st.one_of(st.none(), st.tuples(st.just("dist"), _POINT)),
+    ),
+    st.tuples(
+        st.just("rest"),
+        st.sampled_from([-1, 2]),
+        st.none(),
+        st.just(1000000),
+        st.just(math.inf),
+        st.just(0.0),
+        st.none(),
+    ),
+)
+
+
+@settings(max_examples=800, deadline=None)
+@given(
+    me=st.integers(0, 4),
+    steps=st.lists(_STEP, min_size=1, max_size=4).map(tuple),
+    heard=_HEARD,
+    remembered=st.one_of(
+        st.none(),
+        st.dictionaries(st.integers(0, 3), st.sets(st.integers(0, 4), max_size=1).map(tuple)),
+    ),
+    robots=st.lists(_POINT, min_size=3, max_size=4),
+)
+def test_the_auction_is_its_reference(me, steps, heard, remembered, robots):
+    """The same role for me, and the same winners remembered for next step, whether the native
+    auction decides or hands the call over (an unheard team, sensed keys, several winners)."""
+    mates = tuple(q for q in range(5) if q != me)
+    outcomes = []
+    for assign in (KERNELS.assign, compiler._assign):
+        state = compiler._State(memory_steps=5)
+        state.step = 100
+        state.heard = copy.deepcopy(heard)
+        memory = copy.deepcopy(remembered)
+        result = _outcome(assign, me, mates, steps, memory, state, robots)
+        outcomes.append((result, memory, state.heard))
+    assert outcomes[0] == outcomes[1]
+
+
+@settings(max_examples=300, deadline=None)
+@given(heard=_HEARD, player=st.integers(0, 5), name=st.sampled_from(["c", "d"]))
+def test_heard_is_its_reference(heard, player, name):
+    state = compiler._State(memory_steps=5)
+    state.step = 100
+    state.heard = heard
+    _same("heard", compiler._heard, state, player, name)
+
+
+@settings(max_examples=200, deadline=None)
+@given(heard=_HEARD, inbox=st.dictionaries(st.integers(0, 5), _MESSAGE, max_size=4))
+def test_listen_is_its_reference(heard, inbox):
+    class Percept:
+        step = 101
+
+    after = []
+    for listen in (KERNELS.listen, compiler._listen):
+        state = compiler._State(memory_steps=5)
+        state.heard = copy.deepcopy(heard)
+        assert listen(state, Percept(), inbox) is None
+        after.append((state.step, state.heard))
+    assert after[0] == after[1]
+
+
+# ------------------------------------------------------------------ whole matches
+
+_PLAY = """
+import hashlib, sys, tempfile
+from pathlib import Path
+from teamplay.dsl import native
+from teamplay.dsl.teams import resolve_team
+from teamplay.dsl.training import Trainer
+from teamplay.engine.match import Match
+from teamplay.engine.rules import Rules
+
+class Frames:
+    def __init__(self):
+        self.hash = hashlib.sha256()
+    def start(self, header):
+        pass
+    def frame(self, world, k, time, score, events):
+        seen = (world.x, world.y, world.heading, world.ball_x, world.ball_y)
+        self.hash.update(repr(seen).encode())
+    def finish(self, result):
+        pass
+
+out = [str(native.ACTIVE)]
+for home, away in [("market-ql-grid", "market"), ("market-ql", "riy"), ("aik-homog", "market")]:
+    frames = Frames()
+    result = Match(resolve_team(home), resolve_team(away), rules=Rules(duration=40), seed=5,
+                   recorder=frames).run()
+    out.append(f"{result.home_goals}:{result.away_goals} {frames.hash.hexdigest()}")
+with tempfile.TemporaryDirectory() as folder:
+    model = Path(folder) / "m.npz"
+    Trainer(resolve_team("market-ql-grid"), [resolve_team("market")], model, seed=2,
+            rules=Rules(duration=30)).run(2)
+    out.append(hashlib.sha256(model.read_bytes()).hexdigest())
+print("\\n".join(out))
+"""
+
+
+def test_matches_and_training_are_the_same_bytes_without_the_kernels():
+    """Every frame of three matches and the model bytes of a short training run: the same with
+    the kernels as with TEAMPLAY_PURE_PYTHON=1 (the references only)."""
+    runs = []
+    for pure in ("0", "1"):
+        env = {**os.environ, "TEAMPLAY_PURE_PYTHON": pure}
+        done = subprocess.run(
+            [sys.executable, "-c", _PLAY], env=env, capture_output=True, text=True, check=True
+        )
+        runs.append(done.stdout.splitlines())
+    assert [runs[0][0], runs[1][0]] == ["True", "False"]  # one run with them, one without
+    assert runs[0][1:] == runs[1][1:]
+    assert len(set(runs[0][1:4])) == 3  # three different matches, not one result thrice
+    assert hashlib.sha256(b"").hexdigest() not in runs[0]
