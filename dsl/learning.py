@@ -19,7 +19,6 @@ import zipfile
 import zlib
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
-from itertools import repeat
 from pathlib import Path
 from typing import Any
 
@@ -140,53 +139,72 @@ class TileCoder:
         self._top = [f.tiles for f in self.features]
         count = len(self.features)
         self._offsets = [[t * (2 * k + 1) / tilings for k in range(count)] for t in range(tilings)]
-        # separate coding: the feature and the tiling of each of a state's tiles, in order
-        self._tile_feature = [k for k in range(count) for _ in range(tilings)]
-        self._tile_tiling = list(range(tilings)) * count
-        self._memo: dict[tuple, list[int]] = {}  # (action, *state) -> indices
-        self._coords: dict[tuple, list] = {}  # state -> its tiles (see _coordinates)
+        self._memo: dict[tuple, np.ndarray] = {}  # (action, *state) -> indices
+        self._coords: dict[tuple, list] = {}  # joint: state -> its tiles (see _coordinates)
+        # separate: (feature, value, action) -> the indices of that value's tile in each tiling
+        # (a state's features change a few at a time, so most are found here)
+        self._parts: dict[tuple, list[int]] = {}
 
-    def tiles(self, state: Sequence[float], action: int) -> list[int]:
-        """The weight indices active for (state, action): one per tiling (and feature).
+    def tiles(self, state: Sequence[float], action: int) -> np.ndarray:
+        """The weight indices active for (state, action), one per tiling (and feature), as an
+        integer array (what numpy indexes with, converted once).
 
         A learning step asks for the same few (state, action) pairs several times, so the
-        last ones are remembered (a tile's index never changes once given).
+        last ones are remembered (a tile's index never changes once given). A tile seen for
+        the first time is numbered in the order of the state's tiles.
         """
         key = (action, *state)
         found = self._memo.get(key)
         if found is not None:
             return found
-        coords = self._coords.get(key[1:])
-        if coords is None:
-            coords = self._coordinates(state)
-            if len(self._coords) >= 16:
-                self._coords.clear()
-            self._coords[key[1:]] = coords
-        # each tile's key: (feature, tiling, action, tile) separate, (tiling, action, *tiles)
-        # joint; built and looked up by zip and map, which loop in C
         if self.separate:
-            keys = list(zip(self._tile_feature, self._tile_tiling, repeat(action), coords))
+            out = self._separate(state, action)
         else:
+            coords = self._coords.get(key[1:])
+            if coords is None:
+                coords = self._coordinates(state)
+                if len(self._coords) >= 16:
+                    self._coords.clear()
+                self._coords[key[1:]] = coords
+            # each tile's key, (tiling, action, *tiles), built and looked up by map (C loops)
             keys = [(t, action, *c) for t, c in enumerate(coords)]
-        out = list(map(self.table.indices.get, keys))
-        if None in out:  # tiles seen for the first time
-            out = list(map(self.table.index, keys))
+            out = list(map(self.table.indices.get, keys))
+            if None in out:  # tiles seen for the first time
+                out = list(map(self.table.index, keys))
         if len(self._memo) >= 64:
             self._memo.clear()
-        self._memo[key] = out
+        found = self._memo[key] = np.array(out, dtype=np.intp)
+        return found
+
+    def _separate(self, state: Sequence[float], action: int) -> list[int]:
+        """Separate coding's indices, feature by feature and in each feature tiling by tiling:
+        tile keys (feature, tiling, action, tile)."""
+        parts, out = self._parts, []
+        if len(parts) >= 8192:  # (continuous features seldom repeat a value)
+            parts.clear()
+        tilings, index = self.tilings, self.table.index
+        for k, value in enumerate(state):
+            part = parts.get((k, value, action))
+            if part is None:
+                x = (value - self._low[k]) * self._scale[k]
+                x = 0.0 if x != x else min(max(x, 0.0), self._top[k])  # nan, out of range
+                part = [index((k, t, action, math.floor(x + t / tilings))) for t in range(tilings)]
+                parts[(k, value, action)] = part
+            out += part
         return out
 
+    def forget(self) -> None:
+        """Drop the remembered indices (the index table was rolled back)."""
+        self._memo.clear()
+        self._parts.clear()
+
     def _coordinates(self, state: Sequence[float]) -> list:
-        """A state's tiles: separate, each feature's tile in each tiling (feature by feature);
-        joint, each tiling's tuple of tiles."""
+        """A state's tiles, for joint coding: each tiling's tuple of tiles."""
         scaled = []
         for value, low, scale, top in zip(state, self._low, self._scale, self._top):
             x = (value - low) * scale
             scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan, out of range
         floor = math.floor
-        tilings = self.tilings
-        if self.separate:
-            return [floor(x + t / tilings) for x in scaled for t in range(tilings)]
         return [tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets]
 
 
@@ -199,10 +217,10 @@ class Tabular:
         self.active = 1
         self.digits = digits
 
-    def tiles(self, state: Sequence[float], action: int) -> list[int]:
+    def tiles(self, state: Sequence[float], action: int) -> np.ndarray:
         scale = 10**self.digits
         key = (action, *(_integer(float(v) * scale) for v in state))
-        return [self.table.index(key)]
+        return np.array([self.table.index(key)], dtype=np.intp)
 
 
 _NAN, _TOP = -(2**62), 2**62
@@ -252,6 +270,8 @@ class QLambda:
         else:
             self.coder = Tabular(self.table)
         self.weights = np.zeros(settings.table_size)
+        self._stacks: dict[tuple, np.ndarray] = {}  # state -> its tiles, a row per action
+        self._marks = np.zeros(settings.table_size, dtype=bool)  # scratch for Agent._replace
         self.default = Agent(self, np.random.default_rng(seed))
         self.extra: dict[str, Any] = {}  # saved with the model: how it was trained
 
@@ -261,7 +281,16 @@ class QLambda:
         return float(self.weights.take(self.coder.tiles(state, action)).sum())
 
     def values(self, state: Sequence[float]) -> list[float]:
-        return [self.value(state, a) for a in range(self.actions)]
+        """Every action's value in `state`: one row of tiles per action, each row summed as
+        `value` sums it (numpy sums each row of the stack by the same pairwise rule)."""
+        key = tuple(state)
+        stack = self._stacks.get(key)
+        if stack is None:  # a new state: its tiles numbered action by action, as ever
+            stack = np.stack([self.coder.tiles(key, a) for a in range(self.actions)])
+            if len(self._stacks) >= 16:
+                self._stacks.clear()
+            self._stacks[key] = stack
+        return self.weights.take(stack).sum(axis=1).tolist()
 
     def agent(self, rng: np.random.Generator, learning: bool = True) -> Agent:
         """A decision maker with its own traces; `learning=False` plays greedily and learns
@@ -321,9 +350,10 @@ class QLambda:
         self.weights[:] = weights
         self.table.indices = dict(indices)
         self.table.overflowed = overflowed
-        memo = getattr(self.coder, "_memo", None)
-        if memo is not None:  # remembered tiles may have been numbered after the snapshot
-            memo.clear()
+        forget = getattr(self.coder, "forget", None)
+        if forget is not None:  # remembered tiles may have been numbered after the snapshot
+            forget()
+        self._stacks.clear()
 
     def save(self, path: str | Path) -> None:
         """Write weights, index table and header atomically (a crash never leaves half a model).
@@ -453,7 +483,12 @@ class Agent:
         s = learner.settings
         step_size = s.alpha / learner.coder.active
         previous, action = self._state, self._action
-        current = learner.value(previous, action)
+        peng = s.traces != "watkins"
+        if peng:  # (Peng needs all of the previous state's values, this one among them)
+            previous_values = learner.values(previous)
+            current = previous_values[action]
+        else:
+            current = learner.value(previous, action)
         if state is None:
             target_value = 0.0
             next_action, greedy = None, True
@@ -465,13 +500,13 @@ class Agent:
         one_step = reward + s.gamma * target_value - current
         tiles = learner.coder.tiles(previous, action)
         weights = learner.weights
-        if s.traces == "watkins":
+        if not peng:
             self._replace(tiles)
             self._apply(step_size * one_step)
             decay = s.gamma * s.lam if greedy else 0.0  # cut after an exploratory action
             self._decay(decay)
         else:  # Peng: traced pairs learn the difference of values, the current pair one step
-            best_previous = max(learner.values(previous))
+            best_previous = max(previous_values)
             difference = reward + s.gamma * target_value - best_previous
             self._decay(s.gamma * s.lam)
             self._apply(step_size * difference)
@@ -486,13 +521,19 @@ class Agent:
         self._state, self._action = state, next_action
         return next_action
 
-    def _replace(self, tiles: list[int]) -> None:
+    def _replace(self, tiles: np.ndarray) -> None:
         """Replacing traces: the traces of these tiles become 1."""
-        fresh = np.unique(np.asarray(tiles, dtype=np.intp))
+        fresh = np.sort(tiles)  # np.unique, without its overhead: sorted, each index once
+        if fresh.size > 1:
+            distinct = fresh[1:] != fresh[:-1]
+            if not distinct.all():  # (a hashed table can give two tiles one index)
+                fresh = fresh[np.concatenate(([True], distinct))]
         index = self._index
         if index.size:
-            at = np.searchsorted(fresh, index).clip(max=fresh.size - 1)
-            old = fresh[at] != index
+            marks = self.learner._marks  # one flag per weight, all False between calls
+            marks[fresh] = True
+            old = ~marks[index]  # the traced indices that are not among these tiles
+            marks[fresh] = False
             self._index = np.concatenate((index[old], fresh))
             self._trace = np.concatenate((self._trace[old], np.ones(fresh.size)))
         else:
