@@ -1,4 +1,4 @@
-"""The optional native kernels (dsl/native.py); everything else is declared in pyproject.toml.
+"""The optional native kernels (engine/native.py); everything else is declared in pyproject.toml.
 
 `optional`: without a C compiler the install still works and teamplay runs the Python
 references. No floating-point contraction (fused multiply-add), so every operation rounds as
@@ -10,8 +10,8 @@ from setuptools import Extension, setup
 setup(
     ext_modules=[
         Extension(
-            "teamplay.dsl._kernels",
-            sources=["dsl/_kernels.c"],
+            "teamplay.engine._kernels",
+            sources=["engine/_kernels.c"],
             optional=True,
             extra_compile_args=["-ffp-contract=off"],
         )

@@ -19,6 +19,7 @@ import zipfile
 import zlib
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
+from itertools import chain, repeat
 from pathlib import Path
 from typing import Any
 
@@ -140,58 +141,62 @@ class TileCoder:
         count = len(self.features)
         self._offsets = [[t * (2 * k + 1) / tilings for k in range(count)] for t in range(tilings)]
         self._memo: dict[tuple, np.ndarray] = {}  # (action, *state) -> indices
-        self._coords: dict[tuple, list] = {}  # joint: state -> its tiles (see _coordinates)
-        # separate: (feature, value, action) -> the indices of that value's tile in each tiling
-        # (a state's features change a few at a time, so most are found here)
+        self._coords: dict[tuple, list] = {}  # state -> its tiles (see _coordinates)
+        # separate coding: the feature and the tiling of each of a state's tiles, in order
+        self._tile_feature = [k for k in range(count) for _ in range(tilings)]
+        self._tile_tiling = list(range(tilings)) * count
+        # and (feature, value, action) -> the indices of that value's tile in each tiling: a
+        # state's features change a few at a time, so a new state is mostly found here
         self._parts: dict[tuple, list[int]] = {}
+        self._tried = self._found = 0  # whole states looked up there, and found; a coder whose
+        # states seldom repeat all their values (continuous features) stops after 256 tries
 
     def tiles(self, state: Sequence[float], action: int) -> np.ndarray:
         """The weight indices active for (state, action), one per tiling (and feature), as an
         integer array (what numpy indexes with, converted once).
 
         A learning step asks for the same few (state, action) pairs several times, so the
-        last ones are remembered (a tile's index never changes once given). A tile seen for
-        the first time is numbered in the order of the state's tiles.
+        last ones are remembered (a tile's index never changes once given). Tiles seen for the
+        first time are numbered in the order of the state's tiles.
         """
         key = (action, *state)
         found = self._memo.get(key)
         if found is not None:
             return found
-        if self.separate:
-            out = self._separate(state, action)
-        else:
+        out = None
+        remember = self.separate and (self._tried < 256 or 4 * self._found >= self._tried)
+        if remember:  # every feature's value seen before with this action?
+            self._tried += 1
+            parts = list(map(self._parts.get, zip(range(len(state)), state, repeat(action))))
+            if None not in parts:
+                self._found += 1
+                out = list(chain.from_iterable(parts))
+        if out is None:
             coords = self._coords.get(key[1:])
             if coords is None:
                 coords = self._coordinates(state)
                 if len(self._coords) >= 16:
                     self._coords.clear()
                 self._coords[key[1:]] = coords
-            # each tile's key, (tiling, action, *tiles), built and looked up by map (C loops)
-            keys = [(t, action, *c) for t, c in enumerate(coords)]
+            # each tile's key: (feature, tiling, action, tile) separate, (tiling, action,
+            # *tiles) joint; built and looked up by zip and map, which loop in C
+            if self.separate:
+                keys = list(zip(self._tile_feature, self._tile_tiling, repeat(action), coords))
+            else:
+                keys = [(t, action, *c) for t, c in enumerate(coords)]
             out = list(map(self.table.indices.get, keys))
             if None in out:  # tiles seen for the first time
                 out = list(map(self.table.index, keys))
+            if remember:
+                if len(self._parts) >= 8192:  # (continuous features seldom repeat a value)
+                    self._parts.clear()
+                tilings = self.tilings
+                for k, value in enumerate(state):
+                    self._parts[(k, value, action)] = out[k * tilings : (k + 1) * tilings]
         if len(self._memo) >= 64:
             self._memo.clear()
         found = self._memo[key] = np.array(out, dtype=np.intp)
         return found
-
-    def _separate(self, state: Sequence[float], action: int) -> list[int]:
-        """Separate coding's indices, feature by feature and in each feature tiling by tiling:
-        tile keys (feature, tiling, action, tile)."""
-        parts, out = self._parts, []
-        if len(parts) >= 8192:  # (continuous features seldom repeat a value)
-            parts.clear()
-        tilings, index = self.tilings, self.table.index
-        for k, value in enumerate(state):
-            part = parts.get((k, value, action))
-            if part is None:
-                x = (value - self._low[k]) * self._scale[k]
-                x = 0.0 if x != x else min(max(x, 0.0), self._top[k])  # nan, out of range
-                part = [index((k, t, action, math.floor(x + t / tilings))) for t in range(tilings)]
-                parts[(k, value, action)] = part
-            out += part
-        return out
 
     def forget(self) -> None:
         """Drop the remembered indices (the index table was rolled back)."""
@@ -199,12 +204,16 @@ class TileCoder:
         self._parts.clear()
 
     def _coordinates(self, state: Sequence[float]) -> list:
-        """A state's tiles, for joint coding: each tiling's tuple of tiles."""
+        """A state's tiles: separate, each feature's tile in each tiling (feature by feature);
+        joint, each tiling's tuple of tiles."""
         scaled = []
         for value, low, scale, top in zip(state, self._low, self._scale, self._top):
             x = (value - low) * scale
             scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan, out of range
         floor = math.floor
+        tilings = self.tilings
+        if self.separate:
+            return [floor(x + t / tilings) for x in scaled for t in range(tilings)]
         return [tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets]
 
 

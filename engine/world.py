@@ -13,6 +13,7 @@ import math
 
 import pymunk
 
+from .native import kernel
 from .rules import SIDES, Rules
 
 TWO_PI = 2 * math.pi
@@ -65,6 +66,13 @@ def _fallback_set_position(body: pymunk.Body, p: tuple[float, float]) -> None:  
 
 
 _bodies = _Bodies()
+_move_robots = kernel("move_robots")
+
+
+def _crowding_window(rules: Rules) -> float:
+    """A robot whose x is farther than this from mine cannot overlap my new spot (the margin
+    keeps the cheap test on the safe side of the exact one's rounding)."""
+    return 2 * rules.robot_radius * (1.0 + 1e-6) + 1e-12
 
 
 def wrap_angle(angle: float) -> float:
@@ -117,6 +125,22 @@ class World:
         self._corner = (abs(rules.corner_centre[0]), abs(rules.corner_centre[1]))
         self._x_limit = rules.half_length - rules.robot_radius
         self._y_limit = rules.half_width - rules.robot_radius
+        # move_robots' constants, for the native kernel, in the order it takes them
+        dt = rules.step
+        self._motion = tuple(
+            float(c)
+            for c in (
+                dt,
+                rules.robot_turn_rate * dt,
+                rules.robot_speed * dt,
+                self._x_limit,
+                self._y_limit,
+                (2 * rules.robot_radius) ** 2,
+                (rules.corner_radius + rules.robot_radius) ** 2,
+                *self._corner,
+                _crowding_window(rules),
+            )
+        )
 
     def _build_field(self) -> None:
         """Walls are thick segments laid outside the lines, so a fast ball cannot tunnel."""
@@ -202,7 +226,24 @@ class World:
     # ----------------------------------------------------------------- stepping
 
     def move_robots(self, headings: list[float], speeds: list[float]) -> None:
-        """Turn and move every robot in order (west 0..n, then east), SoccerBots style."""
+        """Turn and move every robot in order (west 0..n, then east), SoccerBots style.
+
+        The native kernel does exactly this (tests/engine/test_physics.py compares them); it
+        leaves the step to the code below whenever an input is not a finite float.
+        """
+        if _move_robots is not None and _move_robots(
+            self.x,
+            self.y,
+            self.heading,
+            self.speed,
+            self._velocity,
+            self._handles,
+            headings,
+            speeds,
+            self._motion,
+            _bodies.raw_set_velocity,
+        ):
+            return
         r = self.rules
         dt = r.step
         max_turn = r.robot_turn_rate * dt
@@ -216,9 +257,7 @@ class World:
         pi, two_pi, fmod, cos, sin = math.pi, TWO_PI, math.fmod, math.cos, math.sin
         set_velocity, handles, velocity = _bodies.raw_set_velocity, self._handles, self._velocity
         still = (0.0, 0.0)
-        # a robot whose x is farther than this from mine cannot overlap my new spot (the margin
-        # keeps the cheap test on the safe side of the exact one's rounding)
-        window = 2 * r.robot_radius * (1.0 + 1e-6) + 1e-12
+        window = _crowding_window(r)
         for i in range(count):
             h0 = hs[i]
             turn = fmod(headings[i] - h0 + pi, two_pi)  # wrap the turn to (-pi, pi]

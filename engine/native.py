@@ -1,5 +1,5 @@
-"""The native kernels (`dsl/_kernels.c`): the vocabulary's hottest built-ins and the auction's
-hot path in C, bit for bit their Python references.
+"""The native kernels (`engine/_kernels.c`): the robots' kinematics, the vocabulary's hottest
+built-ins and the auction's hot path in C, bit for bit their Python references.
 
 teamplay is installed with them when a C compiler is at hand and runs the Python references
 otherwise; results are the same either way (tests/dsl/test_kernels.py). Each kernel handles the
@@ -25,6 +25,12 @@ if os.environ.get("TEAMPLAY_PURE_PYTHON", "") in ("", "0") and sys.version_info 
         _kernels = None
 
 ACTIVE = _kernels is not None
+
+
+def kernel(name: str):
+    """The kernel `name`, or None without the kernels (for kernels that tell their caller when
+    they leave the work to it, such as `move_robots`)."""
+    return None if _kernels is None else getattr(_kernels, name)
 
 
 def native(name: str, reference):
