@@ -5,10 +5,13 @@ from __future__ import annotations
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from teamplay.engine import world as world_module
 from teamplay.engine.match import Match
 from teamplay.engine.protocol import Command
-from teamplay.engine.rules import Rules
+from teamplay.engine.rules import SIDES, Rules
 from teamplay.engine.world import World, wrap_angle
 from tests.pyteams import FrameLog, chasers, scripted, still
 
@@ -168,3 +171,39 @@ def test_physics_bodies_stay_exactly_where_the_kinematics_put_them():
     assert check.steps == Rules(duration=30).steps
     assert check.stopped > 1000  # the still team, and chasers blocked by one another
     assert check.mismatches == 0
+
+
+_SPOT = st.tuples(st.floats(-1.45, 1.45), st.floats(-0.8, 0.8), st.floats(-math.pi, math.pi))
+
+
+@pytest.mark.skipif(world_module._move_robots is None, reason="built without the native kernels")
+@settings(max_examples=300, deadline=None)
+@given(
+    spots=st.lists(_SPOT, min_size=10, max_size=10),
+    crowd=st.booleans(),
+    headings=st.lists(st.floats(-4.0, 4.0), min_size=10, max_size=10),
+    speeds=st.lists(st.sampled_from([0.0, 1.0]) | st.floats(0.0, 1.0), min_size=10, max_size=10),
+    steps=st.integers(1, 4),
+)
+def test_native_kinematics_move_robots_as_world_does(spots, crowd, headings, speeds, steps):
+    """The native kernel and World's own code: the same poses, speeds and body velocities, bit
+    for bit, from any spots (walls, corners, robots on top of each other) and commands."""
+    worlds = []
+    for native in (True, False):
+        world = World(RULES)
+        world.place_formation("west")
+        for i, (x, y, h) in enumerate(spots):
+            if crowd:  # everyone within a few radii of the centre: many blocked moves
+                x, y = x * 0.1, y * 0.1
+            world.place_robot(SIDES[i // 5], i % 5, x, y, h)
+        kernel = world_module._move_robots
+        try:
+            if not native:
+                world_module._move_robots = None
+            for _ in range(steps):
+                world.move_robots(headings, speeds)
+        finally:
+            world_module._move_robots = kernel
+        bodies = [tuple(b.velocity) for b in world.robot_bodies]
+        worlds.append((world.x, world.y, world.heading, world.speed, world._velocity, bodies))
+    assert repr(worlds[0]) == repr(worlds[1])
