@@ -19,7 +19,7 @@ import zipfile
 import zlib
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
-from itertools import chain, repeat
+from itertools import repeat
 from pathlib import Path
 from typing import Any
 
@@ -141,15 +141,18 @@ class TileCoder:
         count = len(self.features)
         self._offsets = [[t * (2 * k + 1) / tilings for k in range(count)] for t in range(tilings)]
         self._memo: dict[tuple, np.ndarray] = {}  # (action, *state) -> indices
-        self._coords: dict[tuple, list] = {}  # state -> its tiles (see _coordinates)
+        self._coords: dict[tuple, Any] = {}  # state -> its tiles (see _coordinates)
         # separate coding: the feature and the tiling of each of a state's tiles, in order
         self._tile_feature = [k for k in range(count) for _ in range(tilings)]
         self._tile_tiling = list(range(tilings)) * count
-        # and (feature, value, action) -> the indices of that value's tile in each tiling: a
-        # state's features change a few at a time, so a new state is mostly found here
-        self._parts: dict[tuple, list[int]] = {}
-        self._tried = self._found = 0  # whole states looked up there, and found; a coder whose
-        # states seldom repeat all their values (continuous features) stops after 256 tries
+        # and, per action, each (feature, tiling, tile)'s index once it has one (-1 before): a
+        # few numpy operations find a whole state's tiles
+        self._found: dict[int, np.ndarray] = {}
+        self._low_array, self._scale_array = np.array(self._low), np.array(self._scale)
+        self._top_array = np.array(self._top, dtype=float)
+        self._fractions = np.array([t / tilings for t in range(tilings)])
+        self._rows = np.arange(count)[:, None]
+        self._columns = np.arange(tilings)[None, :]
 
     def tiles(self, state: Sequence[float], action: int) -> np.ndarray:
         """The weight indices active for (state, action), one per tiling (and feature), as an
@@ -163,57 +166,56 @@ class TileCoder:
         found = self._memo.get(key)
         if found is not None:
             return found
-        out = None
-        remember = self.separate and (self._tried < 256 or 4 * self._found >= self._tried)
-        if remember:  # every feature's value seen before with this action?
-            self._tried += 1
-            parts = list(map(self._parts.get, zip(range(len(state)), state, repeat(action))))
-            if None not in parts:
-                self._found += 1
-                out = list(chain.from_iterable(parts))
-        if out is None:
-            coords = self._coords.get(key[1:])
-            if coords is None:
-                coords = self._coordinates(state)
-                if len(self._coords) >= 16:
-                    self._coords.clear()
-                self._coords[key[1:]] = coords
-            # each tile's key: (feature, tiling, action, tile) separate, (tiling, action,
-            # *tiles) joint; built and looked up by zip and map, which loop in C
-            if self.separate:
-                keys = list(zip(self._tile_feature, self._tile_tiling, repeat(action), coords))
-            else:
-                keys = [(t, action, *c) for t, c in enumerate(coords)]
+        coords = self._coords.get(key[1:])
+        if coords is None:
+            coords = self._coordinates(state)
+            if len(self._coords) >= 16:
+                self._coords.clear()
+            self._coords[key[1:]] = coords
+        if self.separate:
+            # coords: (features, tilings) tiles; each tile's key (feature, tiling, action, tile)
+            known = self._found.get(action)
+            if known is None:
+                known = self._found[action] = np.full(
+                    (len(self.features), self.tilings, max(self._top) + 1), -1, dtype=np.intp
+                )
+            found = known[self._rows, self._columns, coords]
+            if found.min() < 0:  # tiles seen for the first time: numbered in order
+                keys = zip(self._tile_feature, self._tile_tiling, repeat(action), coords.flat)
+                found = np.array(list(map(self.table.index, keys)), dtype=np.intp)
+                found = found.reshape(coords.shape)
+                known[self._rows, self._columns, coords] = found
+            found = found.ravel()
+        else:
+            # each tile's key, (tiling, action, *tiles), built and looked up by map (C loops)
+            keys = [(t, action, *c) for t, c in enumerate(coords)]
             out = list(map(self.table.indices.get, keys))
             if None in out:  # tiles seen for the first time
                 out = list(map(self.table.index, keys))
-            if remember:
-                if len(self._parts) >= 8192:  # (continuous features seldom repeat a value)
-                    self._parts.clear()
-                tilings = self.tilings
-                for k, value in enumerate(state):
-                    self._parts[(k, value, action)] = out[k * tilings : (k + 1) * tilings]
+            found = np.array(out, dtype=np.intp)
         if len(self._memo) >= 64:
             self._memo.clear()
-        found = self._memo[key] = np.array(out, dtype=np.intp)
+        self._memo[key] = found
         return found
 
     def forget(self) -> None:
         """Drop the remembered indices (the index table was rolled back)."""
         self._memo.clear()
-        self._parts.clear()
+        self._found.clear()
 
-    def _coordinates(self, state: Sequence[float]) -> list:
-        """A state's tiles: separate, each feature's tile in each tiling (feature by feature);
-        joint, each tiling's tuple of tiles."""
+    def _coordinates(self, state: Sequence[float]):
+        """A state's tiles: separate, an integer array of each feature's tile in each tiling
+        (what `(value - low)·scale + t/tilings` rounds down to, the value clamped to its range,
+        nan as the low end); joint, each tiling's tuple of tiles."""
+        if self.separate:
+            x = (np.array(state, dtype=float) - self._low_array) * self._scale_array
+            x = np.where(x != x, 0.0, np.minimum(np.maximum(x, 0.0), self._top_array))
+            return np.floor(x[:, None] + self._fractions).astype(np.intp)
         scaled = []
         for value, low, scale, top in zip(state, self._low, self._scale, self._top):
             x = (value - low) * scale
             scaled.append(0.0 if x != x else min(max(x, 0.0), top))  # nan, out of range
         floor = math.floor
-        tilings = self.tilings
-        if self.separate:
-            return [floor(x + t / tilings) for x in scaled for t in range(tilings)]
         return [tuple([floor(x + o) for x, o in zip(scaled, offsets)]) for offsets in self._offsets]
 
 
