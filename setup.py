@@ -1,4 +1,4 @@
-"""The optional native kernels (engine/native.py); everything else is declared in pyproject.toml.
+"""The optional native code (engine/native.py); everything else is declared in pyproject.toml.
 
 `optional`: without a C compiler the install still works and teamplay runs the Python
 references. No floating-point contraction (fused multiply-add), so every operation rounds as
@@ -10,10 +10,14 @@ from setuptools import Extension, setup
 setup(
     ext_modules=[
         Extension(
-            "teamplay.engine._kernels",
-            sources=["engine/_kernels.c"],
+            name,
+            sources=[source],
             optional=True,
             extra_compile_args=["-ffp-contract=off"],
+        )
+        for name, source in (
+            ("teamplay.engine._kinematics", "engine/_kinematics.c"),
+            ("teamplay.dsl._kernels", "dsl/_kernels.c"),
         )
     ]
 )

@@ -72,7 +72,13 @@ def build_parser() -> argparse.ArgumentParser:
         installed = version("teamplay")
     except PackageNotFoundError:  # pragma: no cover - running from a source tree
         installed = "unknown"
-    parser.add_argument("--version", action="version", version=f"teamplay {installed}")
+    from teamplay.engine import world
+
+    from . import native
+
+    built = native.ACTIVE and world._move_robots is not None
+    code = "native kernels" if built else "pure Python: no native kernels, slower, same results"
+    parser.add_argument("--version", action="version", version=f"teamplay {installed} ({code})")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     match = commands.add_parser("match", help="play one match and print the score")

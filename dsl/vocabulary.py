@@ -14,7 +14,7 @@ import cmath
 import math
 from dataclasses import dataclass, field
 
-from teamplay.engine.native import native
+from .native import native
 
 NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT = "number", "vector", "boolean", "robots", "robot"
 TYPES = (NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT)

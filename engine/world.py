@@ -13,7 +13,7 @@ import math
 
 import pymunk
 
-from .native import kernel
+from .native import load
 from .rules import SIDES, Rules
 
 TWO_PI = 2 * math.pi
@@ -66,7 +66,8 @@ def _fallback_set_position(body: pymunk.Body, p: tuple[float, float]) -> None:  
 
 
 _bodies = _Bodies()
-_move_robots = kernel("move_robots")
+_kinematics = load("teamplay.engine._kinematics")
+_move_robots = None if _kinematics is None else _kinematics.move_robots
 
 
 def _crowding_window(rules: Rules) -> float:

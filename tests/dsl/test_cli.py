@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 
 import pytest
 
+from teamplay.dsl import native
 from teamplay.dsl.cli import main
 from teamplay.engine.replay import read_replay
 
@@ -172,3 +176,15 @@ def test_a_team_naming_players_the_rules_do_not_field_is_refused(tmp_path, capsy
 def test_version(capsys):
     assert main(["--version"]) == 0
     assert capsys.readouterr().out.startswith("teamplay ")
+
+
+def test_version_says_whether_the_native_kernels_run():
+    """A user whose install had no C compiler (or who turned the kernels off) is told so."""
+    command = [sys.executable, "-m", "teamplay.dsl.cli", "--version"]
+    pure = subprocess.run(
+        command, env={**os.environ, "TEAMPLAY_PURE_PYTHON": "1"}, capture_output=True, text=True
+    )
+    assert "pure Python: no native kernels" in pure.stdout
+    if native.ACTIVE:
+        built = subprocess.run(command, capture_output=True, text=True)
+        assert "(native kernels)" in built.stdout

@@ -1,4 +1,4 @@
-"""The native kernels (engine/_kernels.c) give what their Python references give, bit for bit:
+"""The native kernels (dsl/_kernels.c) give what their Python references give, bit for bit:
 the same floats, the same complex numbers, the same auction winners and memory, the same errors;
 and a match played with them is the match played without them."""
 
@@ -16,8 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from teamplay.dsl import compiler, vocabulary
-from teamplay.engine import native
+from teamplay.dsl import compiler, native, vocabulary
 
 pytestmark = pytest.mark.skipif(
     not native.ACTIVE, reason="teamplay was installed without its native kernels (no C compiler)"
@@ -187,7 +186,7 @@ def test_listen_is_its_reference(heard, inbox):
 _PLAY = """
 import hashlib, sys, tempfile
 from pathlib import Path
-from teamplay.engine import native
+from teamplay.dsl import native
 from teamplay.dsl.teams import resolve_team
 from teamplay.dsl.training import Trainer
 from teamplay.engine.match import Match

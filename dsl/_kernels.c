@@ -1,4 +1,5 @@
-/* Native versions of the vocabulary's hottest built-ins (dsl/vocabulary.py, dsl/compiler.py).
+/* Native versions of the vocabulary's hottest built-ins and of the auction's hot path
+   (dsl/vocabulary.py, dsl/compiler.py; loaded by dsl/native.py).
 
    Each function does, operation for operation, what its Python reference does, with the
    arithmetic CPython uses for complex numbers (complexobject.c: a float operand is made a
@@ -224,16 +225,19 @@ get_index(PyObject *o, long *out, long top)
     return !overflow && *out >= 0 && *out < top;
 }
 
-/* the state's (heard, step, memory_steps); 0 (no error set) when they are not plain */
+/* the state's (heard, step, memory_steps); 0 (no error set) when they are not plain; *heard is
+   a new reference whenever it is set */
 static int
 get_state(PyObject *state, PyObject **heard, long *now, long *memory_steps)
 {
     PyObject *h = PyObject_GetAttr(state, str_heard);
     if (h == NULL)
         return -1;
-    Py_DECREF(h); /* the state keeps it */
-    if (!PyDict_CheckExact(h))
+    if (!PyDict_CheckExact(h)) {
+        Py_DECREF(h);
         return 0;
+    }
+    *heard = h;
     PyObject *s = PyObject_GetAttr(state, str_step);
     if (s == NULL)
         return -1;
@@ -246,7 +250,6 @@ get_state(PyObject *state, PyObject **heard, long *now, long *memory_steps)
         return -1;
     ok = get_index(m, memory_steps, LONG_MAX);
     Py_DECREF(m);
-    *heard = h;
     return ok;
 }
 
@@ -269,20 +272,19 @@ fresh_message(PyObject *heard, PyObject *player, long now, long memory_steps, Py
     return 1;
 }
 
-/* heard(state, player, name): compiler._heard */
 static PyObject *
-k_heard(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+heard_value(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
 {
-    PyObject *heard, *message;
+    PyObject *message;
     long now, memory_steps;
     if (nargs != 3)
         return fall_back(HEARD, args, nargs);
-    int ok = get_state(args[0], &heard, &now, &memory_steps);
+    int ok = get_state(args[0], heard, &now, &memory_steps);
     if (ok < 0)
         return NULL;
     if (ok == 0)
         return fall_back(HEARD, args, nargs);
-    ok = fresh_message(heard, args[1], now, memory_steps, &message);
+    ok = fresh_message(*heard, args[1], now, memory_steps, &message);
     if (ok < 0) {
         if (PyErr_Occurred())
             return NULL;
@@ -298,6 +300,16 @@ k_heard(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return PyFloat_FromDouble(Py_HUGE_VAL);
 }
 
+/* heard(state, player, name): compiler._heard */
+static PyObject *
+k_heard(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    PyObject *heard = NULL;
+    PyObject *result = heard_value(args, nargs, &heard);
+    Py_XDECREF(heard);
+    return result;
+}
+
 /* listen(state, percept, inbox): compiler._listen */
 static PyObject *
 k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
@@ -307,14 +319,14 @@ k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     PyObject *heard = PyObject_GetAttr(args[0], str_heard);
     if (heard == NULL)
         return NULL;
-    Py_DECREF(heard); /* the state keeps it */
-    if (!PyDict_CheckExact(heard))
+    if (!PyDict_CheckExact(heard)) {
+        Py_DECREF(heard);
         return fall_back(LISTEN, args, nargs);
+    }
     PyObject *step = PyObject_GetAttr(args[1], str_step);
-    if (step == NULL)
-        return NULL;
-    if (PyObject_SetAttr(args[0], str_step, step) < 0) {
-        Py_DECREF(step);
+    if (step == NULL || PyObject_SetAttr(args[0], str_step, step) < 0) {
+        Py_XDECREF(step);
+        Py_DECREF(heard);
         return NULL;
     }
     Py_ssize_t pos = 0;
@@ -324,11 +336,13 @@ k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
         if (entry == NULL || PyDict_SetItem(heard, player, entry) < 0) {
             Py_XDECREF(entry);
             Py_DECREF(step);
+            Py_DECREF(heard);
             return NULL;
         }
         Py_DECREF(entry);
     }
     Py_DECREF(step);
+    Py_DECREF(heard);
     Py_RETURN_NONE;
 }
 
@@ -337,11 +351,23 @@ k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 
 /* assign(me, mates, steps, memory, state, robots): compiler._assign, for auctions made of
    "players" steps, "rest" steps and "keys" steps that choose one robot by a broadcast let
-   (`_cheapest_heard`). Anything else (an "optimal" step, several winners, sensed keys, a
-   step where no free teammate is heard and the fallback keys decide) goes to the reference
-   before anything is written, so it starts from the same memory. */
+   (`_cheapest_heard`) or by sensed distances to a point (`_cheapest` over `_keys`). Anything
+   else (an "optimal" step, several winners, a key list, a step where no free teammate is
+   heard and the fallback keys decide) goes to the reference before anything is written, so it
+   starts from the same memory. */
+static PyObject *assign(PyObject *const *args, Py_ssize_t nargs, PyObject **heard);
+
 static PyObject *
 k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    PyObject *heard = NULL; /* the state's broadcasts, once read (a new reference) */
+    PyObject *result = assign(args, nargs, &heard);
+    Py_XDECREF(heard);
+    return result;
+}
+
+static PyObject *
+assign(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
 {
     if (nargs != 6)
         return fall_back(ASSIGN, args, nargs);
@@ -364,7 +390,6 @@ k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     Py_ssize_t count = PyTuple_GET_SIZE(steps);
     if (count > MAX_STEPS)
         return fall_back(ASSIGN, args, nargs);
-    PyObject *heard = NULL;
     long now = 0, memory_steps = 0;
     long written[MAX_STEPS]; /* the winner each keys step writes to memory, -1 for none */
     int writes[MAX_STEPS] = {0};
@@ -421,8 +446,8 @@ k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
                     return fall_back(ASSIGN, args, nargs);
                 keys[0] = PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(data, 2));
                 PyObject *name = PyTuple_GET_ITEM(data, 1);
-                if (heard == NULL) {
-                    int ok = get_state(state, &heard, &now, &memory_steps);
+                if (*heard == NULL) {
+                    int ok = get_state(state, heard, &now, &memory_steps);
                     if (ok < 0)
                         return NULL;
                     if (ok == 0)
@@ -433,7 +458,7 @@ k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
                     keys[1 + i] = Py_HUGE_VAL;
                     if (!(free >> players[i] & 1))
                         continue; /* (the reference does not read it) */
-                    int ok = fresh_message(heard, mate_items[i], now, memory_steps, &message);
+                    int ok = fresh_message(*heard, mate_items[i], now, memory_steps, &message);
                     if (ok < 0) {
                         if (PyErr_Occurred())
                             return NULL;
@@ -552,160 +577,6 @@ k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return PyLong_FromLong(0);
 }
 
-/* ------------------------------------------------------------------ the engine */
-
-static PyObject *math_hypot; /* Python's own hypot, which is not the C library's */
-
-#define MAX_ROBOTS 64
-
-static inline int
-list_floats(PyObject *list, Py_ssize_t count, double *out)
-{
-    if (!PyList_CheckExact(list) || PyList_GET_SIZE(list) < count)
-        return 0;
-    for (Py_ssize_t i = 0; i < count; i++)
-        if (!get_float(PyList_GET_ITEM(list, i), &out[i]))
-            return 0;
-    return 1;
-}
-
-static inline int
-set_float(PyObject *list, Py_ssize_t i, double value)
-{
-    PyObject *f = PyFloat_FromDouble(value);
-    if (f == NULL)
-        return -1;
-    PyList_SetItem(list, i, f); /* steals f */
-    return 0;
-}
-
-/* move_robots(xs, ys, hs, moved, velocity, handles, headings, speeds, constants,
-   set_velocity): World.move_robots, natively. Returns True when it moved the robots, False
-   (having changed nothing) when an input is not what it handles: then World runs its own. */
-static PyObject *
-k_move_robots(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
-{
-    if (nargs != 10)
-        Py_RETURN_FALSE;
-    PyObject *xs = args[0], *ys = args[1], *hs = args[2], *moved = args[3];
-    PyObject *velocity = args[4], *handles = args[5], *constants = args[8];
-    PyObject *set_velocity = args[9];
-    if (!PyList_CheckExact(xs) || !PyList_CheckExact(velocity) || !PyList_CheckExact(handles) ||
-        !PyList_CheckExact(moved) || !PyTuple_CheckExact(constants) ||
-        PyTuple_GET_SIZE(constants) != 10)
-        Py_RETURN_FALSE;
-    Py_ssize_t count = PyList_GET_SIZE(xs);
-    double x[MAX_ROBOTS], y[MAX_ROBOTS], h[MAX_ROBOTS], want[MAX_ROBOTS], speed[MAX_ROBOTS];
-    double c[10];
-    if (count > MAX_ROBOTS || PyList_GET_SIZE(moved) < count ||
-        PyList_GET_SIZE(velocity) < count || PyList_GET_SIZE(handles) < count ||
-        !list_floats(xs, count, x) || !list_floats(ys, count, y) || !list_floats(hs, count, h) ||
-        !list_floats(args[6], count, want) || !list_floats(args[7], count, speed))
-        Py_RETURN_FALSE;
-    for (int k = 0; k < 10; k++)
-        if (!get_float(PyTuple_GET_ITEM(constants, k), &c[k]))
-            Py_RETURN_FALSE;
-    for (Py_ssize_t i = 0; i < count; i++) {
-        PyObject *v = PyList_GET_ITEM(velocity, i);
-        double vx, vy;
-        if (!PyTuple_CheckExact(v) || PyTuple_GET_SIZE(v) != 2 ||
-            !get_float(PyTuple_GET_ITEM(v, 0), &vx) || !get_float(PyTuple_GET_ITEM(v, 1), &vy))
-            Py_RETURN_FALSE;
-    }
-    const double dt = c[0], max_turn = c[1], step_length = c[2], x_limit = c[3], y_limit = c[4];
-    const double min_gap2 = c[5], corner_gap2 = c[6], corner_x = c[7], corner_y = c[8];
-    const double window = c[9], pi = Py_MATH_PI, two_pi = 2 * Py_MATH_PI;
-    /* (a ** 2 in Python is the C library's pow of |a|: float_pow) */
-    for (Py_ssize_t i = 0; i < count; i++) {
-        double h0 = h[i];
-        double turn = fmod(want[i] - h0 + pi, two_pi); /* wrap the turn to (-pi, pi] */
-        if (turn <= 0.0)
-            turn += two_pi;
-        turn -= pi;
-        if (turn > max_turn)
-            turn = max_turn;
-        else if (turn < -max_turn)
-            turn = -max_turn;
-        double hi = h0 + turn;
-        if (hi > pi)
-            hi -= two_pi;
-        else if (hi <= -pi)
-            hi += two_pi;
-        h[i] = hi;
-        if (set_float(hs, i, hi) < 0)
-            return NULL;
-        double x0 = x[i], y0 = y[i], nx = 0.0, ny = 0.0;
-        double length = speed[i] * step_length;
-        int blocked = length == 0.0;
-        if (!blocked) {
-            nx = x0 + length * cos(hi);
-            ny = y0 + length * sin(hi);
-            if (nx > x_limit)
-                nx = x_limit;
-            else if (nx < -x_limit)
-                nx = -x_limit;
-            if (ny > y_limit)
-                ny = y_limit;
-            else if (ny < -y_limit)
-                ny = -y_limit;
-            blocked = pow(fabs(fabs(nx) - corner_x), 2.0) + pow(fabs(fabs(ny) - corner_y), 2.0) <
-                      corner_gap2;
-            if (!blocked) {
-                for (Py_ssize_t j = 0; j < count; j++) {
-                    double dx = nx - x[j];
-                    if (-window < dx && dx < window && j != i &&
-                        dx * dx + pow(fabs(ny - y[j]), 2.0) < min_gap2) {
-                        blocked = 1;
-                        break;
-                    }
-                }
-            }
-        }
-        double vx = 0.0, vy = 0.0;
-        PyObject *old = PyList_GET_ITEM(velocity, i);
-        double ox = PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(old, 0));
-        double oy = PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(old, 1));
-        if (blocked) {
-            if (set_float(moved, i, 0.0) < 0)
-                return NULL;
-        }
-        else {
-            x[i] = nx;
-            y[i] = ny;
-            if (set_float(xs, i, nx) < 0 || set_float(ys, i, ny) < 0)
-                return NULL;
-            PyObject *dx = PyFloat_FromDouble(nx - x0), *dy = PyFloat_FromDouble(ny - y0);
-            PyObject *pair[2] = {dx, dy};
-            PyObject *length_moved =
-                dx && dy ? PyObject_Vectorcall(math_hypot, pair, 2, NULL) : NULL;
-            Py_XDECREF(dx);
-            Py_XDECREF(dy);
-            if (length_moved == NULL)
-                return NULL;
-            double travelled = PyFloat_AsDouble(length_moved);
-            Py_DECREF(length_moved);
-            if (set_float(moved, i, travelled / dt) < 0)
-                return NULL;
-            vx = (nx - x0) / dt;
-            vy = (ny - y0) / dt;
-        }
-        if (vx != ox || vy != oy) {
-            PyObject *v = Py_BuildValue("(dd)", vx, vy);
-            if (v == NULL)
-                return NULL;
-            PyObject *call[2] = {PyList_GET_ITEM(handles, i), v};
-            PyObject *done = PyObject_Vectorcall(set_velocity, call, 2, NULL);
-            if (done == NULL) {
-                Py_DECREF(v);
-                return NULL;
-            }
-            Py_DECREF(done);
-            PyList_SetItem(velocity, i, v); /* steals v */
-        }
-    }
-    Py_RETURN_TRUE;
-}
-
 /* register(name, function): the Python reference to hand the inputs a fast path does not
    handle to */
 static PyObject *
@@ -740,9 +611,6 @@ static PyMethodDef methods[] = {
      "listen(state, percept, inbox): compiler._listen, natively."},
     {"assign", (PyCFunction)(void (*)(void))k_assign, METH_FASTCALL,
      "assign(me, mates, steps, memory, state, robots): compiler._assign, natively."},
-    {"move_robots", (PyCFunction)(void (*)(void))k_move_robots, METH_FASTCALL,
-     "move_robots(xs, ys, hs, moved, velocity, handles, headings, speeds, constants, "
-     "set_velocity): World.move_robots, natively; False when it leaves the step to World."},
     {"register", (PyCFunction)(void (*)(void))k_register, METH_FASTCALL,
      "register(name, function): the Python reference for inputs a fast path does not handle."},
     {NULL, NULL, 0, NULL},
@@ -751,7 +619,7 @@ static PyMethodDef methods[] = {
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_kernels",
     "Native versions of the vocabulary's hottest built-ins, bit for bit the Python ones.", -1,
-    methods,
+    methods, NULL, NULL, NULL, NULL,
 };
 
 PyMODINIT_FUNC
@@ -764,14 +632,8 @@ PyInit__kernels(void)
     str_players = PyUnicode_InternFromString("players");
     str_keys = PyUnicode_InternFromString("keys");
     str_rest = PyUnicode_InternFromString("rest");
-    if (!str_heard || !str_dist || !str_step || !str_memory_steps || !str_players || !str_keys || !str_rest)
-        return NULL;
-    PyObject *math = PyImport_ImportModule("math");
-    if (math == NULL)
-        return NULL;
-    math_hypot = PyObject_GetAttrString(math, "hypot");
-    Py_DECREF(math);
-    if (math_hypot == NULL)
+    if (!str_heard || !str_dist || !str_step || !str_memory_steps || !str_players || !str_keys ||
+        !str_rest)
         return NULL;
     return PyModule_Create(&module);
 }

@@ -1,0 +1,28 @@
+"""The language's native kernels (`dsl/_kernels.c`): the vocabulary's hottest built-ins and the
+auction's hot path in C, bit for bit their Python references (see `teamplay.engine.native`).
+
+Each kernel handles the inputs a match gives it (complex numbers with finite parts, plain
+floats, an auction of `players`, `rest` and one-winner `keys` steps) and hands anything else,
+arguments and all, to its Python reference, which returns or raises what it always did.
+
+They follow CPython's complex arithmetic up to 3.13 (a float operand becomes a complex with
+imaginary part 0.0); Python 3.14 changed those rules, so there the references run.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from teamplay.engine.native import load
+
+_kernels = load("teamplay.dsl._kernels") if sys.version_info < (3, 14) else None
+
+ACTIVE = _kernels is not None
+
+
+def native(name: str, reference):
+    """The kernel `name`, handing what it does not handle to `reference`; or `reference`."""
+    if _kernels is None:
+        return reference
+    _kernels.register(name, reference)
+    return getattr(_kernels, name)
