@@ -30,6 +30,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/compile_speed.py
 	$(BIN)/python benchmarks/match_speed.py
 	$(BIN)/python benchmarks/train_speed.py
+	$(BIN)/python benchmarks/native_speed.py
 
 # the paper's experiments: train both learning teams, play Table 1, write out/reproduce/report.md
 reproduce: $(STAMP)
