@@ -148,6 +148,9 @@ class TileCoder:
         # and, per action, each (feature, tiling, tile)'s index once it has one (-1 before): a
         # few numpy operations find a whole state's tiles
         self._found: dict[int, np.ndarray] = {}
+        self._shape: tuple[int, ...] | None = (count, tilings, max(self._top, default=0) + 1)
+        if math.prod(self._shape) > 1 << 20:  # (huge tile counts: the index table alone)
+            self._shape = None
         self._low_array, self._scale_array = np.array(self._low), np.array(self._scale)
         self._top_array = np.array(self._top, dtype=float)
         self._fractions = np.array([t / tilings for t in range(tilings)])
@@ -175,16 +178,15 @@ class TileCoder:
         if self.separate:
             # coords: (features, tilings) tiles; each tile's key (feature, tiling, action, tile)
             known = self._found.get(action)
-            if known is None:
-                known = self._found[action] = np.full(
-                    (len(self.features), self.tilings, max(self._top) + 1), -1, dtype=np.intp
-                )
-            found = known[self._rows, self._columns, coords]
-            if found.min() < 0:  # tiles seen for the first time: numbered in order
+            if known is None and self._shape is not None:
+                known = self._found[action] = np.full(self._shape, -1, dtype=np.intp)
+            found = None if known is None else known[self._rows, self._columns, coords]
+            if found is None or found.min() < 0:  # tiles seen for the first time: in order
                 keys = zip(self._tile_feature, self._tile_tiling, repeat(action), coords.flat)
                 found = np.array(list(map(self.table.index, keys)), dtype=np.intp)
                 found = found.reshape(coords.shape)
-                known[self._rows, self._columns, coords] = found
+                if known is not None:
+                    known[self._rows, self._columns, coords] = found
             found = found.ravel()
         else:
             # each tile's key, (tiling, action, *tiles), built and looked up by map (C loops)
