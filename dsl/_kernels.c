@@ -150,9 +150,10 @@ k_cell(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     double row = floor((y + half_width) / (2 * half_width / 3));
     if (!isfinite(column) || !isfinite(row))
         return fall_back(CELL, args, nargs);
-    column = column < 0 ? 0 : column > 3 ? 3 : column;
-    row = row < 0 ? 0 : row > 2 ? 2 : row;
-    return PyFloat_FromDouble(4 * row + column);
+    /* as the reference, in integers (math.floor gives ints: floor(-0.0) is 0, not -0.0) */
+    long c = column < 0 ? 0 : column > 3 ? 3 : (long)column;
+    long r = row < 0 ? 0 : row > 2 ? 2 : (long)row;
+    return PyFloat_FromDouble((double)(4 * r + c));
 }
 
 /* avoid(robots, sphere, safety, radius): vocabulary._avoid */
