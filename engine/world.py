@@ -70,12 +70,6 @@ _kinematics = load("teamplay.engine._kinematics")
 _move_robots = None if _kinematics is None else _kinematics.move_robots
 
 
-def _crowding_window(rules: Rules) -> float:
-    """A robot whose x is farther than this from mine cannot overlap my new spot (the margin
-    keeps the cheap test on the safe side of the exact one's rounding)."""
-    return 2 * rules.robot_radius * (1.0 + 1e-6) + 1e-12
-
-
 def wrap_angle(angle: float) -> float:
     """Wrap to (-pi, pi]."""
     angle = math.fmod(angle + math.pi, TWO_PI)
@@ -126,7 +120,9 @@ class World:
         self._corner = (abs(rules.corner_centre[0]), abs(rules.corner_centre[1]))
         self._x_limit = rules.half_length - rules.robot_radius
         self._y_limit = rules.half_width - rules.robot_radius
-        # move_robots' constants, for the native kernel, in the order it takes them
+        # move_robots' constants, in the order the native kernel takes them; the last is the
+        # crowding window: a robot whose x is farther than this from mine cannot overlap my new
+        # spot (the margin keeps the cheap test on the safe side of the exact one's rounding)
         dt = rules.step
         self._motion = tuple(
             float(c)
@@ -139,7 +135,7 @@ class World:
                 (2 * rules.robot_radius) ** 2,
                 (rules.corner_radius + rules.robot_radius) ** 2,
                 *self._corner,
-                _crowding_window(rules),
+                2 * rules.robot_radius * (1.0 + 1e-6) + 1e-12,
             )
         )
 
@@ -245,20 +241,23 @@ class World:
             _bodies.raw_set_velocity,
         ):
             return
-        r = self.rules
-        dt = r.step
-        max_turn = r.robot_turn_rate * dt
-        step_length = r.robot_speed * dt
-        x_limit, y_limit = self._x_limit, self._y_limit
-        min_gap2 = (2 * r.robot_radius) ** 2
-        corner_gap2 = (r.corner_radius + r.robot_radius) ** 2
-        corner_x, corner_y = self._corner
+        (
+            dt,
+            max_turn,
+            step_length,
+            x_limit,
+            y_limit,
+            min_gap2,
+            corner_gap2,
+            corner_x,
+            corner_y,
+            window,
+        ) = self._motion
         xs, ys, hs, moved = self.x, self.y, self.heading, self.speed
         count = self.count
         pi, two_pi, fmod, cos, sin = math.pi, TWO_PI, math.fmod, math.cos, math.sin
         set_velocity, handles, velocity = _bodies.raw_set_velocity, self._handles, self._velocity
         still = (0.0, 0.0)
-        window = _crowding_window(r)
         for i in range(count):
             h0 = hs[i]
             turn = fmod(headings[i] - h0 + pi, two_pi)  # wrap the turn to (-pi, pi]
