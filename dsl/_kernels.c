@@ -352,7 +352,7 @@ k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 
 /* assign(me, mates, steps, memory, state, robots): compiler._assign, for auctions made of
    "players" steps, "rest" steps and "keys" steps that choose one robot by a broadcast let
-   (`_cheapest_heard`) or by sensed distances to a point (`_cheapest` over `_keys`). Anything
+   or by sensed distances to a point (`_cheapest` over `_keys`). Anything
    else (an "optimal" step, several winners, a key list, a step where no free teammate is
    heard and the fallback keys decide) goes to the reference before anything is written, so it
    starts from the same memory. */

@@ -89,34 +89,6 @@ def _cheapest(keys, everyone, free, below, previous, margin, me):
     return (() if best_q is None else (best_q,)), known
 
 
-def _cheapest_heard(data, mates, state, free, below, previous, margin, me):
-    """`_cheapest` over ("heard", name, mine) keys, each read as it is ranked (no key list):
-    the auction's hot path, written out; a test checks it ranks as `_cheapest` over `_keys`."""
-    name = data[1]
-    heard, now, memory_steps = state.heard, state.step, state.memory_steps
-    best_q, best_k, known = None, 0.0, False
-    k = data[2]
-    if me in free and k < below:
-        if me in previous:
-            k -= margin
-        best_q, best_k = me, k
-    for q in mates:
-        if q in free:
-            entry = heard.get(q)
-            if entry is None or now - entry[0] > memory_steps:
-                k = INF
-            else:
-                k = entry[1].get(name, INF)
-                if not known and k != INF:
-                    known = True
-            if k < below:
-                if q in previous:
-                    k -= margin
-                if best_q is None or k < best_k or (k == best_k and q < best_q):
-                    best_q, best_k = q, k
-    return (() if best_q is None else (best_q,)), known
-
-
 def _assign(me, mates, steps, memory=None, state=None, robots=()):
     """Ordered assignment over this robot's view of the team; returns the index of my role.
 
@@ -157,13 +129,8 @@ def _assign(me, mates, steps, memory=None, state=None, robots=()):
         else:
             previous = memory.get(index, ()) if memory is not None and margin else ()
             if count == 1:  # the common case: the one cheapest, ties to the lower number
-                if type(data) is tuple and data[0] == "heard":  # keys read as they are ranked
-                    winners, known = _cheapest_heard(
-                        data, mates, state, free, below, previous, margin, me
-                    )
-                else:
-                    data = _keys(data, mates, state, robots)
-                    winners, known = _cheapest(data, everyone, free, below, previous, margin, me)
+                data = _keys(data, mates, state, robots)
+                winners, known = _cheapest(data, everyone, free, below, previous, margin, me)
                 if not known and fallback is not None:  # I hear no free teammate: my radio is
                     data = _keys(fallback, mates, state, robots)  # out, decide by what I sense
                     winners, _ = _cheapest(data, everyone, free, below, previous, margin, me)

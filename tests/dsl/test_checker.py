@@ -6,16 +6,10 @@ import math
 import random
 
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from teamplay.dsl.compiler import (
     _assign,
-    _cheapest,
-    _cheapest_heard,
-    _keys,
     _optimal,
-    _State,
     let_function,
 )
 from teamplay.dsl.teams import check_file, compile_file
@@ -253,36 +247,3 @@ def test_the_grid_has_twelve_cells_the_same_from_either_end(tmp_path):
     }
     assert cells == {float(c) for c in range(12)}
     assert west(percept_at("west", 0.3, 0.0))["crowd"] == 5.0  # all opponents in my cell
-
-
-_KEY = st.one_of(st.floats(-3, 3), st.just(math.inf), st.just(math.nan))
-
-
-@settings(max_examples=300, deadline=None)
-@given(
-    mine=_KEY,
-    sent=st.dictionaries(
-        st.integers(1, 4),
-        st.tuples(st.integers(90, 100), st.one_of(st.none(), _KEY)),  # (step heard, c or absent)
-    ),
-    free=st.sets(st.integers(0, 4), min_size=1),
-    previous=st.sets(st.integers(0, 4), max_size=2),
-    below=st.one_of(st.just(math.inf), st.floats(-3, 3)),
-    margin=st.sampled_from([0.0, 0.3]),
-)
-def test_a_lowest_step_ranks_broadcast_keys_as_the_general_path_does(
-    mine, sent, free, previous, below, margin
-):
-    """The auction reads heard keys while it ranks them (its hot path); it must choose as
-    ranking the key list the general path builds: unheard, stale (older than `memory`) and
-    missing keys are inf, last winners get the margin, ties go to the lower number."""
-    state = _State(memory_steps=5)
-    state.step = 100
-    for q, (when, value) in sent.items():
-        state.heard[q] = (when, {} if value is None else {"c": value})
-    me, mates = 0, (1, 2, 3, 4)
-    data = ("heard", "c", mine)
-    fused = _cheapest_heard(data, mates, state, free, below, tuple(previous), margin, me)
-    keys = _keys(data, mates, state, ())
-    general = _cheapest(keys, (me, *mates), free, below, tuple(previous), margin, me)
-    assert fused == general
