@@ -6,10 +6,14 @@ STAMP := $(VENV)/.installed-stamp
 
 .PHONY: demo test test-slow bench lint docs reproduce clean
 
-$(STAMP): pyproject.toml
+# setuptools notes every editable install ("be careful with folders named like the package");
+# no folder here is named `teamplay`, so the note is filtered out, nothing else
+QUIET_EDITABLE := PYTHONWARNINGS="ignore:Editable installation"
+
+$(STAMP): pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(QUIET_EDITABLE) $(BIN)/python -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
 demo: $(STAMP)

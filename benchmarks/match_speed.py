@@ -19,7 +19,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks.engine_speed import bare_pymunk  # noqa: E402
-from teamplay.dsl import tournament  # noqa: E402
+from teamplay.apps import tournament  # noqa: E402
 from teamplay.dsl.teams import compile_file, shipped_teams  # noqa: E402
 from teamplay.engine.match import Match  # noqa: E402
 from teamplay.engine.rules import Rules  # noqa: E402

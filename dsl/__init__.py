@@ -1,1 +1,1 @@
-"""The strategy language and its runtime."""
+"""The strategy language alone: load, parse, check, compile, and the runtime it compiles to."""

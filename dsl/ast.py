@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from teamplay.engine.errors import Place
+from teamplay.util.errors import Place
 
 
 @dataclass(frozen=True, slots=True)

@@ -13,7 +13,7 @@ from pathlib import Path
 from . import ast
 from .ast import Span
 from .diagnostics import ERROR, Diagnostic, diagnostic
-from .learning import Settings
+from teamplay.learn.qlambda import Settings
 from .loader import Behaviour, Formula, Strategy
 from .vocabulary import (
     BOOLEAN,

@@ -9,8 +9,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from teamplay.engine.errors import Place, SourceError
-from teamplay.engine.source import YamlList, YamlMap, load_yaml, read_text
+from teamplay.util.errors import Place, SourceError
+from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text
 
 from . import ast
 from .ast import Span
@@ -305,7 +305,7 @@ class _Loader:
                     if isinstance(extends, YamlList)
                     else data.value_place("extends")
                 )
-                if not isinstance(base, str):
+                if not isinstance(base, str) or not base or "\x00" in base:
                     self.report("TP002", "`extends` takes a file name or a list of them", place)
                     continue
                 self.load(path.parent / base, strategy, chain, place)

@@ -6,7 +6,7 @@ import difflib
 from importlib import resources
 from pathlib import Path
 
-from teamplay.engine.errors import Place, TeamplayError
+from teamplay.util.errors import Place, TeamplayError
 
 from .checker import Checked, check
 from .compiler import CompiledTeam, compile_strategy

@@ -8,8 +8,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .errors import TeamplayError
-from .files import atomic_output
+from teamplay.util.errors import TeamplayError
+from teamplay.util.files import atomic_output
 from .replay import Replay
 
 TEAM_COLOURS = {"west": (40, 90, 220), "east": (220, 60, 40)}

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .errors import Place, ReplayError
-from .files import ordinary_mode
+from teamplay.util.errors import Place, ReplayError
+from teamplay.util.files import ordinary_mode
 from .match import MatchResult, Recorder
 from .world import World
 

@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .errors import MatchFileError, Place
-from .source import YamlList, YamlMap, load_yaml_file
+from teamplay.util.errors import MatchFileError, Place
+from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml_file
 
 SIDES = ("west", "east")
 

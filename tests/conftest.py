@@ -7,3 +7,8 @@ def pytest_addoption(parser):
         action="store_true",
         help="rewrite the golden files of diagnostics tests from current output",
     )
+    parser.addoption(
+        "--update-digests",
+        action="store_true",
+        help="rewrite tests/digests.json from how the shipped teams play now",
+    )

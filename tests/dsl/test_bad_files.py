@@ -9,7 +9,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from teamplay.dsl.cli import main
+from teamplay.cli.main import main
 from teamplay.dsl.teams import check_file
 
 BAD = {

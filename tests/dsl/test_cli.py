@@ -10,7 +10,7 @@ import sys
 import pytest
 
 from teamplay.dsl import native
-from teamplay.dsl.cli import main
+from teamplay.cli.main import main
 from teamplay.engine.replay import read_replay
 
 
@@ -180,7 +180,7 @@ def test_version(capsys):
 
 def test_version_says_whether_the_native_kernels_run():
     """A user whose install had no C compiler (or who turned the kernels off) is told so."""
-    command = [sys.executable, "-m", "teamplay.dsl.cli", "--version"]
+    command = [sys.executable, "-m", "teamplay.cli.main", "--version"]
     pure = subprocess.run(
         command, env={**os.environ, "TEAMPLAY_PURE_PYTHON": "1"}, capture_output=True, text=True
     )

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from teamplay.dsl.cli import main
+from teamplay.cli.main import main
 from teamplay.dsl.diagnostics import RULES
 
 GOLDEN = Path(__file__).parent / "golden"

@@ -188,7 +188,7 @@ import hashlib, sys, tempfile
 from pathlib import Path
 from teamplay.dsl import native
 from teamplay.dsl.teams import resolve_team
-from teamplay.dsl.training import Trainer
+from teamplay.apps.training import Trainer
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 

@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from teamplay.dsl.cli import main
-from teamplay.dsl.learning import QLambda, RobotLearner, Settings
+from teamplay.cli.main import main
+from teamplay.learn.qlambda import QLambda, RobotLearner, Settings
 from teamplay.dsl.teams import compile_file, resolve_team
-from teamplay.dsl.training import Trainer, curve_path
+from teamplay.apps.training import Trainer, curve_path
 from teamplay.dsl.vocabulary import RUNTIME
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
@@ -315,7 +315,7 @@ def test_reproduce_writes_the_report_with_every_table_and_figure(tmp_path, capsy
 
 
 def test_wilson_interval_matches_known_values():
-    from teamplay.dsl.reproduce import wilson
+    from teamplay.apps.experiments import wilson
 
     low, high = wilson(60, 90)
     assert math.isclose(low, 0.5642, abs_tol=1e-4) and math.isclose(high, 0.7555, abs_tol=1e-4)
@@ -365,7 +365,7 @@ def test_ctrl_c_in_teamplay_train_keeps_the_finished_matches(tmp_path):
     command = [
         sys.executable,
         "-m",
-        "teamplay.dsl.cli",
+        "teamplay.cli.main",
         "train",
         "market-ql-grid",
         "--against",
@@ -402,7 +402,7 @@ def test_ctrl_c_in_teamplay_train_keeps_the_finished_matches(tmp_path):
 
 @pytest.mark.parametrize("name", ["market-ql", "market-ql-grid"])
 def test_shipped_models_fit_their_teams_and_record_the_documented_command(name):
-    from teamplay.dsl.reproduce import TRAINING_OPPONENTS
+    from teamplay.apps.experiments import TRAINING_OPPONENTS
     from teamplay.dsl.teams import strategies_folder
 
     team = resolve_team(name)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from teamplay.dsl.learning import (
+from teamplay.learn.qlambda import (
     ChainWorld,
     Feature,
     IndexTable,
@@ -154,7 +154,7 @@ def test_a_full_index_table_falls_back_to_a_stable_hash():
     import sys
 
     code = (
-        "from teamplay.dsl.learning import IndexTable\n"
+        "from teamplay.learn.qlambda import IndexTable\n"
         "t = IndexTable(4)\n"
         "print([t.index((i,)) for i in range(40)][4:])"
     )

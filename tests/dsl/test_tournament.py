@@ -5,8 +5,8 @@ from __future__ import annotations
 import csv
 import json
 
-from teamplay.dsl import tournament as t
-from teamplay.dsl.cli import main
+from teamplay.apps import tournament as t
+from teamplay.cli.main import main
 from teamplay.dsl.teams import shipped_teams
 from teamplay.engine.rules import Rules
 
@@ -121,7 +121,7 @@ def test_ctrl_c_stops_a_tournament_at_once_without_a_traceback():
     command = [
         sys.executable,
         "-m",
-        "teamplay.dsl.cli",
+        "teamplay.cli.main",
         "tournament",
         "aik-homog",
         "schema-new-hetero",

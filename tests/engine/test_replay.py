@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from teamplay.engine.errors import ReplayError
+from teamplay.util.errors import ReplayError
 from teamplay.engine.match import Match
 from teamplay.engine.replay import ReplayWriter, read_replay
 from teamplay.engine.rules import Rules
@@ -110,7 +110,7 @@ def test_written_files_get_ordinary_permissions(tmp_path):
     import os
     import stat
 
-    from teamplay.engine.files import ordinary_mode, write_text_atomically
+    from teamplay.util.files import ordinary_mode, write_text_atomically
 
     path = tmp_path / "m.jsonl"
     _record(path, 1)
@@ -124,7 +124,7 @@ def test_a_ctrl_c_during_a_deferred_write_arrives_after_it_finishes():
     import os
     import signal
 
-    from teamplay.engine.files import interrupts_deferred
+    from teamplay.util.files import interrupts_deferred
 
     before = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal
     try:

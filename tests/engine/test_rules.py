@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from teamplay.engine.errors import MatchFileError, SourceError
+from teamplay.util.errors import MatchFileError, SourceError
 from teamplay.engine.rules import Fault, Rules, load_match_file
 
 

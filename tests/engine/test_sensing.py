@@ -115,7 +115,7 @@ def test_a_muted_robot_is_not_heard_after_its_fault():
 
 @pytest.mark.parametrize("bad", [None, (0.0,), (0.0, None), ("north", 1.0), (1j, 1.0)])
 def test_a_controller_returning_garbage_is_a_controller_error(bad):
-    from teamplay.engine.errors import ControllerError
+    from teamplay.util.errors import ControllerError
 
     def script(player, p, inbox):
         return bad if player == 2 else Command(p.heading, 0.0)

@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from teamplay.engine.errors import Place, TeamplayError
-from teamplay.engine.files import atomic_output
+from teamplay.util.errors import Place, TeamplayError
+from teamplay.util.files import atomic_output
 
 FORMAT = "teamplay-model"
 VERSION = 2

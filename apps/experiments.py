@@ -21,11 +21,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from teamplay.engine.files import write_text_atomically
+from teamplay.util.files import write_text_atomically
 from teamplay.engine.rules import Rules
 
 from . import tournament as t
-from .teams import find_strategy, strategies_folder
+from teamplay.dsl.teams import find_strategy, strategies_folder
 from .training import EPOCH, Played, Trainer, curve_path, epochs, pyplot, save_png, write_curve
 
 GRID = "market-ql-grid"
@@ -81,7 +81,7 @@ def wilson(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
 
 def _train_one(job: tuple[str, str, tuple[str, ...], int, int, Rules]) -> list[Played]:
     """Train one team to the end (resuming a run this folder already holds)."""
-    from .teams import resolve_team
+    from teamplay.dsl.teams import resolve_team
 
     name, out, opponents, matches, seed, rules = job
     path = Path(out)
@@ -342,7 +342,7 @@ def run(
     else:
         models = train_models(options, rules, say, training_progress)
         minutes["training"] = (time.perf_counter() - started) / 60
-    from .learning import QLambda
+    from teamplay.learn.qlambda import QLambda
 
     record = QLambda.load(models[GRID]).extra.get("training", {}).get("history", [])
     history = [Played(i, o, side, gf, ga) for i, (o, side, gf, ga) in enumerate(record)]

@@ -24,13 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from teamplay.engine.errors import Place, TeamplayError
-from teamplay.engine.files import atomic_output, interrupts_deferred, write_text_atomically
+from teamplay.util.errors import Place, TeamplayError
+from teamplay.util.files import atomic_output, interrupts_deferred, write_text_atomically
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 
-from .compiler import CompiledTeam
-from .learning import QLambda
+from teamplay.dsl.compiler import CompiledTeam
+from teamplay.learn.qlambda import QLambda
 
 EPOCH = 50  # matches per point of the learning curve, as in the paper's Fig. 5
 

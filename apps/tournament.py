@@ -18,7 +18,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Protocol
 
-from teamplay.engine.files import write_text_atomically
+from teamplay.util.files import write_text_atomically
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Fault, Rules
 
@@ -41,7 +41,7 @@ class CellCounter:
     (`cell(point)` of the language) as the other team sees the field."""
 
     def __init__(self, watch: str, rules: Rules):
-        from .vocabulary import RUNTIME
+        from teamplay.dsl.vocabulary import RUNTIME
 
         self.watch = watch  # the side from whose view cells are numbered; its opponents count
         self.counts = [0] * 12
@@ -82,7 +82,7 @@ class Played:
 def compiled(spec: str):
     """A strategy file (`PATH` or `PATH=MODEL.npz`) compiled once per process (forked workers
     inherit the parent's)."""
-    from .teams import resolve_team
+    from teamplay.dsl.teams import resolve_team
 
     return resolve_team(spec)
 

@@ -10,7 +10,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from teamplay.engine.errors import TeamplayError
+from teamplay.util.errors import TeamplayError
 
 EXIT_OK, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 
@@ -74,7 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
         installed = "unknown"
     from teamplay.engine import world
 
-    from . import native
+    from teamplay.dsl import native
 
     built = native.ACTIVE and world._move_robots is not None
     code = "native kernels" if built else "pure Python: no native kernels, slower, same results"
@@ -208,7 +208,7 @@ def _match(args: argparse.Namespace) -> int:
     from teamplay.engine.replay import ReplayWriter
     from teamplay.engine.rules import MatchSetup, load_match_file
 
-    from .teams import resolve_team
+    from teamplay.dsl.teams import resolve_team
 
     setup = load_match_file(args.rules) if args.rules else MatchSetup()
     rules = setup.rules
@@ -290,15 +290,15 @@ def _lint_targets(paths: Sequence[str]) -> list[Path]:
         elif path.exists():
             files.append(path)
         else:
-            from .teams import find_strategy
+            from teamplay.dsl.teams import find_strategy
 
             files.append(find_strategy(spec))
     return files
 
 
 def _lint(args: argparse.Namespace) -> int:
-    from .diagnostics import ERROR, render
-    from .teams import check_file
+    from teamplay.dsl.diagnostics import ERROR, render
+    from teamplay.dsl.teams import check_file
 
     files = _lint_targets(args.paths)
     if not files:
@@ -349,8 +349,8 @@ def _lint(args: argparse.Namespace) -> int:
 def _tournament(args: argparse.Namespace) -> int:
     from teamplay.engine.rules import MatchSetup, load_match_file
 
-    from . import tournament as t
-    from .teams import canonical_spec
+    from teamplay.apps import tournament as t
+    from teamplay.dsl.teams import canonical_spec
 
     paths = [canonical_spec(spec) for spec in args.teams]
     if len(set(paths)) < 2:
@@ -406,8 +406,8 @@ def _tournament(args: argparse.Namespace) -> int:
 def _train(args: argparse.Namespace) -> int:
     from teamplay.engine.rules import Rules
 
-    from .teams import find_strategy, resolve_team, split_spec
-    from .training import Trainer, curve_path, epochs
+    from teamplay.dsl.teams import find_strategy, resolve_team, split_spec
+    from teamplay.apps.training import Trainer, curve_path, epochs
 
     if split_spec(args.team)[1] is not None:
         raise TeamplayError(
@@ -484,7 +484,7 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .reproduce import Options, run
+    from teamplay.apps.experiments import Options, run
 
     options = Options(
         out=Path(args.out),
@@ -532,7 +532,7 @@ def _reproduce(args: argparse.Namespace) -> int:
 
 
 def _schema(args: argparse.Namespace) -> int:
-    from .schema import SCHEMA
+    from teamplay.dsl.schema import SCHEMA
 
     print(json.dumps(SCHEMA, indent=2))
     return EXIT_OK

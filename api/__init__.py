@@ -1,0 +1,24 @@
+"""teamplay: write a robot-soccer team as a strategy file, play it, test it, let it learn.
+
+The names a user imports; everything else lives in the layers below (docs/architecture.md):
+
+    from teamplay import Match, Rules, compile_file
+    home = compile_file("mine.yaml")
+    away = compile_file("schema-new-hetero")
+    result = Match(home, away, rules=Rules(duration=120), seed=1).run()
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError, version
+
+from teamplay.dsl.teams import check_file, compile_file
+from teamplay.engine.match import Match, MatchResult
+from teamplay.engine.rules import Fault, Rules
+
+try:
+    __version__ = version("teamplay")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0+unknown"
+
+__all__ = ["Fault", "Match", "MatchResult", "Rules", "__version__", "check_file", "compile_file"]

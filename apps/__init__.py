@@ -1,0 +1,1 @@
+"""What users run on top of the language: tournaments, training and experiments."""

@@ -1,0 +1,1 @@
+"""The `teamplay` command line: one module per command."""
