@@ -21,11 +21,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from teamplay.util.files import write_text_atomically
+from teamplay.dsl.teams import find_strategy, strategies_folder
 from teamplay.engine.rules import Rules
+from teamplay.util.files import write_text_atomically
 
 from . import tournament as t
-from teamplay.dsl.teams import find_strategy, strategies_folder
 from .training import EPOCH, Played, Trainer, curve_path, epochs, pyplot, save_png, write_curve
 
 GRID = "market-ql-grid"

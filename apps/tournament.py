@@ -18,9 +18,9 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Protocol
 
-from teamplay.util.files import write_text_atomically
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Fault, Rules
+from teamplay.util.files import write_text_atomically
 
 
 @dataclass(frozen=True)

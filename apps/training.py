@@ -24,13 +24,12 @@ from typing import Any
 
 import numpy as np
 
-from teamplay.util.errors import Place, TeamplayError
-from teamplay.util.files import atomic_output, interrupts_deferred, write_text_atomically
+from teamplay.dsl.compiler import CompiledTeam
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
-
-from teamplay.dsl.compiler import CompiledTeam
 from teamplay.learn.qlambda import QLambda
+from teamplay.util.errors import Place, TeamplayError
+from teamplay.util.files import atomic_output, interrupts_deferred, write_text_atomically
 
 EPOCH = 50  # matches per point of the learning curve, as in the paper's Fig. 5
 

@@ -24,8 +24,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from teamplay.apps import tournament  # noqa: E402
 from teamplay.apps.experiments import TABLE_OPPONENTS, TRAINING_OPPONENTS  # noqa: E402
-from teamplay.dsl.teams import find_strategy, resolve_team  # noqa: E402
 from teamplay.apps.training import Trainer  # noqa: E402
+from teamplay.dsl.teams import find_strategy, resolve_team  # noqa: E402
 
 
 def training_rate(matches: int, learning: bool, name: str = "market-ql-grid") -> float:

@@ -72,9 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
         installed = version("teamplay")
     except PackageNotFoundError:  # pragma: no cover - running from a source tree
         installed = "unknown"
-    from teamplay.engine import world
-
     from teamplay.dsl import native
+    from teamplay.engine import world
 
     built = native.ACTIVE and world._move_robots is not None
     code = "native kernels" if built else "pure Python: no native kernels, slower, same results"
@@ -204,11 +203,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _match(args: argparse.Namespace) -> int:
+    from teamplay.dsl.teams import resolve_team
     from teamplay.engine.match import Match
     from teamplay.engine.replay import ReplayWriter
     from teamplay.engine.rules import MatchSetup, load_match_file
-
-    from teamplay.dsl.teams import resolve_team
 
     setup = load_match_file(args.rules) if args.rules else MatchSetup()
     rules = setup.rules
@@ -347,10 +345,9 @@ def _lint(args: argparse.Namespace) -> int:
 
 
 def _tournament(args: argparse.Namespace) -> int:
-    from teamplay.engine.rules import MatchSetup, load_match_file
-
     from teamplay.apps import tournament as t
     from teamplay.dsl.teams import canonical_spec
+    from teamplay.engine.rules import MatchSetup, load_match_file
 
     paths = [canonical_spec(spec) for spec in args.teams]
     if len(set(paths)) < 2:
@@ -404,10 +401,9 @@ def _tournament(args: argparse.Namespace) -> int:
 
 
 def _train(args: argparse.Namespace) -> int:
-    from teamplay.engine.rules import Rules
-
-    from teamplay.dsl.teams import find_strategy, resolve_team, split_spec
     from teamplay.apps.training import Trainer, curve_path, epochs
+    from teamplay.dsl.teams import find_strategy, resolve_team, split_spec
+    from teamplay.engine.rules import Rules
 
     if split_spec(args.team)[1] is not None:
         raise TeamplayError(

@@ -10,10 +10,11 @@ import difflib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from teamplay.learn.qlambda import Settings
+
 from . import ast
 from .ast import Span
 from .diagnostics import ERROR, Diagnostic, diagnostic
-from teamplay.learn.qlambda import Settings
 from .loader import Behaviour, Formula, Strategy
 from .vocabulary import (
     BOOLEAN,

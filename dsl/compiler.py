@@ -21,12 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from teamplay.util.errors import Place, TeamplayError
 from teamplay.engine.rules import Rules
+from teamplay.learn.qlambda import Feature, ModelError, QLambda, RobotLearner, Settings
+from teamplay.util.errors import Place, TeamplayError
 
 from . import ast as tp
 from .checker import Checked
-from teamplay.learn.qlambda import Feature, ModelError, QLambda, RobotLearner, Settings
 from .loader import AssignStep, Behaviour, Formula
 from .native import native
 from .vocabulary import FUNCTIONS, INF, NUMBER, ROBOTS, RUNTIME, VALUES, VECTOR, wrap

@@ -7,6 +7,7 @@ checker is the authority: a file the schema accepts can still have formula error
 from __future__ import annotations
 
 from teamplay.learn.qlambda import Settings
+
 from .loader import (
     ASSIGN_KEYS,
     BEHAVIOUR_KEYS,

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from teamplay.util.errors import ControllerError
+
 from .protocol import Controller, Event, Percept, Team
 from .rules import SIDES, Fault, Rules
 from .world import World

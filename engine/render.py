@@ -10,6 +10,7 @@ from pathlib import Path
 
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import atomic_output
+
 from .replay import Replay
 
 TEAM_COLOURS = {"west": (40, 90, 220), "east": (220, 60, 40)}

@@ -20,6 +20,7 @@ from typing import Any
 
 from teamplay.util.errors import Place, ReplayError
 from teamplay.util.files import ordinary_mode
+
 from .match import MatchResult, Recorder
 from .world import World
 

@@ -9,8 +9,8 @@ import sys
 
 import pytest
 
-from teamplay.dsl import native
 from teamplay.cli.main import main
+from teamplay.dsl import native
 from teamplay.engine.replay import read_replay
 
 

@@ -10,10 +10,10 @@ import pytest
 
 from teamplay.dsl.compiler import StrategyRuntimeError, let_function
 from teamplay.dsl.teams import StrategyError, compile_file
-from teamplay.util.errors import ControllerError
 from teamplay.engine.match import Match
 from teamplay.engine.protocol import Percept
 from teamplay.engine.rules import Rules
+from teamplay.util.errors import ControllerError
 from tests.pyteams import still
 
 RULES = Rules()

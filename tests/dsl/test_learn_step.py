@@ -9,13 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from teamplay.cli.main import main
-from teamplay.learn.qlambda import QLambda, RobotLearner, Settings
-from teamplay.dsl.teams import compile_file, resolve_team
 from teamplay.apps.training import Trainer, curve_path
+from teamplay.cli.main import main
+from teamplay.dsl.teams import compile_file, resolve_team
 from teamplay.dsl.vocabulary import RUNTIME
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
+from teamplay.learn.qlambda import QLambda, RobotLearner, Settings
 from tests.pyteams import still
 
 LEARNER = """\

@@ -6,10 +6,10 @@ import json
 
 import pytest
 
-from teamplay.util.errors import ReplayError
 from teamplay.engine.match import Match
 from teamplay.engine.replay import ReplayWriter, read_replay
 from teamplay.engine.rules import Rules
+from teamplay.util.errors import ReplayError
 from tests.pyteams import chasers
 
 RULES = Rules(duration=20)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from teamplay.util.errors import MatchFileError, SourceError
 from teamplay.engine.rules import Fault, Rules, load_match_file
+from teamplay.util.errors import MatchFileError, SourceError
 
 
 def test_defaults_are_soccerbots():
