@@ -1,88 +1,271 @@
-"""The paper's experiments in one command: `teamplay reproduce`.
+"""Experiments as data: what `teamplay reproduce` trains and plays, read from an experiment file.
 
-1. Train `market-ql` and `market-ql-grid` (side by side, one process each) against the
-   training opponents, unless `--shipped-models` plays the models shipped in the package.
-2. Play the grid team against each of Table 1's five opponents: `matches` each, half from
-   each end, on a local pool of processes.
-3. Write `report.md` with Table 1 (played, won, drawn, lost, goals, the win rate with its 95%
-   Wilson interval), the learning curve (Fig. 5) and the opponents' share of time in each of
-   the 12 cells (Fig. 6), with their PNGs and CSVs.
+An experiment file (`experiments/paper.yaml` is the paper's; docs/learning.md has the format)
+names the teams to train and against whom, the team to evaluate and its opponents, the match
+counts and the seed, and optionally the published figures to print beside ours. Running one:
+
+1. train each training team (side by side, one process each; resumable), unless
+   `shipped_models` plays the models the teams' own files name;
+2. play the evaluated team against each opponent: `matches` each, each seed from both ends,
+   on a local pool of processes, counting the opponents' cells if asked;
+3. write `report.md` (`apps/report.py`) with the table, the learning curve and the cells.
 
 Every step is seeded; the same command writes the same numbers.
 """
 
 from __future__ import annotations
 
-import csv
-import io
-import math
-import multiprocessing
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
+from typing import Any
 
-from teamplay.dsl.teams import find_strategy, strategies_folder
+from teamplay.dsl.teams import find_strategy, resolve_team
 from teamplay.engine.rules import Rules
-from teamplay.util.files import write_text_atomically
+from teamplay.learn.qlambda import QLambda
+from teamplay.util.errors import ExperimentError, Place
+from teamplay.util.names import did_you_mean
+from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml_file
 
 from . import tournament as t
-from .training import EPOCH, Played, Trainer, curve_path, epochs, pyplot, save_png, write_curve
+from .cells import OpponentCells
+from .curve import curve_path
+from .pool import worker_pool
+from .training import Trainer, TrainingMatch
 
-GRID = "market-ql-grid"
-LEARNERS = ("market-ql", GRID)
-TRAINING_OPPONENTS = ("schema-new-hetero", "aik-homog", "riy", "market")
-TABLE_OPPONENTS = ("schema-new-hetero", "aik-homog", "riy", "market", "market-ql")
-# the paper's Table 1: played, won, drawn, lost, goals for, goals against
-PAPER = {
-    "schema-new-hetero": (90, 60, 28, 2, 163, 19),
-    "aik-homog": (90, 78, 9, 3, 203, 38),
-    "riy": (90, 50, 40, 0, 81, 5),
-    "market": (90, 36, 48, 6, 56, 15),
-    "market-ql": (90, 33, 50, 7, 53, 17),
-}
-TABLE_HEADER = (
-    "opponent",
-    "played",
-    "won",
-    "drawn",
-    "lost",
-    "goals for",
-    "goals against",
-    "win rate (95% CI)",
-)
-# the paper's Fig. 6: opponents' share of time (%) per cell, rows as printed, columns as printed
-PAPER_CELLS = ((2.31, 3.99, 3.95, 4.74), (4.17, 13.68, 16.66, 37.71), (1.26, 3.80, 4.03, 3.70))
+ExperimentProgress = Callable[[int, int], None]
+
+
+@dataclass(frozen=True)
+class Published:
+    """Figures from the publication an experiment reproduces, printed beside ours."""
+
+    source: str = ""
+    table: dict[str, tuple[int, ...]] = field(default_factory=dict)  # P W D L GF GA by opponent
+    cells: tuple[tuple[float, ...], ...] = ()
+    labels: dict[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """What an experiment file says (see the module docstring)."""
+
+    path: str
+    name: str
+    description: str
+    seed: int
+    train: tuple[str, ...]  # teams to train
+    train_against: tuple[str, ...]
+    train_matches: int
+    team: str  # the team evaluated
+    against: tuple[str, ...]
+    matches: int  # per opponent
+    cells: bool
+    published: Published
 
 
 @dataclass(frozen=True)
 class Options:
+    """How to run an experiment; None keeps the experiment file's value."""
+
     out: Path
-    train_matches: int = 500
-    matches: int = 90
-    seed: int = 1
+    spec: str = "paper"  # the experiment as the command named it, for the report
+    train_matches: int | None = None
+    matches: int | None = None
+    seed: int | None = None
     workers: int = 2
     duration: float | None = None
     shipped_models: bool = False
 
 
-def wilson(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
-    """The 95% Wilson score interval of a binomial proportion."""
-    if trials == 0:
-        return (0.0, 1.0)
-    p = successes / trials
-    denominator = 1 + z * z / trials
-    centre = (p + z * z / (2 * trials)) / denominator
-    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denominator
-    return (max(0.0, centre - half), min(1.0, centre + half))
+# ---------------------------------------------------------------------- experiment files
+
+_SECTIONS = {"name", "description", "seed", "training", "evaluation", "published"}
+_TRAINING = {"teams", "against", "matches"}
+_EVALUATION = {"team", "against", "matches", "cells"}
+_PUBLISHED = {"source", "table", "cells", "labels"}
 
 
-# ---------------------------------------------------------------------- training
+def experiments_folder() -> Path:
+    return Path(str(resources.files("teamplay.experiments")))
 
 
-def _train_one(job: tuple[str, str, tuple[str, ...], int, int, Rules]) -> list[Played]:
+def find_experiment(spec: str) -> Path:
+    """A path to an experiment file, or the name of a shipped one (`paper`)."""
+    path = Path(spec)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        if not path.is_file():
+            raise ExperimentError("no such experiment file", Place(spec))
+        return path
+    shipped = {p.stem: p for p in sorted(experiments_folder().glob("*.yaml"))}
+    if spec in shipped:
+        return shipped[spec]
+    hint = did_you_mean(spec, shipped)
+    raise ExperimentError(
+        f"no experiment file or shipped experiment named {spec!r}"
+        + (f"; {hint}" if hint else f" (shipped: {', '.join(shipped)})")
+    )
+
+
+class _Reader:
+    def __init__(self, path: str):
+        self.path = path
+
+    def fail(self, message: str, place: Place) -> ExperimentError:
+        return ExperimentError(message, place)
+
+    def mapping(self, value: Any, place: Place, what: str, keys: set[str]) -> YamlMap:
+        if not isinstance(value, YamlMap):
+            raise self.fail(f"{what} must be a mapping", place)
+        for key in value:
+            if key not in keys:
+                hint = did_you_mean(str(key), keys)
+                raise self.fail(
+                    f"unknown field `{key}` in {what}" + (f"; {hint}" if hint else ""),
+                    value.key_place(key),
+                )
+        return value
+
+    def names(self, data: YamlMap, key: str, what: str) -> tuple[str, ...]:
+        value = data.get(key)
+        if not isinstance(value, YamlList) or not all(isinstance(v, str) for v in value):
+            raise self.fail(f"{what} `{key}` takes a list of team names", data.value_place(key))
+        for index, name in enumerate(value):
+            try:
+                find_strategy(name)
+            except Exception as exc:
+                raise self.fail(
+                    str(getattr(exc, "message", exc)), value.item_place(index)
+                ) from None
+        return tuple(value)
+
+    def whole(self, data: YamlMap, key: str, what: str, default: int | None = None) -> int:
+        value = data.get(key, default)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise self.fail(
+                f"{what} `{key}` must be a whole number, 1 or more", data.value_place(key)
+            )
+        return value
+
+
+def load_experiment(path: str | Path) -> Experiment:
+    """Read and check an experiment file; its problems are `ExperimentError`s at their place."""
+    name = str(path)
+    read = _Reader(name)
+    data = read.mapping(load_yaml_file(path), Place(name, 1, 1), "an experiment file", _SECTIONS)
+    seed = data.get("seed", 1)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise read.fail("`seed` must be a whole number, 0 or more", data.value_place("seed"))
+    train: tuple[str, ...] = ()
+    train_against: tuple[str, ...] = ()
+    train_matches = 0
+    if "training" in data:
+        training = read.mapping(
+            data["training"], data.value_place("training"), "`training`", _TRAINING
+        )
+        train = read.names(training, "teams", "training")
+        train_against = read.names(training, "against", "training")
+        train_matches = read.whole(training, "matches", "training")
+    if "evaluation" not in data:
+        raise read.fail("an experiment needs an `evaluation` section", data.place)
+    evaluation = read.mapping(
+        data["evaluation"], data.value_place("evaluation"), "`evaluation`", _EVALUATION
+    )
+    team = evaluation.get("team")
+    if not isinstance(team, str):
+        raise read.fail("`evaluation` needs `team`, a team name", evaluation.place)
+    try:
+        find_strategy(team)
+    except Exception as exc:
+        raise read.fail(str(getattr(exc, "message", exc)), evaluation.value_place("team")) from None
+    cells = evaluation.get("cells", False)
+    if not isinstance(cells, bool):
+        raise read.fail("`cells` is true or false", evaluation.value_place("cells"))
+    return Experiment(
+        path=name,
+        name=str(data.get("name", Path(name).stem)),
+        description=str(data.get("description", "")),
+        seed=seed,
+        train=train,
+        train_against=train_against,
+        train_matches=train_matches,
+        team=team,
+        against=read.names(evaluation, "against", "evaluation"),
+        matches=read.whole(evaluation, "matches", "evaluation"),
+        cells=cells,
+        published=_published(read, data),
+    )
+
+
+def _published(read: _Reader, data: YamlMap) -> Published:
+    if "published" not in data:
+        return Published()
+    section = read.mapping(
+        data["published"], data.value_place("published"), "`published`", _PUBLISHED
+    )
+    table: dict[str, tuple[int, ...]] = {}
+    rows = section.get("table", YamlMap())
+    if not isinstance(rows, YamlMap):
+        raise read.fail(
+            "`table` maps opponents to [P, W, D, L, GF, GA]", section.value_place("table")
+        )
+    for opponent, row in rows.items():
+        if not (isinstance(row, list) and len(row) == 6 and all(type(v) is int for v in row)):
+            raise read.fail(
+                f"`{opponent}`: [played, won, drawn, lost, goals for, goals against]",
+                rows.value_place(opponent),
+            )
+        table[str(opponent)] = tuple(row)
+    cells = section.get("cells", [])
+    ok = isinstance(cells, list) and all(
+        isinstance(r, list) and all(isinstance(v, int | float) for v in r) for r in cells
+    )
+    if not ok:
+        raise read.fail("`cells` takes rows of percentages", section.value_place("cells"))
+    labels = section.get("labels", {})
+    if not isinstance(labels, dict) or not all(isinstance(v, str) for v in labels.values()):
+        raise read.fail(
+            "`labels` maps table, curve and cells to names", section.value_place("labels")
+        )
+    return Published(
+        source=str(section.get("source", "")),
+        table=table,
+        cells=tuple(tuple(float(v) for v in r) for r in cells),
+        labels={str(k): v for k, v in labels.items()},
+    )
+
+
+# ---------------------------------------------------------------------- running
+
+
+@dataclass(frozen=True)
+class Plan:
+    """An experiment with the command line's overrides applied."""
+
+    experiment: Experiment
+    options: Options
+    seed: int
+    train_matches: int
+    matches: int
+    rules: Rules
+
+    @classmethod
+    def of(cls, experiment: Experiment, options: Options) -> Plan:
+        rules = Rules() if options.duration is None else Rules(duration=options.duration)
+        return cls(
+            experiment,
+            options,
+            experiment.seed if options.seed is None else options.seed,
+            options.train_matches or experiment.train_matches,
+            options.matches or experiment.matches,
+            rules,
+        )
+
+
+def _train_one(job: tuple[str, str, tuple[str, ...], int, int, Rules]) -> list[TrainingMatch]:
     """Train one team to the end (resuming a run this folder already holds)."""
-    from teamplay.dsl.teams import resolve_team
-
     name, out, opponents, matches, seed, rules = job
     path = Path(out)
     trainer = Trainer(
@@ -106,43 +289,37 @@ def _trained_so_far(path: Path) -> int:
 
 
 def train_models(
-    options: Options, rules: Rules, say: Callable[[str], None], progress=None
+    plan: Plan, say: Callable[[str], None], progress: ExperimentProgress | None = None
 ) -> dict[str, Path]:
-    """Train both learning teams, side by side with two workers; `progress(done, total)` is
-    called as checkpoints land."""
-    models = options.out / "models"
+    """Train every training team, side by side on up to two workers; `progress(done, total)`
+    is called as checkpoints land. Returns each team's model file."""
+    e = plan.experiment
+    models = plan.options.out / "models"
     models.mkdir(parents=True, exist_ok=True)
-    paths = {name: models / f"{name}.npz" for name in LEARNERS}
+    paths = {name: models / f"{name}.npz" for name in e.train}
     jobs = [
-        (name, str(paths[name]), TRAINING_OPPONENTS, options.train_matches, options.seed, rules)
-        for name in LEARNERS
+        (name, str(paths[name]), e.train_against, plan.train_matches, plan.seed, plan.rules)
+        for name in e.train
     ]
     say(
-        f"training {' and '.join(LEARNERS)}: {options.train_matches} matches each against "
-        f"{', '.join(TRAINING_OPPONENTS)} (checkpoints in {models}; run again to resume)"
+        f"training {' and '.join(e.train)}: {plan.train_matches} matches each against "
+        f"{', '.join(e.train_against)} (checkpoints in {models}; run again to resume)"
     )
-    total = options.train_matches * len(LEARNERS)
+    total = plan.train_matches * len(e.train)
 
     def report() -> None:
         if progress is not None:
             progress(sum(_trained_so_far(p) for p in paths.values()), total)
 
-    if options.workers >= 2:
-        pool = multiprocessing.Pool(2, initializer=t.ignore_interrupts)  # Ctrl-C is ours
-        try:
+    workers = min(plan.options.workers, len(jobs), 2)
+    if workers >= 2:
+        with worker_pool(workers) as pool:
             pending = pool.map_async(_train_one, jobs, chunksize=1)
             while not pending.ready():
                 pending.wait(2.0)
                 report()
             pending.get()
             report()
-        except BaseException:
-            pool.terminate()
-            raise
-        else:
-            pool.close()
-        finally:
-            pool.join()
     else:
         for job in jobs:
             _train_one(job)
@@ -150,220 +327,69 @@ def train_models(
     return paths
 
 
-# ---------------------------------------------------------------------- evaluation
-
-
-def evaluation_fixtures(models: dict[str, Path], options: Options, rules: Rules) -> list:
-    """The grid team against each opponent: half the matches from each end, seeds 1..n/2."""
-    grid = f"{find_strategy(GRID)}={models[GRID]}"
-    out = []
-    for name in TABLE_OPPONENTS:
-        opponent = str(find_strategy(name))
-        if name in models:
-            opponent = f"{opponent}={models[name]}"
-        for k in range(options.matches):
-            seed = options.seed * 1000 + k // 2 + 1
-            if k % 2 == 0:
-                out.append(t.Fixture(len(out), grid, opponent, seed, rules, watch="west"))
-            else:
-                out.append(t.Fixture(len(out), opponent, grid, seed, rules, watch="east"))
+def shipped_models(experiment: Experiment) -> dict[str, Path]:
+    """The models the training teams' own files name (shipped with teamplay for the paper)."""
+    out = {}
+    for name in experiment.train:
+        path = resolve_team(name).model_path
+        if path is None:
+            raise ExperimentError(f"`{name}` names no model file to play", Place(experiment.path))
+        out[name] = path
     return out
 
 
-def table(results: Sequence[t.Played], grid_name: str) -> dict[str, t.Standing]:
-    """The grid team's record against each opponent (`Standing.team` names the opponent)."""
-    rows: dict[str, t.Standing] = {}
-    for r in results:
-        west = r.home_team == grid_name and r.fixture.watch == "west"
-        ours, theirs = (r.home_goals, r.away_goals) if west else (r.away_goals, r.home_goals)
-        opponent = r.away_team if west else r.home_team
-        rows.setdefault(opponent, t.Standing(opponent)).add(ours, theirs)
-    return rows
+def spec_with_model(name: str, models: dict[str, Path]) -> str:
+    path = str(find_strategy(name))
+    return f"{path}={models[name]}" if name in models else path
 
 
-def cell_shares(results: Sequence[t.Played]) -> list[float]:
-    """Percent of robot-time the opponents spent in each cell, over all evaluation matches."""
-    totals = [0] * 12
-    for r in results:
-        if r.cells:
-            totals = [a + b for a, b in zip(totals, r.cells)]
-    whole = sum(totals) or 1
-    return [100.0 * c / whole for c in totals]
+def evaluation_fixtures(plan: Plan, models: dict[str, Path]) -> list[t.Fixture]:
+    """The evaluated team against each opponent: each seed from both ends, seeds counted from
+    seed·1000 + 1; with `cells`, the opponents' cells are counted from the team's end."""
+    e = plan.experiment
+    team = spec_with_model(e.team, models)
+    out: list[t.Fixture] = []
+    for name in e.against:
+        opponent = spec_with_model(name, models)
+        for k in range(plan.matches):
+            seed = plan.seed * 1000 + k // 2 + 1
+            west = k % 2 == 0
+            probe = OpponentCells("west" if west else "east") if e.cells else None
+            home, away = (team, opponent) if west else (opponent, team)
+            out.append(t.Fixture(len(out), home, away, seed, plan.rules, probe=probe))
+    return out
 
 
-# ---------------------------------------------------------------------- the report
-
-
-def _markdown(rows: Sequence[Sequence[object]]) -> str:
-    head, *body = rows
-    lines = ["| " + " | ".join(map(str, head)) + " |", "|" + "---|" * len(head)]
-    lines += ["| " + " | ".join(map(str, row)) + " |" for row in body]
-    return "\n".join(lines)
-
-
-def cell_grid(shares: Sequence[float]) -> list[list[float]]:
-    """Rows as the paper prints them (left wing on top, seen attacking), columns our end to
-    theirs; `cell(point)` numbers rows from the right wing, so row 2 comes first."""
-    return [[shares[4 * row + column] for column in range(4)] for row in (2, 1, 0)]
-
-
-def plot_cells(shares: Sequence[float], path: Path) -> Path | None:
-    plt = pyplot()
-    if plt is None:
-        return None
-    grid = cell_grid(shares)
-    figure, axes = plt.subplots(figsize=(6, 3.4), dpi=100)
-    image = axes.imshow(grid, cmap="viridis", vmin=0)
-    for row in range(3):
-        for column in range(4):
-            value = grid[row][column]
-            colour = "white" if value < max(shares) * 0.6 else "black"
-            axes.text(column, row, f"{value:.1f}%", ha="center", va="center", color=colour)
-    axes.set_xticks(range(4), ["backward", "midfield", "midfield", "forward"])
-    axes.set_yticks(range(3), ["left wing", "centre", "right wing"])
-    axes.set_title("opponents' share of time per cell (grid team attacking right)")
-    figure.colorbar(image, ax=axes, label="%")
-    figure.tight_layout()
-    return save_png(figure, path)
-
-
-def report(
-    options: Options,
-    models: dict[str, Path],
-    results: Sequence[t.Played],
-    history: Sequence[Played],
-    minutes: dict[str, float],
-) -> str:
-    compiled = t.compiled
-    grid_name = compiled(f"{find_strategy(GRID)}={models[GRID]}").name
-    names = {n: compiled(str(find_strategy(n))).name for n in TABLE_OPPONENTS}
-    rows = table(results, grid_name)
-    ours, paper = [list(TABLE_HEADER)], [list(TABLE_HEADER)]
-    for key in TABLE_OPPONENTS:
-        row = rows.get(names[key], t.Standing(names[key]))
-        low, high = wilson(row.won, row.played)
-        rate = row.won / row.played if row.played else 0.0
-        ours.append(
-            [
-                names[key],
-                row.played,
-                row.won,
-                row.drawn,
-                row.lost,
-                row.goals_for,
-                row.goals_against,
-                f"{rate:.2f} ({low:.2f}-{high:.2f})",
-            ]
-        )
-        p = PAPER[key]
-        plow, phigh = wilson(p[1], p[0])
-        paper.append([names[key], *p, f"{p[1] / p[0]:.2f} ({plow:.2f}-{phigh:.2f})"])
-    shares = cell_shares(results)
-    grid = cell_grid(shares)
-    cells = [["", "backward", "midfield", "midfield", "forward"]]
-    for label, values in zip(("left wing", "centre", "right wing"), grid):
-        cells.append([label, *(f"{v:.2f}" for v in values)])
-    paper_cells = [["", "1", "2", "3", "4"]]
-    for label, values in zip(("row 1", "row 2", "row 3"), PAPER_CELLS):
-        paper_cells.append([label, *(f"{v:.2f}" for v in values)])
-    curve = epochs(history)
-    curve_rows = [["epoch", "matches", "won", "drawn", "lost", "points"]]
-    curve_rows += [
-        [e["epoch"], e["matches"], e["won"], e["drawn"], e["lost"], e["points"]] for e in curve
-    ]
-    how = (
-        "the models shipped with teamplay"
-        if options.shipped_models
-        else f"models trained here: {options.train_matches} matches each against "
-        f"{', '.join(TRAINING_OPPONENTS)}, seed {options.seed}"
-    )
-    timing = ", ".join(f"{k} {v:.1f} min" for k, v in minutes.items())
-    extra = "".join(
-        [
-            f" --duration {options.duration:g}" if options.duration else "",
-            " --shipped-models" if options.shipped_models else "",
-        ]
-    )
-    return f"""# The paper's experiments, reproduced
-
-Command: `teamplay reproduce --out {options.out} --matches {options.matches} \\
---train-matches {options.train_matches} --seed {options.seed}{extra}` ({how}).
-Match length {(options.duration or Rules().duration):.0f} s. Time taken: {timing}.
-
-## Table 1: {grid_name} against each opponent
-
-{_markdown(ours)}
-
-The paper's Table 1, for comparison (intervals computed here from its counts):
-
-{_markdown(paper)}
-
-## Fig. 5: the learning curve
-
-Points (3-1-0) per epoch of {EPOCH} training matches of {grid_name}
-(`learning-curve.csv`, `learning-curve.png`).
-
-{_markdown(curve_rows) if curve else "(the model holds no training record)"}
-
-![learning curve](learning-curve.png)
-
-## Fig. 6: where the opponents stand
-
-Percent of the opponents' robot-time in each of the 12 cells over all {len(results)} evaluation
-matches, seen from the grid team attacking to the right (`opponent-cells.csv`,
-`opponent-cells.png`):
-
-{_markdown(cells)}
-
-The paper's Fig. 6 (averages of three matches; it does not say which way its table faces):
-
-{_markdown(paper_cells)}
-
-![opponents' cells](opponent-cells.png)
-"""
+def training_history(model: Path) -> list[TrainingMatch]:
+    """A model's training record, match by match (empty when it holds none)."""
+    record = QLambda.load(model).extra.get("training", {}).get("history", [])
+    return [TrainingMatch(i, o, side, gf, ga) for i, (o, side, gf, ga) in enumerate(record)]
 
 
 def run(
-    options: Options, say: Callable[[str], None], progress=None, training_progress=None
+    experiment: Experiment,
+    options: Options,
+    say: Callable[[str], None],
+    progress: Callable[[t.FixtureResult], None] | None = None,
+    training_progress: ExperimentProgress | None = None,
 ) -> Path:
-    """Train (or take the shipped models), evaluate, and write the report; returns its path.
+    """Train (or take the shipped models), evaluate, and write the report; returns its path."""
+    from .report import write_report
 
-    `training_progress(done, total)` follows the training, `progress(played)` each evaluation
-    match."""
-    import time
-
-    rules = Rules() if options.duration is None else Rules(duration=options.duration)
+    plan = Plan.of(experiment, options)
     options.out.mkdir(parents=True, exist_ok=True)
     minutes: dict[str, float] = {}
     started = time.perf_counter()
-    if options.shipped_models:
-        folder = strategies_folder() / "models"
-        models = {name: folder / f"{name}.npz" for name in LEARNERS}
+    if options.shipped_models or not experiment.train:
+        models = shipped_models(experiment)
     else:
-        models = train_models(options, rules, say, training_progress)
+        models = train_models(plan, say, training_progress)
         minutes["training"] = (time.perf_counter() - started) / 60
-    from teamplay.learn.qlambda import QLambda
-
-    record = QLambda.load(models[GRID]).extra.get("training", {}).get("history", [])
-    history = [Played(i, o, side, gf, ga) for i, (o, side, gf, ga) in enumerate(record)]
-    fixtures = evaluation_fixtures(models, options, rules)
+    fixtures = evaluation_fixtures(plan, models)
     say(f"evaluating: {len(fixtures)} matches on {options.workers} workers")
     begun = time.perf_counter()
     results = t.run(fixtures, t.LocalPool(options.workers), progress)
     minutes["evaluation"] = (time.perf_counter() - begun) / 60
     minutes["in all"] = (time.perf_counter() - started) / 60
-    out = options.out
-    if history:
-        write_curve(history, out / "learning-curve.csv")  # and learning-curve.png
-    shares = cell_shares(results)
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["row", "backward", "midfield_1", "midfield_2", "forward"])
-    for label, values in zip(("left_wing", "centre", "right_wing"), cell_grid(shares)):
-        writer.writerow([label, *(f"{v:.4f}" for v in values)])
-    write_text_atomically(out / "opponent-cells.csv", buffer.getvalue())
-    plot_cells(shares, out / "opponent-cells.png")
-    t.write_results(out / "evaluation", results, t.standings(results))
-    path = out / "report.md"
-    write_text_atomically(path, report(options, models, results, history, minutes))
-    return path
+    history = training_history(models[experiment.team]) if experiment.team in models else []
+    return write_report(plan, models, results, history, minutes)

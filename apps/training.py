@@ -15,8 +15,6 @@ before it and its own seed, a resumed run ends with the same bytes as an uninter
 
 from __future__ import annotations
 
-import csv
-import io
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,14 +26,11 @@ from teamplay.dsl.compiler import CompiledTeam
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 from teamplay.learn.qlambda import QLambda
-from teamplay.util.errors import Place, TeamplayError
-from teamplay.util.files import atomic_output, interrupts_deferred, write_text_atomically
+from teamplay.util.errors import Place, TrainingError
+from teamplay.util.files import interrupts_deferred
 
-EPOCH = 50  # matches per point of the learning curve, as in the paper's Fig. 5
-
-
-class TrainingError(TeamplayError):
-    """Raised when a training run cannot start or resume as asked."""
+from .curve import curve_path, write_curve
+from .results import points
 
 
 def match_seed(seed: int, index: int) -> int:
@@ -44,7 +39,7 @@ def match_seed(seed: int, index: int) -> int:
 
 
 @dataclass(frozen=True)
-class Played:
+class TrainingMatch:
     """One training match, from the learning team's side."""
 
     index: int
@@ -55,9 +50,7 @@ class Played:
 
     @property
     def points(self) -> int:
-        return (
-            3 if self.goals_for > self.goals_against else int(self.goals_for == self.goals_against)
-        )
+        return points(self.goals_for, self.goals_against)
 
     def as_list(self) -> list[Any]:
         return [self.opponent, self.side, self.goals_for, self.goals_against]
@@ -86,7 +79,7 @@ class Trainer:
         self.seed = seed
         self.rules = rules or Rules()
         self.checkpoint_every = max(1, checkpoint_every)
-        self.history: list[Played] = []
+        self.history: list[TrainingMatch] = []
         record = self._record()
         if resume:
             if not self.out.exists():
@@ -97,7 +90,7 @@ class Trainer:
             learner = QLambda.load(self.out)
             self._check_resumable(learner, record)
             self.history = [
-                Played(i, o, side, gf, ga)
+                TrainingMatch(i, o, side, gf, ga)
                 for i, (o, side, gf, ga) in enumerate(learner.extra["training"]["history"])
             ]
         else:
@@ -144,7 +137,7 @@ class Trainer:
         side = "west" if (index // len(self.opponents)) % 2 == 0 else "east"
         return opponent, side
 
-    def play(self, index: int) -> Played:
+    def play(self, index: int) -> TrainingMatch:
         opponent, side = self.fixture(index)
         home, away = (self.team, opponent) if side == "west" else (opponent, self.team)
         result = Match(home, away, rules=self.rules, seed=match_seed(self.seed, index)).run()
@@ -153,9 +146,11 @@ class Trainer:
             if side == "west"
             else (result.away_goals, result.home_goals)
         )
-        return Played(index, opponent.name, side, ours, theirs)
+        return TrainingMatch(index, opponent.name, side, ours, theirs)
 
-    def run(self, matches: int, progress: Callable[[Played], None] | None = None) -> list[Played]:
+    def run(
+        self, matches: int, progress: Callable[[TrainingMatch], None] | None = None
+    ) -> list[TrainingMatch]:
         """Play on until `matches` have been played in all; returns the whole history."""
         snapshot = self.learner.snapshot()
         since = 0
@@ -187,94 +182,3 @@ class Trainer:
             }
             self.learner.save(self.out)
             write_curve(self.history, curve_path(self.out))
-
-
-# ---------------------------------------------------------------------- the learning curve
-
-
-def curve_path(model: Path) -> Path:
-    return model.with_name(model.name.removesuffix(".npz") + ".curve.csv")
-
-
-def epochs(history: Sequence[Played], size: int = EPOCH) -> list[dict[str, int]]:
-    """Per block of `size` matches: won, drawn, lost, goals, and points 3-1-0."""
-    out = []
-    for start in range(0, len(history), size):
-        block = history[start : start + size]
-        out.append(
-            {
-                "epoch": start // size + 1,
-                "matches": len(block),
-                "won": sum(p.goals_for > p.goals_against for p in block),
-                "drawn": sum(p.goals_for == p.goals_against for p in block),
-                "lost": sum(p.goals_for < p.goals_against for p in block),
-                "goals_for": sum(p.goals_for for p in block),
-                "goals_against": sum(p.goals_against for p in block),
-                "points": sum(p.points for p in block),
-            }
-        )
-    return out
-
-
-def write_curve(history: Sequence[Played], path: Path, size: int = EPOCH) -> Path | None:
-    """The curve as CSV, and as a PNG when matplotlib is installed; returns the PNG's path."""
-    rows = epochs(history, size)
-    buffer = io.StringIO()
-    fields = ["epoch", "matches", "won", "drawn", "lost", "goals_for", "goals_against", "points"]
-    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    write_text_atomically(path, buffer.getvalue())
-    return plot_curve(rows, path.with_suffix(".png"), size)
-
-
-def pyplot():
-    """matplotlib's pyplot drawing off-screen, or None when matplotlib is not installed."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        from matplotlib import pyplot as plt
-    except ImportError:
-        return None
-    return plt
-
-
-def save_png(figure, path: Path) -> Path:
-    """Write a figure as a PNG atomically (same data, same bytes: no software stamp)."""
-    with atomic_output(path, suffix=".png") as temp:
-        figure.savefig(temp, format="png", metadata={"Software": None})
-    from matplotlib import pyplot as plt
-
-    plt.close(figure)  # pyplot keeps every figure it made until it is closed
-    return path
-
-
-def plot_curve(rows: Sequence[dict[str, int]], path: Path, size: int = EPOCH) -> Path | None:
-    plt = pyplot()
-    if plt is None:
-        return None
-    figure, axes = plt.subplots(figsize=(6, 3.5), dpi=100)
-    full = [r for r in rows if r["matches"] == size]
-    axes.plot([r["epoch"] for r in full], [r["points"] for r in full], marker="o", label="points")
-    for r in rows:
-        if r["matches"] < size:  # the epoch under way: hollow, and how far it has got
-            axes.plot([r["epoch"]], [r["points"]], marker="o", fillstyle="none", color="C0")
-            axes.annotate(
-                f"{r['matches']} of {size}",
-                (r["epoch"], r["points"]),
-                textcoords="offset points",
-                xytext=(6, -4),
-                fontsize=8,
-            )
-    from matplotlib.ticker import MaxNLocator
-
-    axes.xaxis.set_major_locator(MaxNLocator(integer=True))
-    axes.set_xlabel(f"epoch ({size} matches)")
-    axes.set_ylabel("points in the epoch (3-1-0)")
-    axes.set_ylim(0, 3 * size)
-    axes.axhline(size, color="grey", linewidth=0.8, linestyle="--", label="all draws")
-    axes.legend(loc="upper left")
-    axes.grid(alpha=0.3)
-    figure.tight_layout()
-    return save_png(figure, path)

@@ -23,9 +23,13 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from teamplay.apps import tournament  # noqa: E402
-from teamplay.apps.experiments import TABLE_OPPONENTS, TRAINING_OPPONENTS  # noqa: E402
+from teamplay.apps.experiments import find_experiment, load_experiment  # noqa: E402
 from teamplay.apps.training import Trainer  # noqa: E402
 from teamplay.dsl.teams import find_strategy, resolve_team  # noqa: E402
+
+
+PAPER = load_experiment(find_experiment("paper"))
+TRAINING_OPPONENTS, TABLE_OPPONENTS = PAPER.train_against, PAPER.against
 
 
 def training_rate(matches: int, learning: bool, name: str = "market-ql-grid") -> float:

@@ -6,11 +6,11 @@ compiler uses both, so a file that checks clean compiles.
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from teamplay.learn.qlambda import Settings
+from teamplay.util.names import did_you_mean
 
 from . import ast
 from .ast import Span
@@ -773,9 +773,7 @@ def _signature(fn) -> str:
     return ", ".join(parts)
 
 
-def _did_you_mean(name: str, pool) -> str | None:
-    close = difflib.get_close_matches(name, list(pool), n=1, cutoff=0.6)
-    return f"did you mean `{close[0]}`?" if close else None
+_did_you_mean = did_you_mean
 
 
 def check(strategy: Strategy, team_size: int = DEFAULT_TEAM_SIZE) -> Checked:

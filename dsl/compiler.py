@@ -22,23 +22,14 @@ from pathlib import Path
 import numpy as np
 
 from teamplay.engine.rules import Rules
-from teamplay.learn.qlambda import Feature, ModelError, QLambda, RobotLearner, Settings
-from teamplay.util.errors import Place, TeamplayError
+from teamplay.learn.qlambda import Feature, QLambda, RobotLearner, Settings
+from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntimeError
 
 from . import ast as tp
 from .checker import Checked
 from .loader import AssignStep, Behaviour, Formula
 from .native import native
 from .vocabulary import FUNCTIONS, INF, NUMBER, ROBOTS, RUNTIME, VALUES, VECTOR, wrap
-
-
-class StrategyRuntimeError(TeamplayError):
-    """Raised when a compiled formula fails while a match is played (names the file and line)."""
-
-
-class CompileError(TeamplayError):
-    """Raised when a strategy with errors is compiled."""
-
 
 # ------------------------------------------------------------------ runtime helpers
 
@@ -173,14 +164,10 @@ def _optimal(roles, costs, everyone, free):
 
 
 def _t_align(v, then, heading, turn_rate):
-    """|wrap(turn)| / turn_rate, with `wrap` (vocabulary.wrap) written out: it runs a lot."""
+    """|the turn| / turn_rate: from my heading to v, or from the direction of v to v→then."""
     if then is None:
-        a = math.fmod(cmath.phase(v) - heading + math.pi, 2 * math.pi)
-    else:
-        a = math.fmod(cmath.phase(then - v) - cmath.phase(v) + math.pi, 2 * math.pi)
-    if a <= 0.0:
-        a += 2 * math.pi
-    return abs(a - math.pi) / turn_rate
+        return abs(wrap(cmath.phase(v) - heading)) / turn_rate
+    return abs(wrap(cmath.phase(then - v) - cmath.phase(v))) / turn_rate
 
 
 class _State:

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from teamplay.util.errors import Place, SourceError
+from teamplay.util.names import did_you_mean
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text
 
 from . import ast
@@ -234,13 +235,11 @@ def _split_formula(key: object) -> bool:
 
 def _unknown_key_hint(key: object, allowed, kind: str) -> str:
     """What to say about a key that is not one of `allowed`: the likely cause first."""
-    import difflib
-
     if _split_formula(key):
         return _FLOW_HINT
-    close = difflib.get_close_matches(str(key), list(allowed), n=1)
+    close = did_you_mean(str(key), allowed)
     if close:
-        return f"did you mean `{close[0]}`?"
+        return close
     return f"{kind} has {', '.join(sorted(allowed))}"
 
 

@@ -2,27 +2,16 @@
 
 from __future__ import annotations
 
-import difflib
 from importlib import resources
 from pathlib import Path
 
-from teamplay.util.errors import Place, TeamplayError
+from teamplay.util.errors import Place, StrategyError, TeamplayError
+from teamplay.util.names import did_you_mean
 
 from .checker import Checked, check
 from .compiler import CompiledTeam, compile_strategy
 from .diagnostics import ERROR, render
 from .loader import load_strategy
-
-
-class StrategyError(TeamplayError):
-    """Raised when a strategy file has errors; carries the rendered diagnostics."""
-
-    def __init__(self, message: str, rendered: str):
-        super().__init__(message)
-        self.rendered = rendered
-
-    def __str__(self) -> str:
-        return f"{self.message}\n{self.rendered}"
 
 
 def strategies_folder() -> Path:
@@ -45,8 +34,8 @@ def find_strategy(spec: str) -> Path:
     shipped = shipped_teams()
     if spec in shipped:
         return shipped[spec]
-    close = difflib.get_close_matches(spec, shipped, n=1)
-    hint = f"; did you mean `{close[0]}`?" if close else ""
+    close = did_you_mean(spec, shipped)
+    hint = f"; {close}" if close else ""
     raise TeamplayError(
         f"no strategy file or shipped team named {spec!r}{hint} (shipped: {', '.join(shipped)})"
     )

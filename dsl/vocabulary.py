@@ -14,6 +14,8 @@ import cmath
 import math
 from dataclasses import dataclass, field
 
+from teamplay.util.angles import wrap_angle
+
 from .native import native
 
 NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT = "number", "vector", "boolean", "robots", "robot"
@@ -139,12 +141,7 @@ def unit_vector(v: complex) -> complex:
     return v / d if d > 0.0 else 0j
 
 
-def wrap(a: float) -> float:
-    """Wrap an angle to (-π, π]."""
-    a = math.fmod(a + math.pi, 2 * math.pi)
-    if a <= 0.0:
-        a += 2 * math.pi
-    return a - math.pi
+wrap = wrap_angle
 
 
 def divide(a, b):

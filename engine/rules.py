@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from teamplay.util.errors import MatchFileError, Place
+from teamplay.util.names import did_you_mean
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml_file
 
 SIDES = ("west", "east")
@@ -183,10 +184,8 @@ def load_match_file(path: str | Path) -> MatchSetup:
             faults = _faults(value, data.value_place(key))
             continue
         if key not in _RULE_FIELDS:
-            import difflib
-
-            close = difflib.get_close_matches(str(key), [*_RULE_FIELDS, "faults"], n=1)
-            hint = f"; did you mean `{close[0]}`?" if close else ""
+            close = did_you_mean(str(key), [*_RULE_FIELDS, "faults"])
+            hint = f"; {close}" if close else ""
             raise MatchFileError(f"unknown rule `{key}`{hint}", data.key_place(key))
         changes[key] = _coerce(key, value, data.value_place(key))
         where[key] = data.value_place(key)

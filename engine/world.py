@@ -13,10 +13,10 @@ import math
 
 import pymunk
 
+from teamplay.util.angles import TWO_PI, wrap_angle
+
 from .native import load
 from .rules import SIDES, Rules
-
-TWO_PI = 2 * math.pi
 
 
 class _Bodies:
@@ -68,14 +68,6 @@ def _fallback_set_position(body: pymunk.Body, p: tuple[float, float]) -> None:  
 _bodies = _Bodies()
 _kinematics = load("teamplay.engine._kinematics")
 _move_robots = None if _kinematics is None else _kinematics.move_robots
-
-
-def wrap_angle(angle: float) -> float:
-    """Wrap to (-pi, pi]."""
-    angle = math.fmod(angle + math.pi, TWO_PI)
-    if angle <= 0:
-        angle += TWO_PI
-    return angle - math.pi
 
 
 class World:

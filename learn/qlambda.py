@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from teamplay.util.errors import Place, TeamplayError
+from teamplay.util.errors import ModelError, Place
 from teamplay.util.files import atomic_output
 
 FORMAT = "teamplay-model"
@@ -33,10 +33,6 @@ VERSION = 2
 TRACE_FLOOR = 1e-4  # traces below this are dropped: Q(λ)'s cost stays bounded
 _NO_INDEX = np.zeros(0, dtype=np.intp)
 _NO_TRACE = np.zeros(0)
-
-
-class ModelError(TeamplayError):
-    """Raised when a model file cannot be read or does not fit the learner that loads it."""
 
 
 @dataclass(frozen=True)

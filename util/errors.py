@@ -1,4 +1,8 @@
-"""Errors of teamplay. Every error a user can cause is a `TeamplayError` and carries its place."""
+"""Every error a user can cause, in one small hierarchy; each carries the place it is about.
+
+A `TeamplayError` is rendered as one line (`path:line:column: message`) and makes the command
+line exit 2; nothing below it is a traceback a user should see.
+"""
 
 from __future__ import annotations
 
@@ -47,3 +51,35 @@ class ReplayError(TeamplayError):
 
 class ControllerError(TeamplayError):
     """Raised when a controller returns something that is not a command, or fails while stepping."""
+
+
+class StrategyError(TeamplayError):
+    """Raised when a strategy file with errors is played; carries the rendered diagnostics."""
+
+    def __init__(self, message: str, rendered: str = "", place: Place | None = None):
+        super().__init__(message, place)
+        self.rendered = rendered
+
+    def __str__(self) -> str:
+        head = super().__str__()
+        return f"{head}\n{self.rendered}" if self.rendered else head
+
+
+class CompileError(TeamplayError):
+    """Raised when a strategy cannot be made playable: errors, a base file, a missing model."""
+
+
+class StrategyRuntimeError(TeamplayError):
+    """Raised when a compiled formula fails while a match is played (names the file and line)."""
+
+
+class ModelError(TeamplayError):
+    """Raised when a model file cannot be read or does not fit the learner that loads it."""
+
+
+class TrainingError(TeamplayError):
+    """Raised when a training run cannot start or resume as asked."""
+
+
+class ExperimentError(TeamplayError):
+    """Raised when an experiment file cannot be read or names something that does not exist."""

@@ -8,12 +8,12 @@ import random
 
 import pytest
 
-from teamplay.dsl.compiler import StrategyRuntimeError, let_function
-from teamplay.dsl.teams import StrategyError, compile_file
+from teamplay.dsl.compiler import let_function
+from teamplay.dsl.teams import compile_file
 from teamplay.engine.match import Match
 from teamplay.engine.protocol import Percept
 from teamplay.engine.rules import Rules
-from teamplay.util.errors import ControllerError
+from teamplay.util.errors import ControllerError, StrategyError, StrategyRuntimeError
 from tests.pyteams import still
 
 RULES = Rules()

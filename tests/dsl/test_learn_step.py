@@ -315,7 +315,7 @@ def test_reproduce_writes_the_report_with_every_table_and_figure(tmp_path, capsy
 
 
 def test_wilson_interval_matches_known_values():
-    from teamplay.apps.experiments import wilson
+    from teamplay.apps.report import wilson
 
     low, high = wilson(60, 90)
     assert math.isclose(low, 0.5642, abs_tol=1e-4) and math.isclose(high, 0.7555, abs_tol=1e-4)
@@ -402,7 +402,9 @@ def test_ctrl_c_in_teamplay_train_keeps_the_finished_matches(tmp_path):
 
 @pytest.mark.parametrize("name", ["market-ql", "market-ql-grid"])
 def test_shipped_models_fit_their_teams_and_record_the_documented_command(name):
-    from teamplay.apps.experiments import TRAINING_OPPONENTS
+    from teamplay.apps.experiments import find_experiment, load_experiment
+
+    TRAINING_OPPONENTS = load_experiment(find_experiment("paper")).train_against
     from teamplay.dsl.teams import strategies_folder
 
     team = resolve_team(name)
@@ -434,6 +436,6 @@ def test_reproduce_with_the_shipped_models_skips_training(tmp_path, capsys):
     )
     assert code == 0, text
     report = (out / "report.md").read_text()
-    assert "the models shipped with teamplay" in report and "--shipped-models" in report
+    assert "shipped with teamplay" in report and "--shipped-models" in report
     assert "| 6 | 50 |" in report  # the shipped model's own training record: six epochs
     assert not (out / "models").exists()

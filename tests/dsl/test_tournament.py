@@ -6,6 +6,7 @@ import csv
 import json
 
 from teamplay.apps import tournament as t
+from teamplay.apps.results import standings
 from teamplay.cli.main import main
 from teamplay.dsl.teams import shipped_teams
 from teamplay.engine.rules import Rules
@@ -34,9 +35,9 @@ def test_results_are_identical_with_one_or_two_workers():
 def test_standings_count_points_three_one_nothing():
     def played(home, away, hg, ag):
         fixture = t.Fixture(0, home, away, 1)
-        return t.Played(fixture, home, away, hg, ag, 1, {})
+        return t.FixtureResult(fixture, home, away, hg, ag, 1, {})
 
-    table = t.standings([played("A", "B", 2, 0), played("B", "C", 1, 1), played("C", "A", 0, 3)])
+    table = standings([played("A", "B", 2, 0), played("B", "C", 1, 1), played("C", "A", 0, 3)])
     rows = {
         s.team: (s.played, s.won, s.drawn, s.lost, s.goals_for, s.goals_against, s.points)
         for s in table

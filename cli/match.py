@@ -1,0 +1,62 @@
+"""`teamplay match HOME AWAY`: play one match and print the score."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from .common import EXIT_OK, count, progress_bar, seconds, seed
+
+
+def register(commands) -> None:
+    match = commands.add_parser("match", help="play one match and print the score")
+    match.add_argument(
+        "home",
+        help="strategy file or shipped team name (TEAM=MODEL.npz: a learning team with "
+        "that model); plays west, kicks off",
+    )
+    match.add_argument("away", help="strategy file or shipped team name; plays east")
+    match.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
+    match.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
+    match.add_argument("--rules", metavar="FILE", help="match file: rule overrides and faults")
+    match.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    match.add_argument("--replay", metavar="PATH", help="write a replay (.jsonl, or .jsonl.gz)")
+    match.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from teamplay.dsl.teams import resolve_team
+    from teamplay.engine.match import Match
+    from teamplay.engine.replay import ReplayWriter
+    from teamplay.engine.rules import MatchSetup, load_match_file
+
+    setup = load_match_file(args.rules) if args.rules else MatchSetup()
+    rules = setup.rules
+    if args.duration is not None:
+        rules = rules.replace(duration=args.duration)
+    home = resolve_team(args.home)
+    away = resolve_team(args.away)
+    recorder = ReplayWriter(args.replay) if args.replay else None
+    match = Match(home, away, rules=rules, seed=args.seed, faults=setup.faults, recorder=recorder)
+    started = time.perf_counter()
+    if args.quiet or args.json:
+        result = match.run()
+    else:
+        with progress_bar(
+            total=rules.steps, unit="step", desc=f"{home.name} v {away.name}", leave=False
+        ) as bar:
+            result = match.run(progress=lambda done, total: bar.update(done - bar.n))
+    wall = time.perf_counter() - started
+    if args.json:
+        print(json.dumps(result.as_dict()))
+        return EXIT_OK
+    width = max(len(result.home), len(result.away))
+    print(f"west  {result.home:<{width}}  {result.home_goals}")
+    print(f"east  {result.away:<{width}}  {result.away_goals}")
+    names = {"goal": "goal", "kick": "kick", "pass": "pass", "free_ball": "free ball"}
+    counts = ", ".join(count(result.count(k), name) for k, name in names.items())
+    print(f"{result.steps} steps, {result.sim_seconds:.1f} s of play in {wall:.2f} s; {counts}")
+    if args.replay:
+        print(f"replay written to {args.replay}")
+    return EXIT_OK

@@ -1,0 +1,83 @@
+"""`teamplay reproduce [EXPERIMENT]`: run an experiment file (the paper's by default)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .common import EXIT_OK, WORKERS, positive_int, progress_bar, say, seconds, seed
+
+
+def register(commands) -> None:
+    rep = commands.add_parser(
+        "reproduce",
+        help="run an experiment (the paper's by default): train, evaluate, write a report",
+        description="Run an experiment file: train its learning teams (or take the models their "
+        "files name, with --shipped-models), play the evaluated team against each opponent, and "
+        "write DIR/report.md: the results with 95% intervals, the learning curve and the "
+        "opponents' cells, with PNGs and CSVs. Training checkpoints in DIR/models; run the same "
+        "command again to resume. The default experiment, `paper`, is the paper's Table 1 and "
+        "Figs. 5 and 6 (experiments/paper.yaml).",
+    )
+    rep.add_argument(
+        "experiment", nargs="?", default="paper", help="experiment file or shipped name (paper)"
+    )
+    rep.add_argument(
+        "--out", metavar="DIR", default="out/reproduce", help="output folder (out/reproduce)"
+    )
+    rep.add_argument("--matches", type=positive_int, help="per opponent (the file's: 90)")
+    rep.add_argument("--train-matches", type=positive_int, help="per team (the file's: 500)")
+    rep.add_argument("--seed", type=seed, help="random seed (the file's: 1)")
+    rep.add_argument("--workers", type=positive_int, default=WORKERS, help="processes")
+    rep.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
+    rep.add_argument(
+        "--shipped-models", action="store_true", help="skip training: play the shipped models"
+    )
+    rep.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from teamplay.apps.experiments import Options, find_experiment, load_experiment
+    from teamplay.apps.experiments import run as run_experiment
+
+    experiment = load_experiment(find_experiment(args.experiment))
+    options = Options(
+        out=Path(args.out),
+        spec=args.experiment,
+        train_matches=args.train_matches,
+        matches=args.matches,
+        seed=args.seed,
+        workers=args.workers,
+        duration=args.duration,
+        shipped_models=args.shipped_models,
+    )
+    if args.quiet:
+        path = run_experiment(experiment, options, say)
+    else:
+        bars: dict = {}
+
+        def bar(name: str, total: int):
+            if name not in bars:
+                for other in bars.values():
+                    other.close()
+                bars[name] = progress_bar(total=total, unit="match", desc=name)
+            return bars[name]
+
+        def training(done: int, total: int) -> None:
+            b = bar("training", total)
+            b.update(done - b.n)
+
+        evaluation_total = len(experiment.against) * (args.matches or experiment.matches)
+        try:
+            path = run_experiment(
+                experiment,
+                options,
+                say,
+                lambda played: bar("evaluation", evaluation_total).update(1),
+                training,
+            )
+        finally:
+            for b in bars.values():
+                b.close()
+    print(f"report written to {path}")
+    return EXIT_OK

@@ -1,0 +1,116 @@
+"""`teamplay train TEAM --against ...`: train a team's `learn` step; checkpointed, resumable."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from teamplay.util.errors import TeamplayError
+
+from .common import EXIT_OK, count, positive_int, progress_bar, seconds, seed
+
+RECENT = 50  # the progress bar shows the points of the last this many matches
+
+
+def register(commands) -> None:
+    train = commands.add_parser(
+        "train",
+        help="train a team's `learn` step against opponents; checkpointed, resumable",
+        description="Play TEAM (a strategy file with a `learn` step) against each --against "
+        "team in turn, learning as it goes. The model file is rewritten atomically every few "
+        "matches with a training record; Ctrl-C keeps every finished match; --resume continues "
+        "a run exactly where it stopped. The learning curve (points per 50 matches) is written "
+        "beside the model as .curve.csv and .curve.png.",
+    )
+    train.add_argument("team", help="strategy file or shipped team name with a `learn` step")
+    train.add_argument(
+        "--against", nargs="+", required=True, metavar="TEAM", help="opponents, played in turn"
+    )
+    train.add_argument("--matches", type=positive_int, required=True, help="matches in all")
+    train.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
+    train.add_argument("--out", metavar="MODEL", help="model file (default: TEAM.npz here)")
+    train.add_argument("--resume", action="store_true", help="continue the run saved in --out")
+    train.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
+    train.add_argument(
+        "--checkpoint-every", type=positive_int, default=10, metavar="N", help="matches (10)"
+    )
+    train.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from teamplay.apps.curve import curve_path, epochs
+    from teamplay.apps.results import tally
+    from teamplay.apps.training import Trainer
+    from teamplay.dsl.teams import find_strategy, resolve_team, split_spec
+    from teamplay.engine.rules import Rules
+
+    if split_spec(args.team)[1] is not None:
+        raise TeamplayError(
+            f"train takes the team alone, not {args.team!r}: --out names the model "
+            "(and --resume continues it)"
+        )
+    team = resolve_team(args.team)
+    opponents = [resolve_team(spec) for spec in args.against]
+    out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
+    rules = Rules() if args.duration is None else Rules(duration=args.duration)
+    trainer = Trainer(
+        team,
+        opponents,
+        out,
+        seed=args.seed,
+        rules=rules,
+        resume=args.resume,
+        checkpoint_every=args.checkpoint_every,
+    )
+    done = len(trainer.history)
+    if done >= args.matches:
+        print(f"{out} has {count(done, 'match')} already; ask for more with --matches")
+        return EXIT_OK
+    started = time.perf_counter()
+    bar = None
+    if not args.quiet:
+        bar = progress_bar(total=args.matches, initial=done, unit="match", desc=team.name)
+
+    def progress(played):
+        if bar is None:
+            return
+        recent = trainer.history[-RECENT:]
+        bar.set_postfix_str(
+            f"{played.goals_for}:{played.goals_against} v {played.opponent}; "
+            f"last {len(recent)}: {sum(p.points for p in recent)} pts"
+        )
+        bar.update(1)
+
+    try:
+        history = trainer.run(args.matches, progress)
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.close()
+        kept = len(trainer.history)
+        print(
+            f"teamplay: interrupted; {count(kept, 'finished match')} kept in {out} "
+            "(continue with --resume)",
+            file=sys.stderr,
+        )
+        return 130
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - started
+    record = tally((p.goals_for, p.goals_against) for p in history)
+    print(
+        f"{team.name}: {count(record.played, 'match')} ({record.played - done} now, in "
+        f"{wall:.0f} s), won {record.won}, drawn {record.drawn}, lost {record.lost}"
+    )
+    curve = epochs(history)
+    if curve:
+        print("points per epoch of 50: " + ", ".join(str(e["points"]) for e in curve))
+    csv_path = curve_path(out)
+    png = csv_path.with_suffix(".png")
+    print(
+        f"model written to {out}; learning curve in {csv_path}"
+        + (f" and {png}" if png.exists() else "")
+    )
+    return EXIT_OK
