@@ -27,7 +27,6 @@ from teamplay.apps.experiments import find_experiment, load_experiment  # noqa: 
 from teamplay.apps.training import Trainer  # noqa: E402
 from teamplay.dsl.teams import find_strategy, resolve_team  # noqa: E402
 
-
 PAPER = load_experiment(find_experiment("paper"))
 TRAINING_OPPONENTS, TABLE_OPPONENTS = PAPER.train_against, PAPER.against
 
