@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
 
-from teamplay.dsl.teams import check_file, compile_file
+from teamplay.dsl.pipeline import check_file, compile_file
 from teamplay.engine.match import Match, MatchResult
 from teamplay.engine.rules import Fault, Rules
 

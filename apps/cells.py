@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from teamplay.dsl.vocabulary import RUNTIME
+from teamplay.dsl.vocabulary import FUNCTIONS
 from teamplay.engine.rules import SIDES, Rules
 
 CELLS = 12
@@ -20,7 +20,7 @@ class CellCounter:
 
     def __init__(self, viewer: str, rules: Rules):
         self.counts = [0] * CELLS
-        self._cell = RUNTIME["cell"]
+        self._cell = FUNCTIONS["cell"].call
         self._attack = 1.0 if viewer == SIDES[0] else -1.0
         first = rules.team_size if viewer == SIDES[0] else 0
         self._robots = range(first, first + rules.team_size)

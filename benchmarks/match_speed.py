@@ -20,7 +20,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks.engine_speed import bare_pymunk  # noqa: E402
 from teamplay.apps import tournament  # noqa: E402
-from teamplay.dsl.teams import compile_file, shipped_teams  # noqa: E402
+from teamplay.dsl.pipeline import compile_file  # noqa: E402
+from teamplay.dsl.teams import shipped_teams  # noqa: E402
 from teamplay.engine.match import Match  # noqa: E402
 from teamplay.engine.rules import Rules  # noqa: E402
 

@@ -38,7 +38,7 @@ def targets(paths: Sequence[str]) -> list[Path]:
 
 def run(args: argparse.Namespace) -> int:
     from teamplay.dsl.diagnostics import ERROR, render
-    from teamplay.dsl.teams import check_file
+    from teamplay.dsl.pipeline import check_file
 
     files = targets(args.paths)
     if not files:

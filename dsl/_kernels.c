@@ -1,12 +1,16 @@
 /* Native versions of the vocabulary's hottest built-ins and of the auction's hot path
-   (dsl/vocabulary.py, dsl/compiler.py; loaded by dsl/native.py).
+   (dsl/vocabulary/, dsl/runtime/auction.py; loaded by dsl/native.py).
 
    Each function does, operation for operation, what its Python reference does, with the
    arithmetic CPython uses for complex numbers (complexobject.c: a float operand is made a
    complex with imaginary part 0.0, abs() is the C library's hypot), so the two give the same
-   bits. Whenever an input is not what the fast path handles (not a complex or a float, a value
-   that is not finite, a result that overflows) the call is handed to the Python reference, which
-   then gives its result or raises its error. tests/dsl/test_kernels.py checks the two agree.
+   bits. Whenever an input is not what the fast path handles (a value that is not finite, a
+   result that overflows, an auction the fast path does not run) the call is handed to the Python
+   reference, which then gives its result or raises its error. An input that does not have the
+   interface a kernel takes (the wrong type, a tuple of the wrong size) is handed over too, or,
+   after set_strict(True) (TEAMPLAY_NATIVE_STRICT=1), is an error: the tests run so, and a
+   caller that drifts from the interface cannot silently lose the fast path.
+   tests/dsl/test_kernels.py checks the two agree.
 
    Built as an optional extension: without a C compiler teamplay runs the Python references. */
 
@@ -20,6 +24,7 @@ static const char *const kernel_names[KERNELS] = {
     "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign",
 };
 static PyObject *fallbacks[KERNELS];
+static int strict = 0;
 
 static PyObject *
 fall_back(int kernel, PyObject *const *args, Py_ssize_t nargs)
@@ -32,25 +37,56 @@ fall_back(int kernel, PyObject *const *args, Py_ssize_t nargs)
     return PyObject_Vectorcall(fn, args, nargs, NULL);
 }
 
-/* a float argument (exactly a float: an int or a subclass goes to the reference) */
+/* an input without the kernel's interface: the reference takes it, or, when strict, an error */
+static PyObject *
+decline(int kernel, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (strict) {
+        PyErr_Format(PyExc_RuntimeError,
+                     "teamplay native kernel `%s` declined its inputs: they do not have the "
+                     "interface it takes (TEAMPLAY_NATIVE_STRICT is set)",
+                     kernel_names[kernel]);
+        return NULL;
+    }
+    return fall_back(kernel, args, nargs);
+}
+
+/* the fast path goes on when `r` is 1; 0 (a value it does not handle) hands the call to the
+   reference, -1 (not the type the interface takes) declines it */
+#define NEED(r, k)                                                                             \
+    do {                                                                                       \
+        int need_ = (r);                                                                       \
+        if (need_ <= 0)                                                                        \
+            return need_ < 0 ? decline((k), args, nargs) : fall_back((k), args, nargs);        \
+    } while (0)
+
+/* a float argument: 1 when finite, 0 when not, -1 when not exactly a float (an int or a
+   subclass) */
 static inline int
 get_float(PyObject *o, double *out)
 {
     if (!PyFloat_CheckExact(o))
-        return 0;
+        return -1;
     *out = PyFloat_AS_DOUBLE(o);
     return isfinite(*out);
 }
 
+/* a complex argument: 1 when both parts are finite, 0 when not, -1 when not exactly a complex */
 static inline int
 get_complex(PyObject *o, double *re, double *im)
 {
     if (!PyComplex_CheckExact(o))
-        return 0;
+        return -1;
     Py_complex z = ((PyComplexObject *)o)->cval;
     *re = z.real;
     *im = z.imag;
     return isfinite(z.real) && isfinite(z.imag);
+}
+
+static inline int
+is_sequence(PyObject *o)
+{
+    return PyList_CheckExact(o) || PyTuple_CheckExact(o);
 }
 
 /* abs() of a complex with finite parts; 0 when the result overflows (Python raises there) */
@@ -61,17 +97,18 @@ c_abs(double re, double im, double *out)
     return isfinite(*out);
 }
 
-/* clearance(v, robots, start, radius, cap): vocabulary._clearance */
+/* clearance(v, robots, start, radius, cap): vocabulary.costs._clearance */
 static PyObject *
 k_clearance(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     double vx, vy, sx, sy, radius, cap;
-    if (nargs != 5 || !get_complex(args[0], &vx, &vy) || !get_complex(args[2], &sx, &sy) ||
-        !get_float(args[3], &radius) || !get_float(args[4], &cap))
-        return fall_back(CLEARANCE, args, nargs);
+    if (nargs != 5 || !is_sequence(args[1]))
+        return decline(CLEARANCE, args, nargs);
+    NEED(get_complex(args[0], &vx, &vy), CLEARANCE);
+    NEED(get_complex(args[2], &sx, &sy), CLEARANCE);
+    NEED(get_float(args[3], &radius), CLEARANCE);
+    NEED(get_float(args[4], &cap), CLEARANCE);
     PyObject *robots = args[1];
-    if (!PyList_CheckExact(robots) && !PyTuple_CheckExact(robots))
-        return fall_back(CLEARANCE, args, nargs);
     Py_ssize_t n = PySequence_Fast_GET_SIZE(robots);
     PyObject **items = PySequence_Fast_ITEMS(robots);
     vx = vx - sx;
@@ -82,8 +119,7 @@ k_clearance(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
         return fall_back(CLEARANCE, args, nargs);
     for (Py_ssize_t i = 0; i < n; i++) {
         double rx, ry, d;
-        if (!get_complex(items[i], &rx, &ry))
-            return fall_back(CLEARANCE, args, nargs);
+        NEED(get_complex(items[i], &rx, &ry), CLEARANCE);
         rx = rx - sx;
         ry = ry - sy;
         if (length2 == 0.0) {
@@ -106,13 +142,17 @@ k_clearance(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return PyFloat_FromDouble(best > 0.0 ? best : 0.0);
 }
 
-/* t_align(v, then, heading, turn_rate): compiler._t_align */
+/* t_align(v, then, heading, turn_rate): vocabulary.costs._t_align */
 static PyObject *
 k_t_align(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     double vx, vy, heading, turn_rate, a;
-    if (nargs != 4 || !get_complex(args[0], &vx, &vy) || !get_float(args[2], &heading) ||
-        !get_float(args[3], &turn_rate) || turn_rate == 0.0)
+    if (nargs != 4)
+        return decline(T_ALIGN, args, nargs);
+    NEED(get_complex(args[0], &vx, &vy), T_ALIGN);
+    NEED(get_float(args[2], &heading), T_ALIGN);
+    NEED(get_float(args[3], &turn_rate), T_ALIGN);
+    if (turn_rate == 0.0)
         return fall_back(T_ALIGN, args, nargs);
     /* cmath.phase raises when atan2 reports a range error (an angle that underflows) */
     errno = 0;
@@ -121,8 +161,7 @@ k_t_align(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     }
     else {
         double tx, ty;
-        if (!get_complex(args[1], &tx, &ty))
-            return fall_back(T_ALIGN, args, nargs);
+        NEED(get_complex(args[1], &tx, &ty), T_ALIGN);
         tx = tx - vx;
         ty = ty - vy;
         if (!isfinite(tx) || !isfinite(ty))
@@ -136,14 +175,18 @@ k_t_align(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return PyFloat_FromDouble(fabs(a - Py_MATH_PI) / turn_rate);
 }
 
-/* cell(point, attack, half_length, half_width): vocabulary._cell */
+/* cell(point, attack, half_length, half_width): vocabulary.geometry._cell */
 static PyObject *
 k_cell(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     double px, py, attack, half_length, half_width;
-    if (nargs != 4 || !get_complex(args[0], &px, &py) || !get_float(args[1], &attack) ||
-        !get_float(args[2], &half_length) || !get_float(args[3], &half_width) ||
-        half_length == 0.0 || half_width == 0.0)
+    if (nargs != 4)
+        return decline(CELL, args, nargs);
+    NEED(get_complex(args[0], &px, &py), CELL);
+    NEED(get_float(args[1], &attack), CELL);
+    NEED(get_float(args[2], &half_length), CELL);
+    NEED(get_float(args[3], &half_width), CELL);
+    if (half_length == 0.0 || half_width == 0.0)
         return fall_back(CELL, args, nargs);
     double x = px * attack, y = py * attack;
     double column = floor((x + half_length) / (half_length / 2));
@@ -156,23 +199,26 @@ k_cell(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return PyFloat_FromDouble((double)(4 * r + c));
 }
 
-/* avoid(robots, sphere, safety, radius): vocabulary._avoid */
+/* avoid(robots, sphere, safety, radius): vocabulary.schemas._avoid */
 static PyObject *
 k_avoid(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     double sphere, safety, radius;
-    if (nargs != 4 || !get_float(args[1], &sphere) || !get_float(args[2], &safety) ||
-        !get_float(args[3], &radius) || sphere == safety)
+    if (nargs != 4 || !is_sequence(args[0]))
+        return decline(AVOID, args, nargs);
+    NEED(get_float(args[1], &sphere), AVOID);
+    NEED(get_float(args[2], &safety), AVOID);
+    NEED(get_float(args[3], &radius), AVOID);
+    if (sphere == safety)
         return fall_back(AVOID, args, nargs);
     PyObject *robots = args[0];
-    if (!PyList_CheckExact(robots) && !PyTuple_CheckExact(robots))
-        return fall_back(AVOID, args, nargs);
     Py_ssize_t n = PySequence_Fast_GET_SIZE(robots);
     PyObject **items = PySequence_Fast_ITEMS(robots);
     double tx = 0.0, ty = 0.0, biggest = 0.0;
     for (Py_ssize_t i = 0; i < n; i++) {
         double rx, ry, centre, d, strength;
-        if (!get_complex(items[i], &rx, &ry) || !c_abs(rx, ry, &centre))
+        NEED(get_complex(items[i], &rx, &ry), AVOID);
+        if (!c_abs(rx, ry, &centre))
             return fall_back(AVOID, args, nargs);
         if (centre == 0.0)
             continue;
@@ -212,8 +258,8 @@ k_avoid(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 
 /* ------------------------------------------------------------------ the auction's hot path */
 
-static PyObject *str_heard, *str_dist, *str_step, *str_memory_steps, *str_players, *str_keys,
-    *str_rest;
+static PyObject *str_heard, *str_step, *str_memory_steps, *str_players, *str_keys, *str_rest,
+    *str_optimal;
 
 /* a small non-negative int (a player number, a step count) */
 static inline int
@@ -279,17 +325,17 @@ heard_value(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
     PyObject *message;
     long now, memory_steps;
     if (nargs != 3)
-        return fall_back(HEARD, args, nargs);
+        return decline(HEARD, args, nargs);
     int ok = get_state(args[0], heard, &now, &memory_steps);
     if (ok < 0)
         return NULL;
     if (ok == 0)
-        return fall_back(HEARD, args, nargs);
+        return decline(HEARD, args, nargs);
     ok = fresh_message(*heard, args[1], now, memory_steps, &message);
     if (ok < 0) {
         if (PyErr_Occurred())
             return NULL;
-        return fall_back(HEARD, args, nargs);
+        return decline(HEARD, args, nargs);
     }
     if (message != NULL) {
         PyObject *value = PyDict_GetItemWithError(message, args[2]);
@@ -301,7 +347,7 @@ heard_value(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
     return PyFloat_FromDouble(Py_HUGE_VAL);
 }
 
-/* heard(state, player, name): compiler._heard */
+/* heard(state, player, name): runtime.auction._heard */
 static PyObject *
 k_heard(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
@@ -311,18 +357,18 @@ k_heard(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return result;
 }
 
-/* listen(state, percept, inbox): compiler._listen */
+/* listen(state, percept, inbox): runtime.auction._listen */
 static PyObject *
 k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     if (nargs != 3 || !PyDict_CheckExact(args[2]))
-        return fall_back(LISTEN, args, nargs);
+        return decline(LISTEN, args, nargs);
     PyObject *heard = PyObject_GetAttr(args[0], str_heard);
     if (heard == NULL)
         return NULL;
     if (!PyDict_CheckExact(heard)) {
         Py_DECREF(heard);
-        return fall_back(LISTEN, args, nargs);
+        return decline(LISTEN, args, nargs);
     }
     PyObject *step = PyObject_GetAttr(args[1], str_step);
     if (step == NULL || PyObject_SetAttr(args[0], str_step, step) < 0) {
@@ -349,175 +395,221 @@ k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 
 #define MAX_PLAYERS 64
 #define MAX_STEPS 16
+#define VALUES_PER_STEP 4 /* key, below, margin, fallback point: runtime/auction.py */
+#define PLAN_FIELDS 8     /* kind, role, players, count, heard, fallback, roles, costs */
 
-/* assign(me, mates, steps, memory, state, robots): compiler._assign, for auctions made of
-   "players" steps, "rest" steps and "keys" steps that choose one robot by a broadcast let
-   or by sensed distances to a point (`_cheapest` over `_keys`). Anything
-   else (an "optimal" step, several winners, a key list, a step where no free teammate is
-   heard and the fallback keys decide) goes to the reference before anything is written, so it
-   starts from the same memory. */
-static PyObject *assign(PyObject *const *args, Py_ssize_t nargs, PyObject **heard);
+/* assign(me, mates, plan, values, memory, state, robots): runtime/auction._assign, for auctions
+   made of "players" steps, "rest" steps and "keys" steps that choose one robot by a broadcast
+   let or by sensed distances to a point. Anything else (an "optimal" step, several winners, a
+   key that is not a float, a step where no free teammate is heard and the fallback point
+   decides) goes to the reference before anything is written, so it starts from the same
+   memory. `plan` is a tuple of PlanStep named tuples, `values` the flat tuple of each step's
+   (key, below, margin, fallback point). */
+struct heard_state;
+static PyObject *assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h);
+
+static int
+same_word(PyObject *kind, PyObject *word)
+{
+    return kind == word || PyUnicode_Compare(kind, word) == 0;
+}
+
+/* the keys of a "keys" step (mine first, then each teammate's), ranked by a broadcast let:
+   1, or 0 (a value the fast path leaves to the reference), or -1 (not the interface), or -2
+   (an error is set) */
+struct heard_state {
+    PyObject *heard; /* the state's broadcasts, once read (a new reference) */
+    long now, memory_steps;
+};
+
+static int
+heard_keys(PyObject *name, PyObject *mine, PyObject *state, struct heard_state *h,
+           PyObject **mate_items, long *players, Py_ssize_t team, unsigned long long free,
+           double *keys)
+{
+    if (!PyFloat_CheckExact(mine))
+        return 0;
+    keys[0] = PyFloat_AS_DOUBLE(mine);
+    if (h->heard == NULL) {
+        int ok = get_state(state, &h->heard, &h->now, &h->memory_steps);
+        if (ok <= 0)
+            return ok < 0 ? -2 : -1;
+    }
+    for (Py_ssize_t i = 0; i < team; i++) {
+        PyObject *message;
+        keys[1 + i] = Py_HUGE_VAL;
+        if (!(free >> players[i] & 1))
+            continue; /* (the reference does not read it) */
+        int ok = fresh_message(h->heard, mate_items[i], h->now, h->memory_steps, &message);
+        if (ok < 0)
+            return PyErr_Occurred() ? -2 : -1;
+        if (message != NULL) {
+            PyObject *value = PyDict_GetItemWithError(message, name);
+            if (value == NULL && PyErr_Occurred())
+                return -2;
+            if (value != NULL) {
+                if (!PyFloat_CheckExact(value))
+                    return 0;
+                keys[1 + i] = PyFloat_AS_DOUBLE(value);
+            }
+        }
+    }
+    return 1;
+}
+
+/* the keys of a "keys" step ranked by sensed distance to a point: my distance, then each
+   sensed teammate's; *ranked is how many there are; 1, 0 or -1 as heard_keys */
+static int
+sensed_keys(PyObject *point, PyObject *robots, Py_ssize_t team, double *keys, Py_ssize_t *ranked)
+{
+    double px, py;
+    if (!is_sequence(robots))
+        return -1;
+    int ok = get_complex(point, &px, &py);
+    if (ok <= 0)
+        return ok;
+    if (!c_abs(px, py, &keys[0]))
+        return 0;
+    Py_ssize_t sensed = PySequence_Fast_GET_SIZE(robots);
+    PyObject **items = PySequence_Fast_ITEMS(robots);
+    *ranked = 1 + (sensed < team ? sensed : team); /* the reference zips keys with the team */
+    for (Py_ssize_t i = 0; i + 1 < *ranked; i++) {
+        double rx, ry;
+        ok = get_complex(items[i], &rx, &ry);
+        if (ok <= 0)
+            return ok;
+        if (!c_abs(px - rx, py - ry, &keys[1 + i]))
+            return 0;
+    }
+    return 1;
+}
+
+/* last step's winners of step `index`, as a bit set; 1, or -1 (not the interface), -2 (error) */
+static int
+remembered(PyObject *memory, Py_ssize_t index, unsigned long long *previous)
+{
+    *previous = 0;
+    PyObject *key = PyLong_FromSsize_t(index);
+    if (key == NULL)
+        return -2;
+    PyObject *before = PyDict_GetItemWithError(memory, key);
+    Py_DECREF(key);
+    if (before == NULL)
+        return PyErr_Occurred() ? -2 : 1;
+    if (!PyTuple_CheckExact(before))
+        return -1;
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(before); i++) {
+        long q;
+        if (!get_index(PyTuple_GET_ITEM(before, i), &q, MAX_PLAYERS))
+            return -1;
+        *previous |= 1ULL << q;
+    }
+    return 1;
+}
+
+/* hand the call over: -2, an error is set; -1, not the interface; 0, a value the fast path
+   does not handle */
+#define HAND_OVER(r)                                                                           \
+    do {                                                                                       \
+        int r_ = (r);                                                                          \
+        if (r_ == -2)                                                                          \
+            return NULL;                                                                       \
+        return r_ == -1 ? decline(ASSIGN, args, nargs) : fall_back(ASSIGN, args, nargs);       \
+    } while (0)
 
 static PyObject *
 k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
-    PyObject *heard = NULL; /* the state's broadcasts, once read (a new reference) */
-    PyObject *result = assign(args, nargs, &heard);
-    Py_XDECREF(heard);
+    struct heard_state h = {NULL, 0, 0};
+    PyObject *result = assign(args, nargs, &h);
+    Py_XDECREF(h.heard);
     return result;
 }
 
 static PyObject *
-assign(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
+assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
 {
-    if (nargs != 6)
-        return fall_back(ASSIGN, args, nargs);
-    PyObject *mates = args[1], *steps = args[2], *memory = args[3], *state = args[4];
+    if (nargs != 7)
+        return decline(ASSIGN, args, nargs);
+    PyObject *mates = args[1], *plan = args[2], *values = args[3], *memory = args[4];
+    PyObject *state = args[5], *robots = args[6];
     long me, players[MAX_PLAYERS];
-    if (!get_index(args[0], &me, MAX_PLAYERS) || !PyTuple_CheckExact(steps) ||
-        (memory != Py_None && !PyDict_CheckExact(memory)) ||
-        (!PyTuple_CheckExact(mates) && !PyList_CheckExact(mates)))
-        return fall_back(ASSIGN, args, nargs);
+    if (!get_index(args[0], &me, MAX_PLAYERS) || !PyTuple_Check(plan) || !PyTuple_Check(values) ||
+        (memory != Py_None && !PyDict_CheckExact(memory)) || !is_sequence(mates))
+        return decline(ASSIGN, args, nargs);
     Py_ssize_t team = PySequence_Fast_GET_SIZE(mates);
-    if (team >= MAX_PLAYERS)
-        return fall_back(ASSIGN, args, nargs);
+    Py_ssize_t count = PyTuple_GET_SIZE(plan);
+    if (team >= MAX_PLAYERS || count > MAX_STEPS ||
+        PyTuple_GET_SIZE(values) != VALUES_PER_STEP * count)
+        return decline(ASSIGN, args, nargs);
     PyObject **mate_items = PySequence_Fast_ITEMS(mates);
     unsigned long long free = 1ULL << me;
     for (Py_ssize_t i = 0; i < team; i++) {
         if (!get_index(mate_items[i], &players[i], MAX_PLAYERS))
-            return fall_back(ASSIGN, args, nargs);
+            return decline(ASSIGN, args, nargs);
         free |= 1ULL << players[i];
     }
-    Py_ssize_t count = PyTuple_GET_SIZE(steps);
-    if (count > MAX_STEPS)
-        return fall_back(ASSIGN, args, nargs);
-    long now = 0, memory_steps = 0;
     long written[MAX_STEPS]; /* the winner each keys step writes to memory, -1 for none */
     int writes[MAX_STEPS] = {0};
     PyObject *mine = NULL, *last = NULL;
     for (Py_ssize_t index = 0; index < count; index++) {
         if (!free)
             break;
-        PyObject *step = PyTuple_GET_ITEM(steps, index);
-        if (!PyTuple_CheckExact(step) || PyTuple_GET_SIZE(step) != 7)
-            return fall_back(ASSIGN, args, nargs);
+        PyObject *step = PyTuple_GET_ITEM(plan, index);
+        if (!PyTuple_Check(step) || PyTuple_GET_SIZE(step) != PLAN_FIELDS ||
+            !PyUnicode_CheckExact(PyTuple_GET_ITEM(step, 0)))
+            return decline(ASSIGN, args, nargs);
         PyObject *kind = PyTuple_GET_ITEM(step, 0), *role = PyTuple_GET_ITEM(step, 1);
-        PyObject *data = PyTuple_GET_ITEM(step, 2);
+        PyObject *const *value = &PyTuple_GET_ITEM(values, VALUES_PER_STEP * index);
         unsigned long long winners = 0;
-        if (kind == str_rest || (PyUnicode_CheckExact(kind) &&
-                                 PyUnicode_Compare(kind, str_rest) == 0)) {
+        if (same_word(kind, str_rest)) {
             last = role;
             if (mine == NULL && (free >> me & 1))
                 mine = role;
             free = 0;
             continue;
         }
-        if (kind == str_players || (PyUnicode_CheckExact(kind) &&
-                                    PyUnicode_Compare(kind, str_players) == 0)) {
-            if (!PyTuple_CheckExact(data))
-                return fall_back(ASSIGN, args, nargs);
-            for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(data); i++) {
+        if (same_word(kind, str_players)) {
+            PyObject *numbers = PyTuple_GET_ITEM(step, 2);
+            if (!PyTuple_CheckExact(numbers))
+                return decline(ASSIGN, args, nargs);
+            for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(numbers); i++) {
                 long q;
-                if (!get_index(PyTuple_GET_ITEM(data, i), &q, MAX_PLAYERS)) {
+                if (!get_index(PyTuple_GET_ITEM(numbers, i), &q, MAX_PLAYERS)) {
                     /* a number no robot has: never free (the reference filters it out too) */
-                    if (PyLong_CheckExact(PyTuple_GET_ITEM(data, i)))
+                    if (PyLong_CheckExact(PyTuple_GET_ITEM(numbers, i)))
                         continue;
-                    return fall_back(ASSIGN, args, nargs);
+                    return decline(ASSIGN, args, nargs);
                 }
                 winners |= free & (1ULL << q);
             }
         }
-        else if (kind == str_keys || (PyUnicode_CheckExact(kind) &&
-                                      PyUnicode_Compare(kind, str_keys) == 0)) {
-            /* one winner, ranked by a broadcast let, ("heard", name, mine), or by sensed
-               distances to a point, ("dist", point) */
+        else if (same_word(kind, str_keys)) {
+            /* one winner, ranked by a broadcast let (`heard` names it) or by sensed
+               distances to a point (`heard` is None) */
             double below, margin, keys[MAX_PLAYERS + 1];
             long want;
-            PyObject *margin_obj = PyTuple_GET_ITEM(step, 5);
-            if (!get_index(PyTuple_GET_ITEM(step, 3), &want, 2) || want != 1 ||
-                !PyTuple_CheckExact(data) || PyTuple_GET_SIZE(data) < 2 ||
-                !PyUnicode_CheckExact(PyTuple_GET_ITEM(data, 0)) ||
-                !PyFloat_CheckExact(PyTuple_GET_ITEM(step, 4)) || !PyFloat_CheckExact(margin_obj))
+            PyObject *name = PyTuple_GET_ITEM(step, 4), *fallback = PyTuple_GET_ITEM(step, 5);
+            if (!get_index(PyTuple_GET_ITEM(step, 3), &want, LONG_MAX) ||
+                (name != Py_None && !PyUnicode_CheckExact(name)) || !PyBool_Check(fallback) ||
+                get_float(value[1], &below) < 0 || get_float(value[2], &margin) < 0)
+                return decline(ASSIGN, args, nargs);
+            below = PyFloat_AS_DOUBLE(value[1]); /* (inf, or nan, the reference compares too) */
+            margin = PyFloat_AS_DOUBLE(value[2]);
+            if (want != 1)
                 return fall_back(ASSIGN, args, nargs);
-            below = PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(step, 4));
-            margin = PyFloat_AS_DOUBLE(margin_obj);
             Py_ssize_t ranked = 1 + team; /* keys[0] is mine, keys[1 + i] mate i's */
-            if (PyUnicode_Compare(PyTuple_GET_ITEM(data, 0), str_heard) == 0) {
-                if (PyTuple_GET_SIZE(data) != 3 || !PyFloat_CheckExact(PyTuple_GET_ITEM(data, 2)))
-                    return fall_back(ASSIGN, args, nargs);
-                keys[0] = PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(data, 2));
-                PyObject *name = PyTuple_GET_ITEM(data, 1);
-                if (*heard == NULL) {
-                    int ok = get_state(state, heard, &now, &memory_steps);
-                    if (ok < 0)
-                        return NULL;
-                    if (ok == 0)
-                        return fall_back(ASSIGN, args, nargs);
-                }
-                for (Py_ssize_t i = 0; i < team; i++) {
-                    PyObject *message;
-                    keys[1 + i] = Py_HUGE_VAL;
-                    if (!(free >> players[i] & 1))
-                        continue; /* (the reference does not read it) */
-                    int ok = fresh_message(*heard, mate_items[i], now, memory_steps, &message);
-                    if (ok < 0) {
-                        if (PyErr_Occurred())
-                            return NULL;
-                        return fall_back(ASSIGN, args, nargs);
-                    }
-                    if (message != NULL) {
-                        PyObject *value = PyDict_GetItemWithError(message, name);
-                        if (value == NULL && PyErr_Occurred())
-                            return NULL;
-                        if (value != NULL) {
-                            if (!PyFloat_CheckExact(value))
-                                return fall_back(ASSIGN, args, nargs);
-                            keys[1 + i] = PyFloat_AS_DOUBLE(value);
-                        }
-                    }
-                }
-            }
-            else if (PyUnicode_Compare(PyTuple_GET_ITEM(data, 0), str_dist) == 0) {
-                double px, py;
-                PyObject *robots = args[5];
-                if (PyTuple_GET_SIZE(data) != 2 ||
-                    !get_complex(PyTuple_GET_ITEM(data, 1), &px, &py) ||
-                    (!PyList_CheckExact(robots) && !PyTuple_CheckExact(robots)) ||
-                    !c_abs(px, py, &keys[0]))
-                    return fall_back(ASSIGN, args, nargs);
-                Py_ssize_t sensed = PySequence_Fast_GET_SIZE(robots);
-                PyObject **items = PySequence_Fast_ITEMS(robots);
-                if (sensed < team)
-                    ranked = 1 + sensed; /* the reference zips keys with the team */
-                for (Py_ssize_t i = 0; i + 1 < ranked; i++) {
-                    double rx, ry;
-                    if (!get_complex(items[i], &rx, &ry) || !c_abs(px - rx, py - ry, &keys[1 + i]))
-                        return fall_back(ASSIGN, args, nargs);
-                }
-            }
-            else {
-                return fall_back(ASSIGN, args, nargs);
-            }
-            /* last step's winners of this step, when it has a margin */
+            int ok = name != Py_None
+                         ? heard_keys(name, value[0], state, h, mate_items, players, team, free,
+                                      keys)
+                         : sensed_keys(value[0], robots, team, keys, &ranked);
+            if (ok <= 0)
+                HAND_OVER(ok);
             unsigned long long previous = 0;
             if (memory != Py_None && margin != 0.0) {
-                PyObject *key = PyLong_FromSsize_t(index);
-                if (key == NULL)
-                    return NULL;
-                PyObject *before = PyDict_GetItemWithError(memory, key);
-                Py_DECREF(key);
-                if (before == NULL && PyErr_Occurred())
-                    return NULL;
-                if (before != NULL) {
-                    if (!PyTuple_CheckExact(before))
-                        return fall_back(ASSIGN, args, nargs);
-                    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(before); i++) {
-                        long q;
-                        if (!get_index(PyTuple_GET_ITEM(before, i), &q, MAX_PLAYERS))
-                            return fall_back(ASSIGN, args, nargs);
-                        previous |= 1ULL << q;
-                    }
-                }
+                ok = remembered(memory, index, &previous);
+                if (ok <= 0)
+                    HAND_OVER(ok);
             }
             /* the free robot with the lowest key below `below`, last step's winners getting
                `margin` off, ties to the lower number; whether a free teammate's key is known */
@@ -540,7 +632,7 @@ assign(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
                     }
                 }
             }
-            if (!known && PyTuple_GET_ITEM(step, 6) != Py_None)
+            if (!known && fallback == Py_True)
                 return fall_back(ASSIGN, args, nargs); /* decided by what I sense */
             if (best_q >= 0)
                 winners = 1ULL << best_q;
@@ -549,8 +641,11 @@ assign(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
                 written[index] = best_q;
             }
         }
-        else {
+        else if (same_word(kind, str_optimal)) {
             return fall_back(ASSIGN, args, nargs);
+        }
+        else {
+            return decline(ASSIGN, args, nargs);
         }
         last = role;
         if (mine == NULL && (winners >> me & 1))
@@ -578,6 +673,17 @@ assign(PyObject *const *args, Py_ssize_t nargs, PyObject **heard)
     return PyLong_FromLong(0);
 }
 
+/* set_strict(flag): whether an input without a kernel's interface is an error */
+static PyObject *
+k_set_strict(PyObject *self, PyObject *flag)
+{
+    int on = PyObject_IsTrue(flag);
+    if (on < 0)
+        return NULL;
+    strict = on;
+    Py_RETURN_NONE;
+}
+
 /* register(name, function): the Python reference to hand the inputs a fast path does not
    handle to */
 static PyObject *
@@ -599,19 +705,22 @@ k_register(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 
 static PyMethodDef methods[] = {
     {"clearance", (PyCFunction)(void (*)(void))k_clearance, METH_FASTCALL,
-     "clearance(v, robots, start, radius, cap): vocabulary._clearance, natively."},
+     "clearance(v, robots, start, radius, cap): vocabulary.costs._clearance, natively."},
     {"t_align", (PyCFunction)(void (*)(void))k_t_align, METH_FASTCALL,
-     "t_align(v, then, heading, turn_rate): compiler._t_align, natively."},
+     "t_align(v, then, heading, turn_rate): vocabulary.costs._t_align, natively."},
     {"cell", (PyCFunction)(void (*)(void))k_cell, METH_FASTCALL,
-     "cell(point, attack, half_length, half_width): vocabulary._cell, natively."},
+     "cell(point, attack, half_length, half_width): vocabulary.geometry._cell, natively."},
     {"avoid", (PyCFunction)(void (*)(void))k_avoid, METH_FASTCALL,
-     "avoid(robots, sphere, safety, radius): vocabulary._avoid, natively."},
+     "avoid(robots, sphere, safety, radius): vocabulary.schemas._avoid, natively."},
     {"heard", (PyCFunction)(void (*)(void))k_heard, METH_FASTCALL,
-     "heard(state, player, name): compiler._heard, natively."},
+     "heard(state, player, name): runtime.auction._heard, natively."},
     {"listen", (PyCFunction)(void (*)(void))k_listen, METH_FASTCALL,
-     "listen(state, percept, inbox): compiler._listen, natively."},
+     "listen(state, percept, inbox): runtime.auction._listen, natively."},
     {"assign", (PyCFunction)(void (*)(void))k_assign, METH_FASTCALL,
-     "assign(me, mates, steps, memory, state, robots): compiler._assign, natively."},
+     "assign(me, mates, plan, values, memory, state, robots): runtime.auction._assign, "
+     "natively."},
+    {"set_strict", (PyCFunction)k_set_strict, METH_O,
+     "set_strict(flag): whether an input without a kernel's interface is an error."},
     {"register", (PyCFunction)(void (*)(void))k_register, METH_FASTCALL,
      "register(name, function): the Python reference for inputs a fast path does not handle."},
     {NULL, NULL, 0, NULL},
@@ -627,13 +736,13 @@ PyMODINIT_FUNC
 PyInit__kernels(void)
 {
     str_heard = PyUnicode_InternFromString("heard");
-    str_dist = PyUnicode_InternFromString("dist");
+    str_optimal = PyUnicode_InternFromString("optimal");
     str_step = PyUnicode_InternFromString("step");
     str_memory_steps = PyUnicode_InternFromString("memory_steps");
     str_players = PyUnicode_InternFromString("players");
     str_keys = PyUnicode_InternFromString("keys");
     str_rest = PyUnicode_InternFromString("rest");
-    if (!str_heard || !str_dist || !str_step || !str_memory_steps || !str_players || !str_keys ||
+    if (!str_heard || !str_optimal || !str_step || !str_memory_steps || !str_players || !str_keys ||
         !str_rest)
         return NULL;
     return PyModule_Create(&module);

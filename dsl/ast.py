@@ -2,6 +2,7 @@
 
 The AST is the contract between the parser, the checker, the compiler and the docs; a second
 backend reads the same nodes. `unparse` prints a node back as source the parser reads again.
+The strategy around the formulas (roles, behaviours, assign steps) is `dsl/strategy.py`.
 """
 
 from __future__ import annotations
@@ -33,6 +34,11 @@ class Span:
 @dataclass(frozen=True, slots=True)
 class Node:
     span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Invalid(Node):
+    """Text that did not parse (its TP100 is reported): the checker gives it no type."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,6 +128,8 @@ def unparse(node: Node) -> str:
 
 
 def _unparse(node: Node, outer: int) -> str:
+    if isinstance(node, Invalid):
+        raise ValueError("an invalid formula has no source")
     if isinstance(node, Number):
         text = repr(node.value)
         return text if node.value >= 0 else f"({text})"

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from .diagnostics import RULES
-from .vocabulary import FUNCTIONS, VALUES
+from .vocabulary import FUNCTIONS, SUBJECTS, VALUES, Function
 
 
 def vocabulary_markdown() -> str:
@@ -19,7 +19,7 @@ def vocabulary_markdown() -> str:
         "# Vocabulary",
         "",
         "Every built-in name and function of the strategy language. Generated from",
-        "`dsl/vocabulary.py` by `python -m teamplay.dsl.docgen`; do not edit by hand.",
+        "`dsl/vocabulary/` by `python -m teamplay.dsl.docgen`; do not edit by hand.",
         "",
         "Types: `number`, `vector` (egocentric, global orientation, metres), `boolean`, `robots`",
         "(a set: `teammates` or `opponents`), `robot` (one robot of a set inside an aggregate,",
@@ -39,31 +39,40 @@ def vocabulary_markdown() -> str:
         "Arguments with a default may be left out or given by keyword (`name=value`).",
         "An argument marked *per robot* is evaluated once for each robot of the set, with",
         "`it` standing for that robot.",
-        "",
-        "| call | returns | unit | meaning |",
-        "|---|---|---|---|",
     ]
-    for f in FUNCTIONS.values():
-        if f.variadic:
-            signature = f"{f.name}(x, y, ...)"
-        else:
-            parts = []
-            for p in f.params:
-                text = f"{p.name}: {p.type}"
-                if not p.required:
-                    text += f" = {p.default}"
-                if p.per_robot:
-                    text += " *per robot*"
-                parts.append(text)
-            signature = f"{f.name}({', '.join(parts)})"
-        returns = "as the per-robot value" if f.returns == "same" else f.returns
-        unit = {
-            "same": "as its first argument",
-            "per_robot": "as the per-robot value",
-            None: "—",
-        }.get(f.unit, f.unit)
-        lines.append(f"| `{signature}` | {returns} | {unit} | {f.doc} |")
+    assert {f.subject for f in FUNCTIONS.values()} == set(SUBJECTS)
+    for subject in SUBJECTS:
+        lines += [
+            "",
+            f"### {subject}",
+            "",
+            "| call | returns | unit | meaning |",
+            "|---|---|---|---|",
+        ]
+        lines += [_row(f) for f in FUNCTIONS.values() if f.subject == subject]
     return "\n".join(lines) + "\n"
+
+
+def _row(f: Function) -> str:
+    if f.variadic:
+        signature = f"{f.name}(x, y, ...)"
+    else:
+        parts = []
+        for p in f.params:
+            text = f"{p.name}: {p.type}"
+            if not p.required:
+                text += f" = {p.default}"
+            if p.per_robot:
+                text += " *per robot*"
+            parts.append(text)
+        signature = f"{f.name}({', '.join(parts)})"
+    returns = "as the per-robot value" if f.returns == "same" else f.returns
+    unit = {
+        "same": "as its first argument",
+        "per_robot": "as the per-robot value",
+        None: "—",
+    }.get(f.unit, f.unit)
+    return f"| `{signature}` | {returns} | {unit} | {f.doc} |"
 
 
 def lint_rules_markdown() -> str:

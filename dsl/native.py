@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import sys
 
-from teamplay.engine.native import load
+from teamplay.engine.native import load, strict
 
 _kernels = load("teamplay.dsl._kernels") if sys.version_info < (3, 14) else None
 
 ACTIVE = _kernels is not None
+
+__all__ = ["ACTIVE", "native", "strict"]
 
 
 def native(name: str, reference):

@@ -13,6 +13,7 @@ from lark.exceptions import (
     UnexpectedToken,
     VisitError,
 )
+from lark.lexer import PatternStr
 
 from . import ast
 from .ast import Span
@@ -22,6 +23,17 @@ MAX_NESTING = 40  # brackets deep; LALR itself is iterative, the AST passes are 
 
 _GRAMMAR = resources.files(__package__).joinpath("grammar.lark").read_text(encoding="utf-8")
 _PARSER = Lark(_GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+
+# The words of the grammar (`if`, `and`, `true`, ...), and `it`, the robot an aggregate looks at:
+# none of them can name a param or a let.
+KEYWORDS = frozenset(
+    {
+        t.pattern.value
+        for t in _PARSER.terminals
+        if isinstance(t.pattern, PatternStr) and t.pattern.value.isalpha()
+    }
+    | {"it"}
+)
 
 _TERMINAL_WORDS = {
     "NAME": "a name",

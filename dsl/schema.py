@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from teamplay.learn.qlambda import Settings
 
-from .loader import (
+from .load.fields import (
     ASSIGN_KEYS,
     BEHAVIOUR_KEYS,
     FEATURE_KEYS,

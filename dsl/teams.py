@@ -1,17 +1,15 @@
-"""From a file name or a shipped team's name to a playable team: load → check → compile."""
+"""Team files by name: the shipped strategies, and specs such as `market-ql-grid=MODEL.npz`."""
 
 from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
 
-from teamplay.util.errors import Place, StrategyError, TeamplayError
+from teamplay.util.errors import Place, TeamplayError
 from teamplay.util.names import did_you_mean
 
-from .checker import Checked, check
-from .compiler import CompiledTeam, compile_strategy
-from .diagnostics import ERROR, render
-from .loader import load_strategy
+from .pipeline import compile_file
+from .runtime.team import CompiledTeam
 
 
 def strategies_folder() -> Path:
@@ -39,35 +37,6 @@ def find_strategy(spec: str) -> Path:
     raise TeamplayError(
         f"no strategy file or shipped team named {spec!r}{hint} (shipped: {', '.join(shipped)})"
     )
-
-
-def check_file(path: str | Path, team_size: int = 5) -> Checked:
-    """Load and check; the result holds every diagnostic, sorted by position."""
-    strategy, diagnostics = load_strategy(path)
-    if any(d.code == "TP001" for d in diagnostics):
-        return Checked(strategy, sorted(diagnostics, key=lambda d: d.sort_key()))
-    checked = check(strategy, team_size)
-    checked.diagnostics[:0] = diagnostics
-    checked.diagnostics.sort(key=lambda d: d.sort_key())
-    return checked
-
-
-def compile_file(
-    path: str | Path, team_size: int = 5, model: str | Path | None = None
-) -> CompiledTeam:
-    """Load, check and compile a strategy file; errors raise `StrategyError`.
-
-    `model`: for a team with a `learn` step, the trained model to play with instead of the
-    one its file names."""
-    checked = check_file(path, team_size)
-    errors = [d for d in checked.diagnostics if d.severity == ERROR]
-    if errors:
-        rendered = "\n".join(render(d, checked.strategy.sources) for d in errors)
-        count = "1 error" if len(errors) == 1 else f"{len(errors)} errors"
-        raise StrategyError(
-            f"{path}: {count} (listed below; `teamplay lint {path}` shows warnings too)", rendered
-        )
-    return compile_strategy(checked, model)
 
 
 def split_spec(spec: str) -> tuple[str, str | None]:

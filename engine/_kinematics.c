@@ -4,7 +4,9 @@
    power does it, the C library's pow of |a|; the distance moved with Python's own math.hypot,
    which is not the C library's), so the two give the same bits; tests/engine/test_physics.py
    compares them. When an input is not a finite float it changes nothing and returns False,
-   and World runs its own code.
+   and World runs its own code. Inputs without the interface it takes (the lists, the Motion
+   tuple of constants) are left to World too, or, after set_strict(True)
+   (TEAMPLAY_NATIVE_STRICT=1), are an error.
 
    Built as an optional extension: without a C compiler World always runs its own. */
 
@@ -22,6 +24,20 @@ get_float(PyObject *o, double *out)
 }
 
 static PyObject *math_hypot; /* Python's own hypot, which is not the C library's */
+static int strict = 0;
+
+/* inputs without the interface: World's own code takes them, or, when strict, an error */
+static PyObject *
+decline(void)
+{
+    if (strict) {
+        PyErr_SetString(PyExc_RuntimeError,
+                        "teamplay native kinematics declined its inputs: they do not have the "
+                        "interface it takes (TEAMPLAY_NATIVE_STRICT is set)");
+        return NULL;
+    }
+    Py_RETURN_FALSE;
+}
 
 #define MAX_ROBOTS 64
 
@@ -53,20 +69,28 @@ static PyObject *
 k_move_robots(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     if (nargs != 10)
-        Py_RETURN_FALSE;
+        return decline();
     PyObject *xs = args[0], *ys = args[1], *hs = args[2], *moved = args[3];
     PyObject *velocity = args[4], *handles = args[5], *constants = args[8];
     PyObject *set_velocity = args[9];
-    if (!PyList_CheckExact(xs) || !PyList_CheckExact(velocity) || !PyList_CheckExact(handles) ||
-        !PyList_CheckExact(moved) || !PyTuple_CheckExact(constants) ||
+    /* the interface: lists of the world's state, and the Motion named tuple of constants */
+    if (!PyList_CheckExact(xs) || !PyList_CheckExact(ys) || !PyList_CheckExact(hs) ||
+        !PyList_CheckExact(velocity) || !PyList_CheckExact(handles) ||
+        !PyList_CheckExact(moved) || !PyList_CheckExact(args[6]) ||
+        !PyList_CheckExact(args[7]) || !PyTuple_Check(constants) ||
         PyTuple_GET_SIZE(constants) != 10)
-        Py_RETURN_FALSE;
+        return decline();
     Py_ssize_t count = PyList_GET_SIZE(xs);
     double x[MAX_ROBOTS], y[MAX_ROBOTS], h[MAX_ROBOTS], want[MAX_ROBOTS], speed[MAX_ROBOTS];
     double c[10];
     if (count > MAX_ROBOTS || PyList_GET_SIZE(moved) < count ||
-        PyList_GET_SIZE(velocity) < count || PyList_GET_SIZE(handles) < count ||
-        !list_floats(xs, count, x) || !list_floats(ys, count, y) || !list_floats(hs, count, h) ||
+        PyList_GET_SIZE(velocity) < count || PyList_GET_SIZE(handles) < count)
+        return decline();
+    for (int k = 0; k < 10; k++)
+        if (!PyFloat_CheckExact(PyTuple_GET_ITEM(constants, k)))
+            return decline();
+    /* the values: finite floats, or World's own code runs */
+    if (!list_floats(xs, count, x) || !list_floats(ys, count, y) || !list_floats(hs, count, h) ||
         !list_floats(args[6], count, want) || !list_floats(args[7], count, speed))
         Py_RETURN_FALSE;
     for (int k = 0; k < 10; k++)
@@ -75,8 +99,9 @@ k_move_robots(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     for (Py_ssize_t i = 0; i < count; i++) {
         PyObject *v = PyList_GET_ITEM(velocity, i);
         double vx, vy;
-        if (!PyTuple_CheckExact(v) || PyTuple_GET_SIZE(v) != 2 ||
-            !get_float(PyTuple_GET_ITEM(v, 0), &vx) || !get_float(PyTuple_GET_ITEM(v, 1), &vy))
+        if (!PyTuple_CheckExact(v) || PyTuple_GET_SIZE(v) != 2)
+            return decline();
+        if (!get_float(PyTuple_GET_ITEM(v, 0), &vx) || !get_float(PyTuple_GET_ITEM(v, 1), &vy))
             Py_RETURN_FALSE;
     }
     const double dt = c[0], max_turn = c[1], step_length = c[2], x_limit = c[3], y_limit = c[4];
@@ -173,7 +198,20 @@ k_move_robots(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     Py_RETURN_TRUE;
 }
 
+/* set_strict(flag): whether inputs without the interface are an error */
+static PyObject *
+k_set_strict(PyObject *self, PyObject *flag)
+{
+    int on = PyObject_IsTrue(flag);
+    if (on < 0)
+        return NULL;
+    strict = on;
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
+    {"set_strict", (PyCFunction)k_set_strict, METH_O,
+     "set_strict(flag): whether inputs without the interface are an error."},
     {"move_robots", (PyCFunction)(void (*)(void))k_move_robots, METH_FASTCALL,
      "move_robots(xs, ys, hs, moved, velocity, handles, headings, speeds, constants, "
      "set_velocity): World.move_robots, natively; False when it leaves the step to World."},

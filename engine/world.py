@@ -10,6 +10,7 @@ elastically off walls and corners and braking linearly. See docs/engine.md for e
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import pymunk
 
@@ -65,6 +66,21 @@ def _fallback_set_position(body: pymunk.Body, p: tuple[float, float]) -> None:  
     body.position = p
 
 
+class Motion(NamedTuple):
+    """The constants of `World.move_robots`, as the native kinematics takes them."""
+
+    dt: float
+    max_turn: float  # the largest turn in one step
+    step_length: float  # the distance a robot at full speed covers in one step
+    x_limit: float  # the farthest a robot's centre goes from the long axis, and the short one
+    y_limit: float
+    min_gap2: float  # the squared distance two robots' centres keep
+    corner_gap2: float  # and a robot's centre from a corner circle's centre
+    corner_x: float  # the corner circle in the first quadrant
+    corner_y: float
+    window: float  # robots farther apart in x than this cannot overlap (a cheap first test)
+
+
 _bodies = _Bodies()
 _kinematics = load("teamplay.engine._kinematics")
 _move_robots = None if _kinematics is None else _kinematics.move_robots
@@ -116,18 +132,20 @@ class World:
         # crowding window: a robot whose x is farther than this from mine cannot overlap my new
         # spot (the margin keeps the cheap test on the safe side of the exact one's rounding)
         dt = rules.step
-        self._motion = tuple(
-            float(c)
-            for c in (
-                dt,
-                rules.robot_turn_rate * dt,
-                rules.robot_speed * dt,
-                self._x_limit,
-                self._y_limit,
-                (2 * rules.robot_radius) ** 2,
-                (rules.corner_radius + rules.robot_radius) ** 2,
-                *self._corner,
-                2 * rules.robot_radius * (1.0 + 1e-6) + 1e-12,
+        self._motion = Motion(
+            *(
+                float(c)
+                for c in (
+                    dt,
+                    rules.robot_turn_rate * dt,
+                    rules.robot_speed * dt,
+                    self._x_limit,
+                    self._y_limit,
+                    (2 * rules.robot_radius) ** 2,
+                    (rules.corner_radius + rules.robot_radius) ** 2,
+                    *self._corner,
+                    2 * rules.robot_radius * (1.0 + 1e-6) + 1e-12,
+                )
             )
         )
 

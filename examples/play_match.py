@@ -8,7 +8,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from teamplay.dsl.teams import compile_file, find_strategy
+from teamplay.dsl.pipeline import compile_file
+from teamplay.dsl.teams import find_strategy
 from teamplay.engine.match import Match
 from teamplay.engine.replay import ReplayWriter
 from teamplay.engine.rules import Rules

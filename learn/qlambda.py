@@ -18,7 +18,7 @@ import math
 import zipfile
 import zlib
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from itertools import repeat
 from pathlib import Path
 from typing import Any
@@ -563,78 +563,3 @@ class Agent:
             self._trace = trace
         else:
             self._index, self._trace = self._index[keep], trace[keep]
-
-
-@dataclass
-class ChainWorld:
-    """A test problem with a known answer: states 0..n-1, `left`/`right`, reward 1 at the end.
-
-    Used by the tests; small enough to learn in a few hundred episodes.
-    """
-
-    length: int = 6
-    slip: float = 0.0
-    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
-
-    def step(self, state: int, action: int) -> tuple[int | None, float]:
-        move = 1 if action == 1 else -1
-        if self.slip and self.rng.random() < self.slip:
-            move = -move
-        nxt = min(max(state + move, 0), self.length - 1)
-        if nxt == self.length - 1:
-            return None, 1.0
-        return nxt, 0.0
-
-
-class RobotLearner:
-    """A `learn` assignment step as one robot runs it: when to decide, what it earns, its role.
-
-    Robots of a team share the learner's weights; each has its own agent (traces). A decision
-    is due every `every_steps`, at once when the robot comes back to the step (it was the
-    attacker, say) or starts a new episode. A goal ends the episode of every robot whose episode
-    is open, with `goal_for` or `goal_against` as the last reward; `shaping` is added at each
-    decision.
-    """
-
-    __slots__ = (
-        "agent",
-        "actions",
-        "every_steps",
-        "goal_for",
-        "goal_against",
-        "role",
-        "_last",
-        "_seen",
-    )
-
-    def __init__(
-        self,
-        agent: Agent,
-        actions: Sequence[int],
-        every_steps: int,
-        goal_for: float,
-        goal_against: float,
-    ):
-        self.agent = agent
-        self.actions = tuple(actions)  # action index -> role index
-        self.every_steps = max(1, every_steps)
-        self.goal_for = goal_for
-        self.goal_against = goal_against
-        self.role = self.actions[0]
-        self._last = -(10**9)  # the step of the last decision
-        self._seen = -(10**9)  # the last step this robot was covered by the learn step
-
-    def goal(self, just_scored: int) -> None:
-        if self.agent.active:
-            self.agent.step(self.goal_for if just_scored > 0 else self.goal_against, None)
-
-    def due(self, step: int) -> bool:
-        seen, self._seen = self._seen, step
-        return seen != step - 1 or step - self._last >= self.every_steps or not self.agent.active
-
-    def decide(self, step: int, state: tuple, shaping: float) -> int:
-        self._last = step
-        agent = self.agent
-        action = agent.step(shaping, state) if agent.active else agent.start(state)
-        self.role = self.actions[action]
-        return self.role

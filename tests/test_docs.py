@@ -34,7 +34,7 @@ def test_every_rule_and_name_is_on_its_page():
 def test_language_reference_mentions_every_section():
     import re
 
-    from teamplay.dsl.loader import (
+    from teamplay.dsl.load.fields import (
         ASSIGN_KEYS,
         BEHAVIOUR_KEYS,
         FEATURE_KEYS,
@@ -64,7 +64,7 @@ def _yaml_blocks(text: str) -> list[str]:
 
 
 def test_every_complete_team_in_the_docs_lints_clean_and_plays(tmp_path):
-    from teamplay.dsl.teams import check_file, compile_file
+    from teamplay.dsl.pipeline import check_file, compile_file
     from teamplay.engine.match import Match
     from teamplay.engine.rules import Rules
 

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 
+from teamplay.dsl.pipeline import check_file, compile_file
 from teamplay.dsl.schema import SCHEMA
-from teamplay.dsl.teams import check_file, compile_file, shipped_teams
+from teamplay.dsl.teams import shipped_teams
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from teamplay.dsl.teams import compile_file, shipped_teams
+from teamplay.dsl.pipeline import compile_file
+from teamplay.dsl.teams import shipped_teams
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Fault, Rules
 

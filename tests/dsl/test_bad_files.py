@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from teamplay.cli.main import main
-from teamplay.dsl.teams import check_file
+from teamplay.dsl.pipeline import check_file
 
 BAD = {
     "empty": b"",

@@ -1,19 +1,13 @@
-"""The checker's verdicts on small files, and the assignment runtime on known answers."""
+"""The checker's verdicts on small files, and compiled formulas on known answers."""
 
 from __future__ import annotations
 
-import math
 import random
 
 import pytest
 
-from teamplay.dsl.compiler import (
-    _assign,
-    _optimal,
-    let_function,
-)
-from teamplay.dsl.teams import check_file, compile_file
-from teamplay.dsl.vocabulary import RUNTIME
+from teamplay.dsl.pipeline import check_file, compile_file
+from teamplay.dsl.runtime.team import let_function
 from teamplay.engine.protocol import Percept
 from teamplay.engine.rules import Rules
 
@@ -82,76 +76,6 @@ def test_assignment_steps_are_checked(tmp_path, assign, code):
         + "  - s: {rest: true}\n"
     )
     assert code in [c for c, _ in _codes(tmp_path, text)]
-
-
-def test_greedy_assignment_with_counts_thresholds_and_ties():
-    """Player 0 is the goalie; then the two lowest keys below 3.0; then everyone else."""
-    key_of = {0: 5.0, 1: 1.0, 2: 1.0, 3: 9.0, 4: 0.5}
-    roles = {}
-    for me in range(5):
-        mates = tuple(q for q in range(5) if q != me)
-        keys = [key_of[q] for q in (me, *mates)]
-        steps = (
-            ("players", 0, (0,), 10**6, math.inf, 0.0, None),
-            ("keys", 1, keys, 2, 3.0, 0.0, None),
-            ("rest", 2, None, 10**6, math.inf, 0.0, None),
-        )
-        roles[me] = _assign(me, mates, steps)
-    # 4 (0.5) and 1 (1.0) win; 2 ties with 1 at 1.0 and loses to the lower number
-    assert roles == {0: 0, 1: 1, 2: 2, 3: 2, 4: 1}
-
-
-def test_hysteresis_keeps_the_last_winner_until_beaten_by_the_margin():
-    memory: dict = {}
-
-    def winner(my_key, mate_key, margin):
-        step = (
-            ("keys", 0, [my_key, mate_key], 1, math.inf, margin, None),
-            ("rest", 1, None, 10**6, math.inf, 0.0, None),
-        )
-        return _assign(0, (1,), step, memory) == 0
-
-    assert winner(1.0, 2.0, 0.5)  # I win outright
-    assert winner(1.3, 1.0, 0.5)  # a better rival, but not by more than the margin
-    assert not winner(1.6, 1.0, 0.5)  # beaten by more than the margin: it changes hands
-    assert not winner(1.3, 1.0, 0.5)  # and now the rival has the bonus
-
-
-def test_unheard_teammates_cannot_win_and_total_silence_falls_back_on_sensing():
-    inf = math.inf
-
-    def step(keys, fallback):
-        return (
-            ("keys", 0, keys, 1, inf, 0.0, fallback),
-            ("rest", 1, None, 10**6, inf, 0.0, None),
-        )
-
-    # teammate 1 is silent (maybe failed); teammate 2 bids less than me: 2 wins
-    assert _assign(0, (1, 2), step([3.0, inf, 2.0], [0.1, 0.5, 0.9])) == 1
-    assert _assign(0, (1, 2), step([3.0, inf, inf], [0.1, 0.5, 0.9])) == 0  # fallback: closest
-    assert _assign(0, (1, 2), step([3.0, inf, inf], [0.9, 0.5, 0.1])) == 1
-
-
-def test_optimal_assignment_maximises_team_profit_not_greedy_choice():
-    # the paper's Fig. 2 idea: robot 0 is cheapest for both roles, but giving it the role it is
-    # much better at and the other role to robot 1 costs less in all
-    costs = [
-        [1.0, 1.2, 9.0],  # attacker: robots 0, 1, 2
-        [2.0, 9.0, 2.5],
-    ]  # defender
-    chosen = _optimal((10, 20), costs, (0, 1, 2), {0, 1, 2})
-    assert chosen == {1: 10, 0: 20}  # total 1.2 + 2.0 = 3.2 < greedy 1.0 + 2.5 = 3.5
-
-
-def test_free_direction_steers_around_a_robot_in_the_way():
-    free = RUNTIME["free_direction"]
-    target = complex(1.0, 0.0)
-    assert free(target, [], 0.3, 0.14, 0.06) == target
-    blocked = free(target, [complex(0.2, 0.0)], 0.3, 0.14, 0.06)
-    assert abs(blocked) == pytest.approx(1.0)
-    assert abs(math.atan2(blocked.imag, blocked.real)) == pytest.approx(math.asin(0.14 / 0.2))
-    behind = free(target, [complex(-0.2, 0.0)], 0.3, 0.14, 0.06)
-    assert behind == target  # a robot behind me does not block
 
 
 def _percept(rng):

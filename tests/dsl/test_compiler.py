@@ -8,8 +8,8 @@ import random
 
 import pytest
 
-from teamplay.dsl.compiler import let_function
-from teamplay.dsl.teams import compile_file
+from teamplay.dsl.pipeline import compile_file
+from teamplay.dsl.runtime.team import let_function
 from teamplay.engine.match import Match
 from teamplay.engine.protocol import Percept
 from teamplay.engine.rules import Rules
@@ -222,12 +222,13 @@ def test_user_text_never_runs(formula, code, tmp_path, monkeypatch):
 def test_a_failing_formula_names_its_file_and_line(tmp_path, monkeypatch):
     """Every built-in is total (nan, not an exception), so a failure here is a built-in bug;
     one is simulated to check that the report names the strategy file, line and step."""
-    from teamplay.dsl import compiler
+    from teamplay.dsl import compile as compiler
 
     def broken_sqrt(x):
         raise ArithmeticError("simulated fault in a built-in")
 
-    monkeypatch.setitem(compiler._NAMESPACE, "F_sqrt", broken_sqrt)
+    real = compiler.namespace
+    monkeypatch.setattr(compiler, "namespace", lambda: {**real(), "F_sqrt": broken_sqrt})
     path = tmp_path / "fails.yaml"
     path.write_text(
         "team: Fails\nlet:\n  late: time > 1\n"

@@ -16,12 +16,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from teamplay.dsl import compiler, native, vocabulary
+from teamplay.dsl import native
+from teamplay.dsl.runtime import auction
+from teamplay.dsl.runtime.state import RobotState
+from teamplay.dsl.vocabulary import costs, geometry, schemas
 
-pytestmark = pytest.mark.skipif(
-    not native.ACTIVE, reason="teamplay was installed without its native kernels (no C compiler)"
-)
 KERNELS = native._kernels
+
+
+def test_the_native_kernels_are_built():
+    """`make test` installs teamplay with a C compiler: the kernels must be there, not skipped."""
+    assert native.ACTIVE, "teamplay was installed without its native kernels (no C compiler?)"
 
 
 def _outcome(fn, *args):
@@ -57,7 +62,7 @@ _NUMBER = st.one_of(st.sampled_from([0.06, 2.74, 0.3, 0.13, 1.0, 0.0]), st.float
 @settings(max_examples=600, deadline=None)
 @given(v=_POINT, robots=_ROBOTS, start=st.one_of(st.just(0j), _POINT), radius=_NUMBER, cap=_NUMBER)
 def test_clearance_is_its_reference(v, robots, start, radius, cap):
-    _same("clearance", vocabulary._clearance, v, robots, start, radius, cap)
+    _same("clearance", costs._clearance, v, robots, start, radius, cap)
 
 
 @settings(max_examples=400, deadline=None)
@@ -68,7 +73,7 @@ def test_clearance_is_its_reference(v, robots, start, radius, cap):
     rate=st.one_of(st.just(2 * math.pi), _NUMBER),
 )
 def test_t_align_is_its_reference(v, then, heading, rate):
-    _same("t_align", compiler._t_align, v, then, heading, rate)
+    _same("t_align", costs._t_align, v, then, heading, rate)
 
 
 @settings(max_examples=400, deadline=None)
@@ -79,14 +84,14 @@ def test_t_align_is_its_reference(v, then, heading, rate):
     half_width=st.one_of(st.just(0.7625), _NUMBER),
 )
 def test_cell_is_its_reference(point, attack, half_length, half_width):
-    _same("cell", vocabulary._cell, point, attack, half_length, half_width)
+    _same("cell", geometry._cell, point, attack, half_length, half_width)
 
 
 @settings(max_examples=600, deadline=None)
 @given(robots=_ROBOTS, sphere=_NUMBER, safety=_NUMBER, radius=_NUMBER)
 def test_avoid_is_its_reference(robots, sphere, safety, radius):
-    _same("avoid", vocabulary._avoid, robots, sphere, safety, radius)
-    _same("avoid", vocabulary._avoid, robots, 0.3, 0.13, 0.06)
+    _same("avoid", schemas._avoid, robots, sphere, safety, radius)
+    _same("avoid", schemas._avoid, robots, 0.3, 0.13, 0.06)
 
 
 # ------------------------------------------------------------------ the auction
@@ -96,45 +101,55 @@ _MESSAGE = st.dictionaries(st.sampled_from(["c", "d"]), _KEY, max_size=2)
 _HEARD = st.dictionaries(
     st.integers(0, 5), st.tuples(st.integers(90, 100), _MESSAGE), max_size=5
 )  # player -> (step heard, message); the state's step is 100 and its memory 5 steps
+_LET = st.sampled_from(["c", "d"])
 _STEP = st.one_of(
-    st.tuples(
+    st.builds(
+        auction.PlanStep,
         st.just("players"),
         st.integers(0, 3),
         st.lists(st.integers(-1, 6), max_size=3).map(tuple),
-        st.just(1000000),
-        st.just(math.inf),
-        st.just(0.0),
-        st.none(),
     ),
-    st.tuples(
+    st.builds(
+        auction.PlanStep,
         st.just("keys"),
         st.integers(0, 3),
-        st.one_of(
-            st.tuples(st.just("heard"), st.sampled_from(["c", "d"]), _KEY),
-            st.tuples(st.just("dist"), _POINT),
-            st.lists(st.floats(0, 3), min_size=5, max_size=5),  # a key list: the reference's
-        ),
-        st.sampled_from([1, 1, 1, 2]),
-        st.one_of(st.just(math.inf), st.floats(-1, 3)),
-        st.sampled_from([0.0, 0.3, 0.05]),
-        st.one_of(st.none(), st.tuples(st.just("dist"), _POINT)),
+        count=st.sampled_from([1, 1, 1, 2]),
+        heard=st.one_of(st.none(), _LET),
+        fallback=st.booleans(),
     ),
-    st.tuples(
-        st.just("rest"),
-        st.sampled_from([-1, 2]),
-        st.none(),
-        st.just(1000000),
-        st.just(math.inf),
-        st.just(0.0),
-        st.none(),
+    st.builds(auction.PlanStep, st.just("rest"), st.sampled_from([-1, 2])),
+    st.builds(
+        auction.PlanStep,
+        st.just("optimal"),
+        roles=st.just((0, 1)),
+        costs=st.tuples(_LET, _LET),
     ),
 )
+
+
+@st.composite
+def _plans(draw):
+    """A plan and, for each step, values of the kinds compiled code passes: my key (a
+    broadcast value, or a point), below, margin, and a fallback point."""
+    plan = tuple(draw(st.lists(_STEP, min_size=1, max_size=4)))
+    values: list = []
+    for step in plan:
+        if step.kind == "keys":
+            key = draw(_KEY) if step.heard is not None else draw(_POINT)
+            below = draw(st.one_of(st.just(math.inf), st.floats(-1, 3)))
+            margin = draw(st.sampled_from([0.0, 0.3, 0.05]))
+            values += [key, below, margin, draw(_POINT) if step.fallback else None]
+        elif step.kind == "optimal":
+            values += [(draw(_KEY), draw(_KEY)), math.inf, 0.0, None]
+        else:
+            values += [None, math.inf, 0.0, None]
+    return plan, tuple(values)
 
 
 @settings(max_examples=800, deadline=None)
 @given(
     me=st.integers(0, 4),
-    steps=st.lists(_STEP, min_size=1, max_size=4).map(tuple),
+    plan_values=_plans(),
     heard=_HEARD,
     remembered=st.one_of(
         st.none(),
@@ -142,28 +157,44 @@ _STEP = st.one_of(
     ),
     robots=st.lists(_POINT, min_size=3, max_size=4),
 )
-def test_the_auction_is_its_reference(me, steps, heard, remembered, robots):
+def test_the_auction_is_its_reference(me, plan_values, heard, remembered, robots):
     """The same role for me, and the same winners remembered for next step, whether the native
-    auction decides or hands the call over (an unheard team, sensed keys, several winners)."""
+    auction decides or hands the call over (an unheard team, sensed keys, several winners),
+    with every input of the interface compiled code passes (strict: no decline)."""
+    plan, values = plan_values
     mates = tuple(q for q in range(5) if q != me)
     outcomes = []
-    for assign in (KERNELS.assign, compiler._assign):
-        state = compiler._State(memory_steps=5)
-        state.step = 100
-        state.heard = copy.deepcopy(heard)
-        memory = copy.deepcopy(remembered)
-        result = _outcome(assign, me, mates, steps, memory, state, robots)
-        outcomes.append((result, memory, state.heard))
+    with native.strict():
+        for assign in (KERNELS.assign, auction._assign):
+            state = RobotState(memory_steps=5)
+            state.step = 100
+            state.heard = copy.deepcopy(heard)
+            memory = copy.deepcopy(remembered)
+            result = _outcome(assign, me, mates, plan, values, memory, state, robots)
+            outcomes.append((result, memory, state.heard))
     assert outcomes[0] == outcomes[1]
+
+
+def test_a_plan_without_the_interface_is_an_error_when_strict():
+    """A plan of bare tuples, or values of the wrong length: handed to the reference (which
+    gives its own answer or error), and under strict an error naming the kernel."""
+    plan = (auction.PlanStep("keys", 0, heard="c"), auction.PlanStep("rest", 1))
+    values = (1.0, math.inf, 0.0, None, None, math.inf, 0.0, None)
+    state = RobotState(memory_steps=5)
+    assert KERNELS.assign(0, (1,), plan, values, None, state, []) == 0
+    with native.strict(), pytest.raises(RuntimeError, match="kernel `assign`"):
+        KERNELS.assign(0, (1,), plan, values[:4], None, state, [])
+    with native.strict(), pytest.raises(RuntimeError, match="kernel `clearance`"):
+        KERNELS.clearance(1j, {1j}, 0j, 0.06, 2.74)  # a set: not a list or tuple of robots
 
 
 @settings(max_examples=300, deadline=None)
 @given(heard=_HEARD, player=st.integers(0, 5), name=st.sampled_from(["c", "d"]))
 def test_heard_is_its_reference(heard, player, name):
-    state = compiler._State(memory_steps=5)
+    state = RobotState(memory_steps=5)
     state.step = 100
     state.heard = heard
-    _same("heard", compiler._heard, state, player, name)
+    _same("heard", auction._heard, state, player, name)
 
 
 @settings(max_examples=200, deadline=None)
@@ -173,8 +204,8 @@ def test_listen_is_its_reference(heard, inbox):
         step = 101
 
     after = []
-    for listen in (KERNELS.listen, compiler._listen):
-        state = compiler._State(memory_steps=5)
+    for listen in (KERNELS.listen, auction._listen):
+        state = RobotState(memory_steps=5)
         state.heard = copy.deepcopy(heard)
         assert listen(state, Percept(), inbox) is None
         after.append((state.step, state.heard))
@@ -220,10 +251,12 @@ print("\\n".join(out))
 
 def test_matches_and_training_are_the_same_bytes_without_the_kernels():
     """Every frame of three matches and the model bytes of a short training run: the same with
-    the kernels as with TEAMPLAY_PURE_PYTHON=1 (the references only)."""
+    the kernels (strict: none declines its inputs) as with TEAMPLAY_PURE_PYTHON=1 (the
+    references only)."""
     runs = []
     for pure in ("0", "1"):
-        env = {**os.environ, "TEAMPLAY_PURE_PYTHON": pure}
+        # with the kernels, strict: every input a match gives them has their interface
+        env = {**os.environ, "TEAMPLAY_PURE_PYTHON": pure, "TEAMPLAY_NATIVE_STRICT": "1"}
         done = subprocess.run(
             [sys.executable, "-c", _PLAY], env=env, capture_output=True, text=True, check=True
         )

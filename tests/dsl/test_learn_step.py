@@ -11,11 +11,13 @@ import pytest
 
 from teamplay.apps.training import Trainer, curve_path
 from teamplay.cli.main import main
-from teamplay.dsl.teams import compile_file, resolve_team
-from teamplay.dsl.vocabulary import RUNTIME
+from teamplay.dsl.pipeline import compile_file
+from teamplay.dsl.runtime.learner import RobotLearner
+from teamplay.dsl.teams import resolve_team
+from teamplay.dsl.vocabulary import FUNCTIONS
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
-from teamplay.learn.qlambda import QLambda, RobotLearner, Settings
+from teamplay.learn.qlambda import QLambda, Settings
 from tests.pyteams import still
 
 LEARNER = """\
@@ -71,7 +73,9 @@ def test_the_state_is_the_declared_formulas_with_each_expanded_in_player_order(
     Match(team, still(), rules=rules, seed=1, scenario=scenario).run()
     first = [state for step, state, _ in seen if step == 0]
     assert len(first) == 4  # players 1-4: the keeper step took player 0
-    expected_cell = RUNTIME["cell"](complex(0.9, 0.5), 1.0, rules.half_length, rules.half_width)
+    expected_cell = FUNCTIONS["cell"].call(
+        complex(0.9, 0.5), 1.0, rules.half_length, rules.half_width
+    )
     for player, state in zip(range(1, 5), first):
         assert len(state) == 1 + 5 + 4
         assert state[0] == expected_cell

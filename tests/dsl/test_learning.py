@@ -3,19 +3,40 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
 
 from teamplay.learn.qlambda import (
-    ChainWorld,
     Feature,
     IndexTable,
-    ModelError,
     QLambda,
     Settings,
     TileCoder,
 )
+from teamplay.util.errors import ModelError
+
+
+@dataclass
+class ChainWorld:
+    """A test problem with a known answer: states 0..n-1, `left`/`right`, reward 1 at the end.
+
+    Used by the tests; small enough to learn in a few hundred episodes.
+    """
+
+    length: int = 6
+    slip: float = 0.0
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+
+    def step(self, state: int, action: int) -> tuple[int | None, float]:
+        move = 1 if action == 1 else -1
+        if self.slip and self.rng.random() < self.slip:
+            move = -move
+        nxt = min(max(state + move, 0), self.length - 1)
+        if nxt == self.length - 1:
+            return None, 1.0
+        return nxt, 0.0
 
 
 @pytest.mark.parametrize("separate", [False, True], ids=["joint", "separate"])

@@ -9,8 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from teamplay.dsl import ast
-from teamplay.dsl.parser import FormulaSyntaxError, Origin, parse_formula
-from teamplay.dsl.vocabulary import KEYWORDS
+from teamplay.dsl.parser import KEYWORDS, FormulaSyntaxError, Origin, parse_formula
 
 ORIGIN = Origin("t.yaml", 1, 1)
 

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from teamplay.engine import world as world_module
 from teamplay.engine.match import Match
+from teamplay.engine.native import strict
 from teamplay.engine.protocol import Command
 from teamplay.engine.rules import SIDES, Rules
 from teamplay.engine.world import World, wrap_angle
@@ -176,7 +177,10 @@ def test_physics_bodies_stay_exactly_where_the_kinematics_put_them():
 _SPOT = st.tuples(st.floats(-1.45, 1.45), st.floats(-0.8, 0.8), st.floats(-math.pi, math.pi))
 
 
-@pytest.mark.skipif(world_module._move_robots is None, reason="built without the native kernels")
+def test_the_native_kinematics_are_built():
+    assert world_module._move_robots is not None, "teamplay was installed without its kinematics"
+
+
 @settings(max_examples=300, deadline=None)
 @given(
     spots=st.lists(_SPOT, min_size=10, max_size=10),
@@ -187,7 +191,8 @@ _SPOT = st.tuples(st.floats(-1.45, 1.45), st.floats(-0.8, 0.8), st.floats(-math.
 )
 def test_native_kinematics_move_robots_as_world_does(spots, crowd, headings, speeds, steps):
     """The native kernel and World's own code: the same poses, speeds and body velocities, bit
-    for bit, from any spots (walls, corners, robots on top of each other) and commands."""
+    for bit, from any spots (walls, corners, robots on top of each other) and commands; strict,
+    so a kernel that declined its inputs would fail here rather than quietly agree."""
     worlds = []
     for native in (True, False):
         world = World(RULES)
@@ -200,8 +205,9 @@ def test_native_kinematics_move_robots_as_world_does(spots, crowd, headings, spe
         try:
             if not native:
                 world_module._move_robots = None
-            for _ in range(steps):
-                world.move_robots(headings, speeds)
+            with strict():
+                for _ in range(steps):
+                    world.move_robots(headings, speeds)
         finally:
             world_module._move_robots = kernel
         bodies = [tuple(b.velocity) for b in world.robot_bodies]

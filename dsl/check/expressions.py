@@ -1,0 +1,459 @@
+"""Types and units of formulas: every expression node gets a type (number, vector, boolean,
+robots, robot) and a unit (m, s, rad, or none), or a diagnostic.
+
+A node that already has a diagnostic is typed `ANY`, which matches everything, so one mistake
+is reported once, not again by every expression around it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from teamplay.util.names import did_you_mean
+
+from .. import ast
+from ..ast import Span
+from ..diagnostics import ERROR, Diagnostic, diagnostic
+from ..strategy import Formula, Strategy
+from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
+
+ANY = "error"  # the type of an expression that already has a diagnostic: no cascades
+WEIGHTED = "?"  # the unit of a param with no declared unit, and of anything it multiplies
+
+Typed = tuple[str, str | None]  # (type, unit)
+
+
+def real_unit(unit: str | None) -> bool:
+    return unit is not None and unit != WEIGHTED
+
+
+def product_unit(ua: str | None, ub: str | None) -> str | None:
+    """The unit of a product: a plain number keeps the other's unit; anything else is unknown."""
+    if ua is None:
+        return ub
+    if ub is None:
+        return ua
+    return WEIGHTED
+
+
+def vectorish(t: str) -> bool:
+    return t in (VECTOR, ROBOT)
+
+
+def signature(fn: Function) -> str:
+    return ", ".join(p.name if p.required else f"{p.name}={p.default}" for p in fn.params)
+
+
+@dataclass
+class Checked:
+    """What the compiler needs: the strategy, node types, robot-set kinds and the let order."""
+
+    strategy: Strategy
+    diagnostics: list[Diagnostic]
+    types: dict[int, str] = field(default_factory=dict)
+    sets: dict[int, str] = field(default_factory=dict)  # id(node) -> "teammates" | "opponents"
+    let_order: list[str] = field(default_factory=list)
+    let_types: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.severity == ERROR for d in self.diagnostics)
+
+
+@dataclass(frozen=True)
+class Env:
+    it: str | None = None  # the robot set `it` ranges over, inside an aggregate
+
+
+class ExpressionChecker:
+    """Types formulas against the vocabulary and the strategy's own params and lets."""
+
+    def __init__(self, strategy: Strategy):
+        self.s = strategy
+        self.out: list[Diagnostic] = []
+        self.checked = Checked(strategy, self.out)
+        self.used: set[str] = set()
+        self.let_types: dict[str, Typed] = {}
+        self.broadcast = {b.name for b in strategy.broadcast}
+
+    def report(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+        self.out.append(diagnostic(code, message, span, hint))
+
+    def formula(self, f: Formula | None, want: str | None, what: str = "") -> Typed:
+        """The type of a formula; TP105 when it is not `want`."""
+        if f is None:
+            return ANY, None
+        t, unit = self.expr(f.node, Env())
+        if want is not None and t != ANY and not (want == VECTOR and vectorish(t)) and t != want:
+            self.report("TP105", f"{what} must be a {want}, but this is a {t}", f.node.span)
+        return t, unit
+
+    def expr(self, node: ast.Node, env: Env) -> Typed:
+        t, unit = self._expr(node, env)
+        self.checked.types[id(node)] = t
+        return t, unit
+
+    def _expr(self, node: ast.Node, env: Env) -> Typed:
+        if isinstance(node, ast.Invalid):
+            return ANY, None
+        if isinstance(node, ast.Number):
+            return NUMBER, None
+        if isinstance(node, ast.Boolean):
+            return BOOLEAN, None
+        if isinstance(node, ast.Name):
+            return self._name(node, env)
+        if isinstance(node, ast.Attribute):
+            return self._attribute(node, env)
+        if isinstance(node, ast.Vector):
+            return self._vector(node, env)
+        if isinstance(node, ast.Unary):
+            return self._unary(node, env)
+        if isinstance(node, ast.Binary):
+            return self._binary(node, env)
+        if isinstance(node, ast.IfElse):
+            return self._if(node, env)
+        if isinstance(node, ast.Call):
+            return self._call(node, env)
+        raise TypeError(node)  # pragma: no cover
+
+    def _vector(self, node: ast.Vector, env: Env) -> Typed:
+        tx, ux = self.expr(node.x, env)
+        ty, uy = self.expr(node.y, env)
+        for part, t in ((node.x, tx), (node.y, ty)):
+            if t not in (NUMBER, ANY):
+                self.report("TP105", f"a vector's parts must be numbers, not a {t}", part.span)
+                return ANY, None
+        return VECTOR, ux if ux == uy else (ux or uy)
+
+    def _unary(self, node: ast.Unary, env: Env) -> Typed:
+        t, unit = self.expr(node.operand, env)
+        if t == ANY:
+            return ANY, None
+        if node.op == "not":
+            if t != BOOLEAN:
+                self.report("TP105", f"`not` needs a boolean, not a {t}", node.operand.span)
+                return ANY, None
+            return BOOLEAN, None
+        if t not in (NUMBER, VECTOR, ROBOT):
+            self.report("TP105", f"cannot negate a {t}", node.operand.span)
+            return ANY, None
+        return (VECTOR if t == ROBOT else t), unit
+
+    def _if(self, node: ast.IfElse, env: Env) -> Typed:
+        tc, _ = self.expr(node.condition, env)
+        if tc not in (BOOLEAN, ANY):
+            self.report(
+                "TP105",
+                f"the condition after `if` must be a boolean, not a {tc}",
+                node.condition.span,
+            )
+        ta, ua = self.expr(node.then, env)
+        tb, ub = self.expr(node.otherwise, env)
+        ta = VECTOR if ta == ROBOT else ta
+        tb = VECTOR if tb == ROBOT else tb
+        if ANY in (ta, tb):
+            return ANY, None
+        if ta != tb:
+            self.report(
+                "TP105", f"`then` gives a {ta} but `else` gives a {tb}", node.otherwise.span
+            )
+            return ANY, None
+        if real_unit(ua) and real_unit(ub) and ua != ub:
+            self.report("TP106", f"`then` is in {ua} but `else` is in {ub}", node.span)
+        return ta, ua if ua == ub else WEIGHTED
+
+    # ------------------------------------------------------------------ names
+
+    def _name(self, node: ast.Name, env: Env) -> Typed:
+        name = node.name
+        if name == "it":
+            if env.it is None:
+                self.report(
+                    "TP115",
+                    "`it` is only defined inside the per-robot argument of "
+                    "an aggregate, e.g. count(opponents, dist(it) < 0.5)",
+                    node.span,
+                )
+                return ANY, None
+            return ROBOT, "m"
+        if name in self.s.params:
+            self.used.add(name)
+            return NUMBER, self.s.params[name].unit or WEIGHTED
+        if name in self.s.lets:
+            self.used.add(name)
+            return self.let_types.get(name, (ANY, None))
+        if name in VALUES:
+            value = VALUES[name]
+            if value.type == ROBOTS:
+                self.checked.sets[id(node)] = name
+            return value.type, value.unit
+        if name in FUNCTIONS:
+            self.report("TP101", f"`{name}` is a function: call it, as in {name}(...)", node.span)
+            return ANY, None
+        pool = [*self.s.params, *self.s.lets, *VALUES] + (["it"] if env.it else [])
+        self.report("TP101", f"unknown name `{name}`", node.span, did_you_mean(name, pool))
+        return ANY, None
+
+    def _attribute(self, node: ast.Attribute, env: Env) -> Typed:
+        t, unit = self.expr(node.target, env)
+        if t == ANY:
+            return ANY, None
+        if vectorish(t) and node.name in ("x", "y"):
+            return NUMBER, unit
+        if t == ROBOT and node.name == "player":
+            return NUMBER, None
+        if t == ROBOT:
+            return self._broadcast_value(node, env)
+        self.report(
+            "TP105",
+            f"a {t} has no `.{node.name}`",
+            node.span,
+            "vectors have .x and .y" if t == NUMBER else None,
+        )
+        return ANY, None
+
+    def _broadcast_value(self, node: ast.Attribute, env: Env) -> Typed:
+        """`it.<let>`: a teammate's last broadcast of a let."""
+        if env.it == "unknown":
+            return ANY, None
+        if env.it in ("opponents", "others"):
+            self.report(
+                "TP105",
+                f"only teammates broadcast: `.{node.name}` is not known of {env.it}",
+                node.span,
+            )
+            return ANY, None
+        if node.name in self.s.lets:
+            self.used.add(node.name)
+            if node.name not in self.broadcast:
+                self.report(
+                    "TP110",
+                    f"`{node.name}` is not broadcast, so teammates' values are unknown",
+                    node.span,
+                    f"add `{node.name}` to `broadcast`",
+                )
+                return ANY, None
+            return self.let_types.get(node.name, (NUMBER, None))
+        self.report(
+            "TP101",
+            f"a robot has no `{node.name}`",
+            node.span,
+            did_you_mean(node.name, ["x", "y", "player", *(self.broadcast & set(self.s.lets))]),
+        )
+        return ANY, None
+
+    # ------------------------------------------------------------------ operators
+
+    def _binary(self, node: ast.Binary, env: Env) -> Typed:
+        op = node.op
+        ta, ua = self.expr(node.left, env)
+        tb, ub = self.expr(node.right, env)
+        if ANY in (ta, tb):
+            return ANY, None
+        ta = VECTOR if ta == ROBOT else ta
+        tb = VECTOR if tb == ROBOT else tb
+        if op in ("and", "or"):
+            if ta != BOOLEAN or tb != BOOLEAN:
+                return self._bad(
+                    node, f"`{op}` needs booleans on both sides, not a {ta} and a {tb}"
+                )
+            return BOOLEAN, None
+        if op in ("<", "<=", ">", ">="):
+            if ta != NUMBER or tb != NUMBER:
+                hint = " (compare lengths with dist(...))" if VECTOR in (ta, tb) else ""
+                return self._bad(node, f"`{op}` compares numbers, not a {ta} and a {tb}{hint}")
+            self._same_units(node, ua, ub)
+            return BOOLEAN, None
+        if op in ("==", "!="):
+            if ta != tb or ta not in (NUMBER, BOOLEAN):
+                return self._bad(
+                    node, f"`{op}` compares two numbers or two booleans, not a {ta} and a {tb}"
+                )
+            self._same_units(node, ua, ub)
+            return BOOLEAN, None
+        if op in ("+", "-"):
+            if ta != tb or ta not in (NUMBER, VECTOR):
+                return self._bad(node, f"cannot `{op}` a {ta} and a {tb}")
+            return ta, self._same_units(node, ua, ub)
+        if op == "*":
+            if ta == NUMBER and tb == NUMBER:
+                return NUMBER, product_unit(ua, ub)
+            if {ta, tb} == {NUMBER, VECTOR}:
+                return VECTOR, product_unit(ua, ub)
+            dot = " (use dot(a, b))" if ta == tb == VECTOR else ""
+            return self._bad(node, f"cannot multiply a {ta} by a {tb}{dot}")
+        if op == "/":
+            if tb == NUMBER and ta in (NUMBER, VECTOR):
+                return ta, ua if ub is None else WEIGHTED
+            return self._bad(node, f"cannot divide a {ta} by a {tb}")
+        if ta != NUMBER or tb != NUMBER:  # % and ^
+            return self._bad(node, f"`{op}` needs numbers, not a {ta} and a {tb}")
+        if op == "%":
+            return NUMBER, ua
+        return NUMBER, None if ua is None else WEIGHTED
+
+    def _bad(self, node: ast.Node, message: str) -> Typed:
+        self.report("TP105", message, node.span)
+        return ANY, None
+
+    def _same_units(self, node: ast.Binary, ua: str | None, ub: str | None) -> str | None:
+        """The unit of a sum or comparison of two units; TP106 when they are different."""
+        if WEIGHTED in (ua, ub):
+            return WEIGHTED
+        if real_unit(ua) and real_unit(ub) and ua != ub:
+            self.report(
+                "TP106",
+                f"`{node.op}` of {ua} and {ub}",
+                node.span,
+                "weight one side to make the units agree",
+            )
+        return ua or ub
+
+    # ------------------------------------------------------------------ calls
+
+    def _call(self, node: ast.Call, env: Env) -> Typed:
+        fn = FUNCTIONS.get(node.function)
+        if fn is None:
+            return self._unknown_call(node, env)
+        if fn.variadic:
+            return self._variadic(fn, node, env)
+        bound = self._bind(fn, node, env)
+        if bound is None:
+            return ANY, None
+        return self._arguments(fn, bound, env)
+
+    def _unknown_call(self, node: ast.Call, env: Env) -> Typed:
+        s = self.s
+        if node.function in VALUES or node.function in s.lets or node.function in s.params:
+            self.report(
+                "TP102", f"`{node.function}` is a value, not a function", node.function_span
+            )
+        else:
+            self.report(
+                "TP102",
+                f"unknown function `{node.function}`",
+                node.function_span,
+                did_you_mean(node.function, FUNCTIONS),
+            )
+        quiet = Env(it=env.it or "unknown")  # `it` may belong to the unknown aggregate
+        for a in [*node.args, *(k.value for k in node.keywords)]:
+            self.expr(a, quiet)
+        return ANY, None
+
+    def _variadic(self, fn: Function, node: ast.Call, env: Env) -> Typed:
+        if node.keywords:
+            self.report("TP104", f"{fn.name}() takes no keyword arguments", node.keywords[0].span)
+        if len(node.args) < 2:
+            self.report(
+                "TP103", f"{fn.name}() takes two or more numbers, got {len(node.args)}", node.span
+            )
+            return ANY, None
+        units = set()
+        for a in node.args:
+            t, u = self.expr(a, env)
+            if t not in (NUMBER, ANY):
+                self.report("TP105", f"{fn.name}() takes numbers, not a {t}", a.span)
+                return ANY, None
+            units.add(u)
+        known = units - {None, WEIGHTED}
+        if len(known) > 1:
+            self.report("TP106", f"{fn.name}() of {' and '.join(sorted(known))}", node.span)
+        return NUMBER, known.pop() if len(known) == 1 else None
+
+    def _bind(self, fn: Function, node: ast.Call, env: Env) -> dict[str, ast.Node] | None:
+        """The arguments by parameter name; None (reported) when they do not fit."""
+        ok = True
+        if len(node.args) > len(fn.params):
+            plural = "s" if len(fn.params) != 1 else ""
+            self.report(
+                "TP103",
+                f"{fn.name}() takes at most {len(fn.params)} argument{plural}, "
+                f"got {len(node.args)}",
+                node.args[len(fn.params)].span,
+                f"{fn.name}({signature(fn)})",
+            )
+            ok = False
+        bound: dict[str, ast.Node] = dict(zip((p.name for p in fn.params), node.args))
+        names = [p.name for p in fn.params]
+        for kw in node.keywords:
+            if kw.name not in names:
+                self.report(
+                    "TP104",
+                    f"{fn.name}() has no argument `{kw.name}`",
+                    kw.span,
+                    did_you_mean(kw.name, names) or f"{fn.name}({signature(fn)})",
+                )
+                ok = False
+                self.expr(kw.value, env)
+            elif kw.name in bound:
+                self.report("TP104", f"{fn.name}() got `{kw.name}` twice", kw.span)
+                ok = False
+            else:
+                bound[kw.name] = kw.value
+        missing = [p.name for p in fn.params if p.required and p.name not in bound]
+        if missing:
+            self.report(
+                "TP103",
+                f"{fn.name}() is missing {', '.join(f'`{m}`' for m in missing)}",
+                node.span,
+                f"{fn.name}({signature(fn)})",
+            )
+            ok = False
+        return bound if ok else None
+
+    def _arguments(self, fn: Function, bound: dict[str, ast.Node], env: Env) -> Typed:
+        """Each argument against its parameter's type; the call's type and unit."""
+        ok = True
+        robot_set = None
+        result_type, result_unit, first_unit = fn.returns, fn.unit, None
+        for param in fn.params:
+            arg = bound.get(param.name)
+            if arg is None:
+                continue
+            inner = env
+            if param.per_robot:
+                if robot_set is None:
+                    self.expr(arg, env)
+                    continue
+                inner = Env(it=robot_set)
+            t, unit = self.expr(arg, inner)
+            if param is fn.params[0]:
+                first_unit = unit
+            if t == ANY:
+                ok = False
+                continue
+            if param.type == ROBOTS:
+                if t != ROBOTS:
+                    self.report(
+                        "TP105",
+                        f"{fn.name}() needs a robot set (teammates or "
+                        f"opponents) for `{param.name}`, not a {t}",
+                        arg.span,
+                    )
+                    ok = False
+                    continue
+                robot_set = self.checked.sets.get(id(arg))
+                continue
+            allowed = param.type.split("|")
+            if t == ROBOT and VECTOR in allowed:
+                t = VECTOR
+            if t not in allowed:
+                self.report(
+                    "TP105",
+                    f"{fn.name}() needs a {' or a '.join(allowed)} for `{param.name}`, not a {t}",
+                    arg.span,
+                )
+                ok = False
+                continue
+            if param.per_robot:
+                if result_type == "same":
+                    result_type = t
+                if result_unit == "per_robot":
+                    result_unit = unit
+        if not ok:
+            return ANY, None
+        if result_unit == "same":
+            result_unit = first_unit
+        if result_unit == "per_robot":
+            result_unit = None
+        return result_type, result_unit

@@ -1,0 +1,293 @@
+"""Formulas to Python expressions: names, operators, calls lowered as the vocabulary says, and
+aggregates written out as plain loops before the statement that needs them.
+
+Names in the generated code are the compiler's own: `L_<let>` for lets, `V_<value>` for
+percept values, `T_<set>`/`P_<set>` for robot sets and their player numbers, `F_<function>`
+for built-ins, `it<depth>` inside aggregates. User names appear only after the checker has
+resolved them, numbers only as constants.
+"""
+
+from __future__ import annotations
+
+import ast as py
+
+from teamplay.engine.rules import Rules
+
+from .. import ast as tp
+from ..ast import Span
+from ..check import Checked
+from ..vocabulary import FUNCTIONS, INF, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
+from . import pyast as a
+from .optimise import fold, is_one, nonzero_constant
+
+_COMPARE = {"<": py.Lt, "<=": py.LtE, ">": py.Gt, ">=": py.GtE, "==": py.Eq, "!=": py.NotEq}
+_ARITHMETIC = {"+": py.Add, "-": py.Sub, "*": py.Mult}
+
+
+class ExpressionCompiler:
+    def __init__(self, checked: Checked, rules: Rules):
+        self.checked = checked
+        self.s = checked.strategy
+        self.rules = rules
+        self.used_values: set[str] = set()
+        self.used_sets: set[str] = set()
+        self.loop_depth = 0
+        self.pending: list[py.stmt] = []  # where hoisted aggregate loops go
+        self.loops = 0
+        self.inlined = 0  # small functions written out in place, each with its own temporaries
+        self.listens = False  # whether the code reads teammates' broadcasts
+        # generated line numbers index this table of (file, line) of the formula, so a failure
+        # at run time names the file the formula came from, base files included
+        self.lines: list[tuple[str, int]] = [("", 0)]
+        self._line_index: dict[tuple[str, int], int] = {}
+
+    def line(self, span: Span) -> int:
+        """The generated line number that stands for `span`'s file and line."""
+        key = (span.path, span.line)
+        index = self._line_index.get(key)
+        if index is None:
+            index = self._line_index[key] = len(self.lines)
+            self.lines.append(key)
+        return index
+
+    # -------------------------------------------------------------- statements around formulas
+
+    def capture(self, node: tp.Node) -> tuple[list[py.stmt], py.expr]:
+        """An expression, and the statements that must run before it (hoisted aggregates)."""
+        saved, self.pending = self.pending, []
+        try:
+            value = self.expr(node)
+            return self.pending, value
+        finally:
+            self.pending = saved
+
+    def assign_to(self, target: str, node: tp.Node) -> list[py.stmt]:
+        pre, value = self.capture(node)
+        return [*pre, a.assign(target, value, self.line(node.span))]
+
+    # -------------------------------------------------------------- expressions
+
+    def expr(self, node: tp.Node) -> py.expr:
+        out = self._expr(node)
+        out.lineno = self.line(node.span)
+        out.col_offset = max(0, node.span.column - 1)
+        return out
+
+    def _expr(self, node: tp.Node) -> py.expr:
+        if isinstance(node, tp.Number):
+            return a.const(float(node.value))
+        if isinstance(node, tp.Boolean):
+            return a.const(bool(node.value))
+        if isinstance(node, tp.Name):
+            return self._name(node)
+        if isinstance(node, tp.Attribute):
+            return self._attribute(node)
+        if isinstance(node, tp.Vector):
+            return a.call("complex", self.expr(node.x), self.expr(node.y))
+        if isinstance(node, tp.Unary):
+            op = py.Not() if node.op == "not" else py.USub()
+            return py.UnaryOp(op=op, operand=self.expr(node.operand))
+        if isinstance(node, tp.Binary):
+            return self._binary(node)
+        if isinstance(node, tp.IfElse):
+            return py.IfExp(
+                test=self.expr(node.condition),
+                body=self.expr(node.then),
+                orelse=self.expr(node.otherwise),
+            )
+        if isinstance(node, tp.Call):
+            return self._call(node)
+        raise TypeError(node)  # pragma: no cover - the checker let nothing else through
+
+    def _name(self, node: tp.Name) -> py.expr:
+        name = node.name
+        if name == "it":
+            return a.name(f"it{self.loop_depth - 1}")
+        if name in self.s.params:
+            return a.const(self.s.params[name].value)
+        if name in self.s.lets:
+            return a.name(f"L_{name}")
+        return self.value(name)
+
+    def value(self, name: str) -> py.expr:
+        """A built-in value, from where its vocabulary entry says it comes."""
+        source = VALUES[name].source
+        if source.kind == "const":
+            return a.const(complex(source.detail) if "j" in source.detail else float(source.detail))
+        if source.kind == "rule":
+            return a.const(float(getattr(self.rules, source.detail)))
+        if source.kind == "context":
+            return a.name(f"C_{source.detail}")
+        if source.kind == "set":
+            self.used_sets.add(name)
+            return a.name(f"T_{name}")
+        self.used_values.add(name)
+        return a.name(f"V_{name}")
+
+    def _attribute(self, node: tp.Attribute) -> py.expr:
+        target = self.expr(node.target)
+        if node.name == "x":
+            return a.part(target, "real")
+        if node.name == "y":
+            return a.part(target, "imag")
+        player = a.name(f"it_pl{self.loop_depth - 1}")
+        if node.name == "player":
+            return a.call("float", player)
+        self.listens = True
+        return a.call("_heard", a.name("S"), player, a.const(node.name))
+
+    def _binary(self, node: tp.Binary) -> py.expr:
+        left, right = self.expr(node.left), self.expr(node.right)
+        op = node.op
+        if op in ("and", "or"):
+            return py.BoolOp(op=py.And() if op == "and" else py.Or(), values=[left, right])
+        if op in _COMPARE:
+            return a.compare(left, _COMPARE[op](), right)
+        if op == "/":
+            if nonzero_constant(right):  # a literal, a param or a rule: no zero to guard
+                return a.binop(left, py.Div(), right)
+            return a.call("_divide", left, right)
+        if op == "%":
+            return a.call("_modulo", left, right)
+        if op == "^":
+            if isinstance(node.right, tp.Number) and node.right.value == 2:
+                return a.binop(left, py.Mult(), self.expr(node.left))
+            return a.call("_power", left, right)
+        if op == "*" and self.checked.types.get(id(node)) == NUMBER:
+            # a weight of 1 (a param at its default): x * 1.0 is x exactly for every float
+            if is_one(left):
+                return right
+            if is_one(right):
+                return left
+        return a.binop(left, _ARITHMETIC[op](), right)
+
+    # -------------------------------------------------------------- calls
+
+    def _call(self, node: tp.Call) -> py.expr:
+        fn = FUNCTIONS[node.function]
+        if fn.variadic:
+            return a.call(f"F_{fn.name}", *[self.expr(arg) for arg in node.args])
+        bound: dict[str, tp.Node] = dict(zip((p.name for p in fn.params), node.args))
+        bound.update({k.name: k.value for k in node.keywords})
+        if fn.aggregate:
+            return self._aggregate(fn, bound)
+        return self.lower(fn, bound)
+
+    def lower(self, fn: Function, bound: dict[str, tp.Node]) -> py.expr:
+        """A call as the function's entry says: arguments (field points made absolute), then
+        the inputs it needs; folded when constant, written out when it has a template."""
+        args: list[py.expr] = []
+        for param in fn.params:
+            if param.name in bound:
+                arg = self.expr(bound[param.name])
+            else:
+                arg = self._default(param.default)
+            if param.frame == "field":
+                arg = a.binop(self.value("position"), py.Add(), arg)
+            args.append(arg)
+        for need in fn.needs:
+            kind, _, detail = need.partition(":")
+            args.append(
+                self.value(detail)
+                if kind == "value"
+                else a.const(float(getattr(self.rules, detail)))
+            )
+        result: py.expr | None = None
+        if fn.foldable and all(isinstance(arg, py.Constant) for arg in args):
+            assert fn.impl is not None
+            result = fold(fn.impl, [arg.value for arg in args if isinstance(arg, py.Constant)])
+        if result is None and fn.inline is not None:
+            self.inlined += 1
+            result = fn.inline(f"_i{self.inlined}", *args)
+        if result is None:
+            result = a.call(f"F_{fn.name}", *args)
+        if fn.frame == "field":
+            result = a.binop(result, py.Sub(), self.value("position"))
+        return result
+
+    def _default(self, default: object) -> py.expr:
+        if default == "me":
+            return a.const(0j)
+        if default == "none":
+            return a.const(None)
+        if default == "true":
+            return a.const(True)
+        assert isinstance(default, int | float)
+        return a.const(float(default))
+
+    # -------------------------------------------------------------- aggregates
+
+    def _aggregate(self, fn: Function, bound: dict[str, tp.Node]) -> py.expr:
+        """An aggregate, hoisted into a plain loop before the statement that needs it.
+
+        A loop costs a third of a generator expression. The loops reproduce the built-ins
+        exactly: `min`/`max`/argmin keep the first extreme, `any`/`all` stop early, sums add
+        left to right. Aggregates are pure, so computing one that a short-circuit would have
+        skipped changes only the time taken.
+        """
+        set_name = self.checked.sets[id(bound["robots"])]
+        self.used_sets.add(set_name)
+        per_robot = next(p for p in fn.params if p.per_robot)
+        depth = self.loop_depth
+        if per_robot.name in bound:
+            inner_pre, inner = self.per_robot(bound[per_robot.name])
+        else:
+            inner_pre, inner = [], self._default(per_robot.default)
+        self.loops += 1
+        acc, value, best = f"_a{self.loops}", f"_v{self.loops}", f"_b{self.loops}"
+        kind = fn.aggregate
+        before: list[py.stmt] = []
+        body: list[py.stmt] = list(inner_pre)
+        after: list[py.stmt] = []
+
+        def set_to(target: str, expr: py.expr) -> py.Assign:
+            return py.Assign(targets=[a.store(target)], value=expr)
+
+        def is_none(target: str) -> py.Compare:
+            return a.compare(a.name(target), py.Is(), a.const(None))
+
+        if kind == "count":
+            before.append(set_to(acc, a.const(0.0)))
+            add = py.AugAssign(target=a.store(acc), op=py.Add(), value=a.const(1.0))
+            body.append(py.If(test=inner, body=[add], orelse=[]))
+        elif kind in ("any", "all"):
+            found = kind == "any"
+            before.append(set_to(acc, a.const(not found)))
+            test = inner if found else py.UnaryOp(op=py.Not(), operand=inner)
+            body.append(py.If(test=test, body=[set_to(acc, a.const(found)), py.Break()], orelse=[]))
+        elif kind in ("min", "max", "argmin", "argmax"):
+            better = py.Lt() if kind in ("min", "argmin") else py.Gt()
+            arg = kind.startswith("arg")
+            keep = best if arg else acc
+            before.append(set_to(keep, a.const(None)))
+            if arg:
+                before.append(set_to(acc, a.const(0j)))
+            body.append(set_to(value, inner))
+            update: list[py.stmt] = [set_to(keep, a.name(value))]
+            if arg:
+                update.append(set_to(acc, a.name(f"it{depth}")))
+            test = py.BoolOp(
+                op=py.Or(), values=[is_none(keep), a.compare(a.name(value), better, a.name(keep))]
+            )
+            body.append(py.If(test=test, body=update, orelse=[]))
+            if not arg:
+                empty = a.const(INF if kind == "min" else -INF)
+                after.append(py.If(test=is_none(acc), body=[set_to(acc, empty)], orelse=[]))
+        else:  # sum
+            vector = self.checked.types.get(id(bound[per_robot.name])) in (VECTOR, ROBOT)
+            before.append(set_to(acc, a.const(0j if vector else 0.0)))
+            body.append(py.AugAssign(target=a.store(acc), op=py.Add(), value=inner))
+        self.pending.extend([*before, a.robot_loop(set_name, depth, body), *after])
+        return a.name(acc)
+
+    def per_robot(self, node: tp.Node) -> tuple[list[py.stmt], py.expr]:
+        """`node` with `it` bound to the robot of a loop one level deeper (see robot_loop)."""
+        self.loop_depth += 1
+        try:
+            return self.capture(node)
+        finally:
+            self.loop_depth -= 1
+
+
+def robot_sets() -> list[str]:
+    return [name for name, v in VALUES.items() if v.type == ROBOTS]

@@ -1,0 +1,125 @@
+"""The generated function: `step(p, inbox, S, C_attack) -> (heading, speed, kick, message)`.
+
+Its body: the goals a `learn` step hears, the assignment, the chosen role's behaviour, the
+broadcast message; before them a prologue that fetches from the percept only what the body
+reads (as each value's vocabulary entry says where it is), and each let placed where it is
+first needed.
+"""
+
+from __future__ import annotations
+
+import ast as py
+
+from ..vocabulary import VALUES
+from . import pyast as a
+from .assignment import AssignmentCompiler
+from .optimise import place_lets, prune
+
+
+class Generator(AssignmentCompiler):
+    def __init__(self, checked, rules) -> None:
+        super().__init__(checked, rules)
+        self.needs_player = False  # the auction ranks by player number
+
+    def function(self, lets_only: bool = False) -> py.Module:
+        """The module defining `step`; with `lets_only`, a `step` returning a dict of every let."""
+        s = self.s
+        order = self.checked.let_order
+        lets = [self.assign_to(f"L_{name}", s.lets[name].formula.node) for name in order]
+        if lets_only:
+            values = py.Dict(
+                keys=[a.const(n) for n in order], values=[a.name(f"L_{n}") for n in order]
+            )
+            body = [statement for statements in lets for statement in statements]
+            body.append(py.Return(value=values))
+            return self._module(prune(self._prologue(), body), body)
+        assign = self.assignment()
+        roles = list(s.roles.values())
+        dispatch: list[py.stmt] = self.behaviour(roles[-1])
+        for i in range(len(roles) - 2, -1, -1):
+            test = a.compare(a.name("ROLE"), py.Eq(), a.const(i))
+            dispatch = [py.If(test=test, body=self.behaviour(roles[i]), orelse=dispatch)]
+        message: py.expr = a.const(None)
+        if s.broadcast:
+            message = py.Dict(
+                keys=[a.const(b.name) for b in s.broadcast],
+                values=[a.name(f"L_{b.name}") for b in s.broadcast],
+            )
+        record = py.Assign(
+            targets=[py.Attribute(value=a.name("S"), attr="current", ctx=py.Store())],
+            value=a.name("ROLE") if len(roles) > 1 else a.const(0),
+        )
+        ret = py.Return(value=a.tuple_of([a.name("H"), a.name("SP"), a.name("K"), message]))
+        placed = dict(zip(order, lets))
+        body = place_lets([*self.goals(), *assign, *dispatch, record, ret], placed, set())
+        return self._module(prune(self._prologue(), body), body)
+
+    def _prologue(self) -> list[py.stmt]:
+        """Fetch from the percept what the generated body uses (known once it is built)."""
+        prologue: list[py.stmt] = []
+        if self.listens:
+            listen = a.call("_listen", a.name("S"), a.name("p"), a.name("inbox"))
+            prologue.append(a.assign("_", listen, 1))
+        for name in sorted(self.used_values):
+            source = VALUES[name].source
+            fetched: py.expr = a.part(a.name("p"), source.detail)
+            if source.convert == "float":
+                fetched = a.call("float", fetched)
+            prologue.append(a.assign(f"V_{name}", fetched, 1))
+        if self.needs_player:
+            prologue.append(a.assign("V_player_int", a.part(a.name("p"), "player"), 1))
+        return prologue + self._sets()
+
+    def _sets(self) -> list[py.stmt]:
+        """`T_<set>` (the vectors) and `P_<set>` (the player numbers) of every robot set."""
+        used = set(self.used_sets)
+        for name in list(used):
+            used.update(VALUES[name].source.parts)
+        out: list[py.stmt] = []
+        for name, value in VALUES.items():
+            source = value.source
+            if source.kind != "set" or (name not in used and name != "teammates"):
+                continue
+            if source.parts:
+                vectors: py.expr = a.name(f"T_{source.parts[0]}")
+                players: py.expr = a.call("tuple", a.name(f"P_{source.parts[0]}"))
+                for part in source.parts[1:]:
+                    vectors = a.binop(vectors, py.Add(), a.name(f"T_{part}"))
+                    players = a.binop(players, py.Add(), a.name(f"P_{part}"))
+            else:
+                vectors = a.part(a.name("p"), source.detail)
+                if source.players == "range":
+                    players = a.const(tuple(range(self.rules.team_size)))
+                else:
+                    assert source.players is not None
+                    players = a.part(a.name("p"), source.players)
+            out.append(a.assign(f"P_{name}", players, 1))
+            if name in used:
+                out.append(a.assign(f"T_{name}", vectors, 1))
+        return out
+
+    def _module(self, prologue: list[py.stmt], body: list[py.stmt]) -> py.Module:
+        fn = py.FunctionDef(
+            name="step",
+            args=py.arguments(
+                posonlyargs=[],
+                args=[py.arg(arg=n) for n in ("p", "inbox", "S", "C_attack")],
+                kwonlyargs=[],
+                kw_defaults=[],
+                defaults=[],
+            ),
+            body=[*prologue, *body],
+            decorator_list=[],
+            returns=None,
+            type_params=[],
+        )
+        fn.lineno = 1
+        module = py.fix_missing_locations(py.Module(body=[fn], type_ignores=[]))
+        for node in py.walk(module):  # children placed after their parent's start line
+            if not hasattr(node, "lineno"):
+                continue
+            if node.end_lineno is None or node.end_lineno < node.lineno:
+                node.end_lineno = node.lineno
+            if node.end_lineno == node.lineno and (node.end_col_offset or 0) < node.col_offset:
+                node.end_col_offset = node.col_offset
+        return module

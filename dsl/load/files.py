@@ -1,0 +1,150 @@
+"""Reading a strategy file and the files it extends, and merging their sections in order."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from teamplay.util.errors import Place, SourceError
+from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text
+
+from ..strategy import AssignStep, Behaviour, Let, Param, Ref, Strategy
+from .assign import read_assign
+from .behaviours import read_behaviours
+from .fields import TOP_LEVEL
+from .reader import Reader
+from .sections import read_broadcast, read_lets, read_memory, read_params
+
+
+@dataclass
+class Draft:
+    """A strategy while its files are merged: later files replace what earlier ones gave."""
+
+    path: str
+    team: str = ""
+    description: str = ""
+    params: dict[str, Param] = field(default_factory=dict)
+    lets: dict[str, Let] = field(default_factory=dict)
+    broadcast: tuple[Ref, ...] = ()
+    memory: float = 0.5
+    behaviours: dict[str, Behaviour] = field(default_factory=dict)
+    roles: dict[str, Behaviour] = field(default_factory=dict)
+    assign: tuple[AssignStep, ...] = ()
+    files: list[str] = field(default_factory=list)
+    is_base: bool = False
+
+    def freeze(self, sources: dict[str, str]) -> Strategy:
+        return Strategy(
+            path=self.path,
+            team=self.team,
+            description=self.description,
+            params=self.params,
+            lets=self.lets,
+            broadcast=self.broadcast,
+            memory=self.memory,
+            behaviours=self.behaviours,
+            roles=self.roles,
+            assign=self.assign,
+            sources=sources,
+            files=tuple(self.files),
+            is_base=self.is_base,
+        )
+
+
+class Loader(Reader):
+    """Reads files depth first, bases before the file that extends them."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.sources: dict[str, str] = {}
+
+    def read(self, path: Path, chain: tuple[str, ...], at: Place | None) -> YamlMap | None:
+        name = str(path)
+        key = str(path.resolve())
+        if key in chain:
+            cycle = " -> ".join([*(Path(c).name for c in chain), path.name])
+            self.report("TP003", f"`extends` cycle: {cycle}", at or Place(name))
+            return None
+        try:
+            text = read_text(path)
+            self.sources[name] = text
+            data = load_yaml(text, name)
+        except SourceError as exc:
+            if at is not None and exc.message == "no such file":
+                self.report(
+                    "TP003",
+                    f"`extends` names a file that does not exist: {name}",
+                    at,
+                    len(path.name),
+                )
+            else:
+                self.report("TP001", exc.message, exc.place or Place(name))
+            return None
+        if data is None:
+            self.report("TP001", "empty file: a strategy file needs at least `team:`", Place(name))
+            return None
+        if not isinstance(data, YamlMap):
+            self.report(
+                "TP001",
+                "a strategy file must be a YAML mapping (`team: ...` and sections)",
+                getattr(data, "place", Place(name, 1, 1)),
+            )
+            return None
+        return data
+
+    def load(
+        self, path: Path, draft: Draft, chain: tuple[str, ...] = (), at: Place | None = None
+    ) -> None:
+        data = self.read(path, chain, at)
+        if data is None:
+            return
+        draft.files.append(str(path))
+        chain = (*chain, str(path.resolve()))
+        extends = data.get("extends")
+        if extends is not None:
+            bases = extends if isinstance(extends, YamlList) else [extends]
+            for index, base in enumerate(bases):
+                place = (
+                    extends.item_place(index)
+                    if isinstance(extends, YamlList)
+                    else data.value_place("extends")
+                )
+                if not isinstance(base, str) or not base or "\x00" in base:
+                    self.report("TP002", "`extends` takes a file name or a list of them", place)
+                    continue
+                self.load(path.parent / base, draft, chain, place)
+        self.merge(data, draft, is_root=not chain[:-1])
+
+    def merge(self, data: YamlMap, draft: Draft, is_root: bool) -> None:
+        """This file's sections over what its bases gave: same names replaced; `broadcast` and
+        `assign` replaced when given; a let that is replaced moves after its inputs."""
+        self.unknown_keys(data, TOP_LEVEL, "unknown section `{}`", "a strategy file")
+        if "team" in data:
+            if isinstance(data["team"], str) and data["team"].strip():
+                draft.team = data["team"].strip()
+            else:
+                self.report("TP002", "`team` must be the team's name", data.value_place("team"))
+        elif is_root and not draft.team:
+            draft.is_base = True
+        if isinstance(data.get("description"), str):
+            draft.description = data["description"]
+        if "params" in data:
+            draft.params.update(read_params(self, data))
+        if "let" in data:
+            for let in read_lets(self, data):
+                draft.lets.pop(let.name, None)  # an override moves to the end: after its inputs
+                draft.lets[let.name] = let
+        if "broadcast" in data:
+            broadcast = read_broadcast(self, data)
+            if broadcast is not None:
+                draft.broadcast = broadcast
+        if "memory" in data:
+            memory = read_memory(self, data)
+            if memory is not None:
+                draft.memory = memory
+        if "behaviours" in data:
+            draft.behaviours.update(read_behaviours(self, data, "behaviours"))
+        if "roles" in data:
+            draft.roles.update(read_behaviours(self, data, "roles"))
+        if "assign" in data:
+            draft.assign = tuple(read_assign(self, data))

@@ -1,0 +1,124 @@
+"""What every section reader shares: collecting diagnostics, reading formulas and names, and
+saying what is wrong with an unknown key."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Collection, Iterator
+from typing import Any
+
+from teamplay.util.errors import Place
+from teamplay.util.names import did_you_mean
+from teamplay.util.yamlsource import YamlList, YamlMap
+
+from .. import ast
+from ..ast import Span
+from ..diagnostics import Diagnostic, diagnostic
+from ..parser import FormulaSyntaxError, Origin, parse_formula
+from ..strategy import Formula, Ref
+
+FLOW_HINT = (
+    "inside `{...}` a comma ends the value: quote text or formulas that have commas "
+    '(move: "min(a, b)"), or write the mapping as an indented block'
+)
+
+
+def is_number(value: object) -> bool:
+    """A YAML number: an int or a float, not a boolean (to Python, `true` is an int)."""
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def is_whole(value: object) -> bool:
+    """A YAML whole number, not a boolean."""
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def place_in(container: YamlMap | YamlList, key: Any) -> Place:
+    """Where the value at `key` (a mapping's key or a list's index) stands."""
+    if isinstance(container, YamlMap):
+        return container.value_place(key)
+    return container.item_place(key)
+
+
+def unknown_key_hint(key: object, allowed: Collection[str], kind: str) -> str:
+    """What to say about a key that is not one of `allowed`: the likely cause first."""
+    if isinstance(key, str) and not key.isidentifier():  # the tail of a formula split at a comma
+        return FLOW_HINT
+    return did_you_mean(str(key), allowed) or f"{kind} has {', '.join(sorted(allowed))}"
+
+
+class Reader:
+    """Collects the diagnostics of one loading; section readers report through it."""
+
+    def __init__(self) -> None:
+        self.diagnostics: list[Diagnostic] = []
+
+    def report(
+        self, code: str, message: str, place: Place, length: int = 1, hint: str | None = None
+    ) -> None:
+        self.diagnostics.append(diagnostic(code, message, Span.at(place, length), hint))
+
+    def ref(self, name: str, place: Place) -> Ref:
+        return Ref(name, Span.at(place, len(name)))
+
+    def unknown_keys(
+        self, mapping: YamlMap, allowed: Collection[str], message: str, kind: str
+    ) -> None:
+        """TP002 for every key of `mapping` not in `allowed`; `message` names the key `{}`."""
+        for key in mapping:
+            if key not in allowed:
+                self.report(
+                    "TP002",
+                    message.format(key),
+                    mapping.key_place(key),
+                    len(str(key)),
+                    unknown_key_hint(key, allowed, kind),
+                )
+
+    def entries(self, data: YamlMap, section: str) -> Iterator[tuple[str, Any, Place, Place]]:
+        """(name, value, name's place, value's place) of each entry of a named section."""
+        value = data[section]
+        if not isinstance(value, YamlMap):
+            self.report(
+                "TP002",
+                f"`{section}` must be a mapping of names to definitions",
+                data.value_place(section),
+            )
+            return
+        for name, item in value.items():
+            place = value.key_place(name)
+            if not isinstance(name, str) or not name.isidentifier() or name.startswith("__"):
+                self.report(
+                    "TP002",
+                    f"{section} name {name!r} must be a plain name "
+                    "(letters, digits, _; not starting with a digit)",
+                    place,
+                )
+                continue
+            yield name, item, place, value.value_place(name)
+
+    def formula(self, container: YamlMap | YamlList, key: Any, what: str) -> Formula | None:
+        """The formula at `key`: text, or a number or boolean written bare."""
+        value = container[key]
+        place = place_in(container, key)
+        if isinstance(value, bool):
+            value = "true" if value else "false"
+        elif is_number(value):
+            value = repr(float(value)) if math.isfinite(value) else "nan"
+            return self.parse(value, Origin(place.path, place.line, place.column, exact=False))
+        if not isinstance(value, str):
+            self.report("TP002", f"{what} must be a formula", place)
+            return None
+        origin_place, exact = container.text_origins.get(key, (place, False))
+        origin = Origin(origin_place.path, origin_place.line, origin_place.column, exact)
+        return self.parse(value, origin)
+
+    def parse(self, text: str, origin: Origin) -> Formula:
+        length = max(1, len(text) if origin.exact else 1)
+        span = Span(origin.path, origin.line, origin.column, origin.line, origin.column + length)
+        try:
+            node = parse_formula(text, origin)
+        except FormulaSyntaxError as exc:
+            self.diagnostics.append(diagnostic("TP100", exc.message, exc.span, exc.hint))
+            node = ast.Invalid(span)
+        return Formula(text, node, span)

@@ -1,0 +1,91 @@
+"""Readers for the simple sections: params, let, broadcast and memory."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from teamplay.util.errors import Place
+from teamplay.util.yamlsource import YamlList, YamlMap
+
+from ..ast import Span
+from ..strategy import Let, Param, Ref
+from .fields import PARAM_KEYS, UNITS
+from .reader import Reader, is_number
+
+
+def read_params(read: Reader, data: YamlMap) -> dict[str, Param]:
+    out = {}
+    for name, value, place, vplace in read.entries(data, "params"):
+        param = _param(read, name, value, place, vplace)
+        if param is not None:
+            out[name] = param
+    return out
+
+
+def _param(read: Reader, name: str, value: Any, place: Place, vplace: Place) -> Param | None:
+    span = Span.at(place, len(name))
+    if is_number(value):
+        return Param(name, float(value), span)
+    if not isinstance(value, YamlMap):
+        read.report("TP002", f"param `{name}` must be a number or {{value, range, unit}}", vplace)
+        return None
+    read.unknown_keys(value, PARAM_KEYS, f"unknown field `{{}}` in param `{name}`", "a param")
+    number = value.get("value")
+    if not is_number(number):
+        read.report("TP002", f"param `{name}` needs a numeric `value`", value.place)
+        return None
+    bounds = None
+    if "range" in value:
+        given = value["range"]
+        ok = isinstance(given, YamlList) and len(given) == 2 and all(is_number(b) for b in given)
+        if not ok or given[0] > given[1]:
+            read.report(
+                "TP113", f"param `{name}`: `range` must be [low, high]", value.value_place("range")
+            )
+        elif not given[0] <= number <= given[1]:
+            read.report(
+                "TP113",
+                f"param `{name}`: value {number:g} is outside its range "
+                f"[{given[0]:g}, {given[1]:g}]",
+                value.value_place("value"),
+            )
+        else:
+            bounds = (float(given[0]), float(given[1]))
+    unit = None
+    if "unit" in value:
+        if value["unit"] in UNITS:
+            unit = value["unit"]
+        else:
+            read.report(
+                "TP113",
+                f"param `{name}`: unit must be one of {', '.join(UNITS)}",
+                value.value_place("unit"),
+            )
+    return Param(name, float(number), span, bounds, unit, str(value.get("doc", "")))
+
+
+def read_lets(read: Reader, data: YamlMap) -> list[Let]:
+    out = []
+    for name, _value, place, _ in read.entries(data, "let"):
+        formula = read.formula(data["let"], name, f"let `{name}`")
+        if formula is not None:
+            out.append(Let(name, formula, Span.at(place, len(name))))
+    return out
+
+
+def read_broadcast(read: Reader, data: YamlMap) -> tuple[Ref, ...] | None:
+    value = data["broadcast"]
+    if isinstance(value, YamlList) and all(isinstance(v, str) for v in value):
+        return tuple(read.ref(v, value.item_place(i)) for i, v in enumerate(value))
+    read.report("TP002", "`broadcast` takes a list of let names", data.value_place("broadcast"))
+    return None
+
+
+def read_memory(read: Reader, data: YamlMap) -> float | None:
+    value = data["memory"]
+    if is_number(value) and value >= 0:
+        return float(value)
+    read.report(
+        "TP113", "`memory` must be a number of seconds, 0 or more", data.value_place("memory")
+    )
+    return None

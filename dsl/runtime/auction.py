@@ -1,0 +1,185 @@
+"""The auction: each robot runs the team's assign steps over its own view of the team.
+
+`assign` is the Python reference of the native kernel of the same name (`dsl/_kernels.c`),
+which gives the same result for the auctions it handles and hands any other to this code. The
+interface both take: the team's `Plan` (one `PlanStep` per assign step, built once when the
+strategy is compiled) and, on every call, a flat tuple of `VALUES_PER_STEP` values per step,
+worked out by the compiled code from this robot's view: (its key, the `below` threshold, the
+`hysteresis` margin, the `fallback` point).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from typing import Any, NamedTuple
+
+from ..native import native
+from ..vocabulary import INF
+from .state import RobotState
+
+BIG = 1e12  # an unknown (inf) cost in a team-profit sum: never chosen over a known one
+VALUES_PER_STEP = 4  # key, below, margin, fallback point
+LEARN = -1  # the role of the robots a final `rest` step hands to a `learn` step
+
+
+class PlanStep(NamedTuple):
+    """One assign step as the auction runs it.
+
+    kind "players" gives `role` to the player numbers in `players`; "rest" to everyone left;
+    "keys" to the `count` free robots with the lowest keys below `below`, each key the robot's
+    value of the broadcast let `heard`, or (`heard` None) its sensed distance to the step's
+    point; "optimal" gives `roles` together, each ranked by a broadcast cost let in `costs`.
+    """
+
+    kind: str
+    role: int = 0
+    players: tuple[int, ...] = ()
+    count: int = 1
+    heard: str | None = None
+    fallback: bool = False
+    roles: tuple[int, ...] = ()
+    costs: tuple[str, ...] = ()
+
+
+Plan = tuple[PlanStep, ...]
+
+
+def _heard(state: RobotState, player: int, name: str) -> float:
+    """A teammate's last broadcast value, or inf when it is unknown or older than `memory`."""
+    entry = state.heard.get(player)
+    if entry is None or state.step - entry[0] > state.memory_steps:
+        return INF
+    return entry[1].get(name, INF)
+
+
+def _listen(state: RobotState, percept: Any, inbox: dict) -> None:
+    step = state.step = percept.step
+    heard = state.heard
+    for player, message in inbox.items():
+        heard[player] = (step, message)
+
+
+def _keys(heard: str | None, key: Any, mates, state, robots) -> list:
+    """Every robot's key, aligned with [me, *mates]: mine and each teammate's as last heard
+    of a broadcast let; or each robot's sensed distance to a point."""
+    if heard is None:
+        return [abs(key), *(abs(key - m) for m in robots)]
+    return [key, *(_heard(state, q, heard) for q in mates)]
+
+
+def _cheapest(keys, everyone, free, below, previous, margin, me):
+    """(the free robot with the lowest key below `below`, or none; whether some free teammate's
+    key is known). Last step's winners get `margin` off; ties go to the lower player number."""
+    best_q, best_k, known = None, 0.0, False
+    for k, q in zip(keys, everyone):
+        if q in free:
+            if not known and k != INF and q != me:
+                known = True
+            if k < below:
+                if q in previous:
+                    k -= margin
+                if best_q is None or k < best_k or (k == best_k and q < best_q):
+                    best_q, best_k = q, k
+    return (() if best_q is None else (best_q,)), known
+
+
+def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previous):
+    """The winners of a "keys" step."""
+    me, mates, everyone, state, robots = context
+    keys = _keys(step.heard, key, mates, state, robots)
+    if step.count == 1:  # the common case: the one cheapest, ties to the lower number
+        winners, known = _cheapest(keys, everyone, free, below, previous, margin, me)
+        if not known and step.fallback:  # I hear no free teammate: my radio is out,
+            keys = _keys(None, fallback, mates, state, robots)  # decide by what I sense
+            winners, _ = _cheapest(keys, everyone, free, below, previous, margin, me)
+        return winners
+    if step.fallback:
+        for k, q in zip(keys, everyone):
+            if k != INF and q != me and q in free:
+                break
+        else:  # as above
+            keys = _keys(None, fallback, mates, state, robots)
+    ranked = sorted(
+        (k - margin if q in previous else k, q)
+        for k, q in zip(keys, everyone)
+        if q in free and k < below
+    )
+    return tuple(q for _, q in ranked[: step.count])
+
+
+def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, robots=()):
+    """Ordered assignment over this robot's view of the team; returns the index of my role.
+
+    Each step works over the robots not yet assigned (see `PlanStep`); a robot whose key is
+    unknown (inf: unheard, perhaps failed) cannot win, and when no free teammate's key is known
+    a step with a fallback ranks by sensed distance to the fallback point instead. Ties go to
+    the lower player number. `memory` keeps each keys step's winners, whose keys get the step's
+    margin off next time (hysteresis). A robot that no step assigns takes the last step's role.
+    """
+    everyone = (me, *mates)
+    context = (me, mates, everyone, state, robots)
+    free = set(everyone)
+    mine = None
+    last = 0
+    for index, step in enumerate(plan):
+        if not free:
+            break
+        key, below, margin, fallback = values[
+            VALUES_PER_STEP * index : VALUES_PER_STEP * (index + 1)
+        ]
+        if step.kind == "optimal":
+            costs = [
+                _keys(name, mine_value, mates, state, robots)
+                for name, mine_value in zip(step.costs, key)
+            ]
+            chosen = _optimal(step.roles, costs, everyone, free)
+            if me in chosen and mine is None:
+                mine = chosen[me]
+            free.difference_update(chosen)
+            last = step.roles[-1]
+            continue
+        last = step.role
+        if step.kind == "rest":  # everyone left
+            if mine is None and me in free:
+                mine = step.role
+            free.clear()
+            continue
+        if step.kind == "players":
+            winners = tuple(filter(free.__contains__, step.players))
+        else:
+            previous = memory.get(index, ()) if memory is not None and margin else ()
+            winners = _ranked(step, key, below, margin, fallback, context, free, previous)
+            if memory is not None:
+                memory[index] = winners
+        if me in winners and mine is None:
+            mine = step.role
+        free.difference_update(winners)
+    return last if mine is None else mine
+
+
+def _optimal(roles, costs, everyone, free):
+    """The injective roles-to-robots assignment of least total cost (the paper's team profit)."""
+    position = {q: i for i, q in enumerate(everyone)}
+    robots = sorted(free)
+    size = min(len(roles), len(robots))
+    best: tuple = ()
+    best_cost = INF
+    for chosen in itertools.permutations(robots, size):
+        total = 0.0
+        for r, q in enumerate(chosen):
+            cost = costs[r][position[q]]
+            total += cost if cost < BIG else BIG
+        if total < best_cost:
+            best, best_cost = chosen, total
+    return {q: roles[r] for r, q in enumerate(best)}
+
+
+def static_values(plan: Plan) -> tuple:
+    """The values of a plan whose steps are all `players` and `rest`: none are needed."""
+    return (None, INF, 0.0, None) * len(plan)
+
+
+heard = native("heard", _heard)
+listen = native("listen", _listen)
+assign = native("assign", _assign)

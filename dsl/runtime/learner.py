@@ -1,0 +1,61 @@
+"""A `learn` assignment step as one robot runs it: when to decide, what it earns, its role."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from teamplay.learn.qlambda import Agent
+
+
+class RobotLearner:
+    """A `learn` assignment step as one robot runs it: when to decide, what it earns, its role.
+
+    Robots of a team share the learner's weights; each has its own agent (traces). A decision
+    is due every `every_steps`, at once when the robot comes back to the step (it was the
+    attacker, say) or starts a new episode. A goal ends the episode of every robot whose episode
+    is open, with `goal_for` or `goal_against` as the last reward; `shaping` is added at each
+    decision.
+    """
+
+    __slots__ = (
+        "agent",
+        "actions",
+        "every_steps",
+        "goal_for",
+        "goal_against",
+        "role",
+        "_last",
+        "_seen",
+    )
+
+    def __init__(
+        self,
+        agent: Agent,
+        actions: Sequence[int],
+        every_steps: int,
+        goal_for: float,
+        goal_against: float,
+    ):
+        self.agent = agent
+        self.actions = tuple(actions)  # action index -> role index
+        self.every_steps = max(1, every_steps)
+        self.goal_for = goal_for
+        self.goal_against = goal_against
+        self.role = self.actions[0]
+        self._last = -(10**9)  # the step of the last decision
+        self._seen = -(10**9)  # the last step this robot was covered by the learn step
+
+    def goal(self, just_scored: int) -> None:
+        if self.agent.active:
+            self.agent.step(self.goal_for if just_scored > 0 else self.goal_against, None)
+
+    def due(self, step: int) -> bool:
+        seen, self._seen = self._seen, step
+        return seen != step - 1 or step - self._last >= self.every_steps or not self.agent.active
+
+    def decide(self, step: int, state: tuple, shaping: float) -> int:
+        self._last = step
+        agent = self.agent
+        action = agent.step(shaping, state) if agent.active else agent.start(state)
+        self.role = self.actions[action]
+        return self.role

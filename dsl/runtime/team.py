@@ -1,0 +1,225 @@
+"""A strategy file made playable: the engine's `Team` protocol, one controller per robot.
+
+A team with a `learn` step also holds its learner: the trained model it loads from the step's
+`model` file (or `model=`, another file) the first time it plays, or the learner a trainer
+gives it. `training` makes its robots explore and learn; otherwise they play the learned
+values greedily and change nothing.
+"""
+
+from __future__ import annotations
+
+import traceback
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from teamplay.engine.protocol import Command, Percept
+from teamplay.engine.rules import Rules
+from teamplay.learn.qlambda import Feature, QLambda, Settings
+from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntimeError
+
+from ..check import Checked
+from ..compile import Compiled, compile_step, source
+from ..strategy import LearnStep
+from .learner import RobotLearner
+from .state import RobotState
+
+
+class CompiledController:
+    """One robot's controller: the compiled step function and that robot's memory."""
+
+    __slots__ = ("_fn", "_state", "_attack", "_lines", "_roles")
+
+    def __init__(self, compiled: Compiled, memory_steps: int, attack: float, roles, role: int = 0):
+        self._fn = compiled.step
+        self._lines = compiled.lines
+        self._state = RobotState(memory_steps, role)
+        self._attack = attack
+        self._roles = roles
+
+    @property
+    def role(self) -> str:
+        """The role this robot gave itself at its last step."""
+        return self._roles[self._state.current]
+
+    def step(self, percept: Percept, inbox) -> Command:
+        try:
+            return self._fn(percept, inbox, self._state, self._attack)
+        except Exception as exc:
+            raise StrategyRuntimeError(_where(exc, self._lines)) from exc
+
+
+def _where(exc: Exception, lines: tuple[tuple[str, int], ...]) -> str:
+    """`file:line: error` of the formula that failed, from the generated line numbers."""
+    place = None
+    for frame, lineno in traceback.walk_tb(exc.__traceback__):
+        if frame.f_code.co_name == "step" and 0 < lineno < len(lines):
+            place = lines[lineno]
+    text = f"{type(exc).__name__}: {exc}"
+    return f"{place[0]}:{place[1]}: {text}" if place else text
+
+
+class CompiledTeam:
+    """A checked strategy, compiled once per set of rules it plays under."""
+
+    def __init__(self, checked: Checked, model: str | Path | None = None):
+        if not checked.ok:
+            raise CompileError(f"{checked.strategy.path} has errors; run `teamplay lint` on it")
+        if checked.strategy.is_base:
+            raise CompileError(
+                f"{checked.strategy.path} is a base file (no `team:`): extend it "
+                "from a team file to play it"
+            )
+        self.checked = checked
+        self.name = checked.strategy.team
+        self.path = checked.strategy.path
+        self.learn_step: LearnStep | None = checked.strategy.learn_step
+        if model is not None and self.learn_step is None:
+            raise CompileError(f"{self.path} has no `learn` step, so it takes no model file")
+        self.model = Path(model) if model is not None else None
+        self.learner: QLambda | None = None
+        self.training = False
+        self._compiled: dict[Rules, Compiled] = {}
+
+    # -------------------------------------------------------------- learning
+
+    def _learn(self) -> LearnStep:
+        if self.learn_step is None:
+            raise CompileError(f"{self.path} has no `learn` step")
+        return self.learn_step
+
+    @property
+    def model_path(self) -> Path | None:
+        """The model file this team plays with: `model=` if given, else the step's `model`."""
+        if self.model is not None or self.learn_step is None:
+            return self.model
+        if self.learn_step.model is None:
+            return None
+        return Path(self.learn_step.span.path).parent / self.learn_step.model
+
+    def features(self, rules: Rules) -> list[Feature]:
+        """The state vector's features, `each` entries expanded for this team size."""
+        sizes = {
+            "teammates": rules.team_size - 1,
+            "opponents": rules.team_size,
+            "others": 2 * rules.team_size - 1,
+        }
+        out = []
+        for feature in self._learn().state:
+            low, high = feature.range or (0.0, 1.0)
+            copies = 1 if feature.each is None else sizes[feature.each.name]
+            out += [Feature(low, high, feature.tiles)] * copies
+        return out
+
+    def settings(self) -> Settings:
+        return Settings(**self._learn().settings())  # type: ignore[arg-type]
+
+    def new_learner(self, rules: Rules | None = None) -> QLambda:
+        """An untrained learner for this team's `learn` step (all values 0)."""
+        rules = rules or Rules()
+        return QLambda(self.settings(), len(self._learn().actions), self.features(rules))
+
+    def misfit(self, learner: QLambda, rules: Rules) -> str | None:
+        """Why a learner does not fit this team's `learn` step under `rules` (None if it does)."""
+        actions = len(self._learn().actions)
+        features = tuple(self.features(rules))
+        if learner.actions == actions and learner.features == features:
+            return None
+        return (
+            f"this model was trained for another state or action set than the `learn` step of "
+            f"{self.path} ({learner.actions} actions and {len(learner.features)} state values, "
+            f"where the step has {actions} and {len(features)})"
+        )
+
+    def _learner_for(self, rules: Rules) -> QLambda:
+        if self.learner is None:
+            step = self._learn()
+            path = self.model_path
+            if path is None:
+                raise CompileError(
+                    f"{self.path}: the `learn` step names no `model` file to play with; "
+                    f"train one with `teamplay train {self.path} --against TEAM --out MODEL`",
+                    step.span.place,
+                )
+            if not path.exists():
+                raise CompileError(
+                    f"no trained model at {path}; train one with "
+                    f"`teamplay train {self.path} --against TEAM --out {path}`",
+                    (step.model_span or step.span).place,
+                )
+            learner = QLambda.load(path)
+            misfit = self.misfit(learner, rules)
+            if misfit is not None:
+                raise ModelError(f"{misfit}; train it again", Place(str(path)))
+            self.learner = learner
+        return self.learner
+
+    # -------------------------------------------------------------- playing
+
+    def compiled(self, rules: Rules) -> Compiled:
+        found = self._compiled.get(rules)
+        if found is None:
+            found = self._compiled[rules] = compile_step(self.checked, rules, self.path)
+        return found
+
+    def controllers(self, side: str, rules: Rules, rng: np.random.Generator) -> list[Any]:
+        from ..compile import Generator
+        from ..strategy import PlayerStep
+
+        for step in self.checked.strategy.assign:
+            missing = (
+                [q for q in step.players if q >= rules.team_size]
+                if isinstance(step, PlayerStep)
+                else []
+            )
+            if missing:
+                assert isinstance(step, PlayerStep)
+                raise CompileError(
+                    f"the strategy gives `{step.role.name}` to player {missing[0]}, but these "
+                    f"rules field {rules.team_size} robots a side (players 0 to "
+                    f"{rules.team_size - 1})",
+                    step.players_span.place,
+                )
+        compiled = self.compiled(rules)
+        memory_steps = round(self.checked.strategy.memory / rules.step)
+        attack = 1.0 if side == "west" else -1.0
+        roles = tuple(self.checked.strategy.roles)
+        learner = self._learner_for(rules) if self.learn_step is not None else None
+        generator = Generator(self.checked, rules)
+        out = []
+        for player in range(rules.team_size):
+            role = generator.static_role(player, rules.team_size) if compiled.static else 0
+            controller = CompiledController(compiled, memory_steps, attack, roles, role)
+            if learner is not None:
+                learn = self._learn()
+                agent = learner.agent(np.random.default_rng(rng.integers(2**63)), self.training)
+                controller._state.learn = RobotLearner(
+                    agent,
+                    [roles.index(a.name) for a in learn.actions],
+                    round(learn.every / rules.step),
+                    learn.reward.goal_for,
+                    learn.reward.goal_against,
+                )
+            out.append(controller)
+        return out
+
+    def source(self, rules: Rules | None = None) -> str:
+        """The generated code, for reading (never executed)."""
+        return source(self.checked, rules or Rules())
+
+
+def let_function(team: CompiledTeam, rules: Rules | None = None, side: str = "west"):
+    """`values(percept, inbox=None) -> {let: value}`: every let of the team for one percept.
+
+    For testing formulas (a user's pytest, the equivalence tests); vectors come back as complex.
+    """
+    rules = rules or Rules()
+    fn = compile_step(team.checked, rules, team.path, lets_only=True).step
+    state = RobotState(round(team.checked.strategy.memory / rules.step))
+    attack = 1.0 if side == "west" else -1.0
+
+    def values(percept, inbox=None):
+        return fn(percept, inbox or {}, state, attack)
+
+    return values

@@ -1,0 +1,322 @@
+"""The strategy model: a team file's sections as frozen nodes with spans, beside the expression
+AST (`dsl/ast.py`) that their formulas hold.
+
+The loader builds it, the checker reads it, the compiler lowers it. Nothing here changes after
+loading; a node that could not be read is reported by the loader and left out, or (a formula
+that does not parse) holds an `ast.Invalid` node that the checker gives no type.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+
+from . import ast
+from .ast import Span
+
+
+@dataclass(frozen=True, slots=True)
+class Formula:
+    """A formula as written: its text, its parsed expression and where the text starts."""
+
+    text: str
+    node: ast.Node
+    span: Span
+
+    @property
+    def line(self) -> int:
+        return self.span.line
+
+
+@dataclass(frozen=True, slots=True)
+class Ref:
+    """A name written in the file that refers to something: a role, a behaviour, a let."""
+
+    name: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Param:
+    name: str
+    value: float
+    span: Span
+    range: tuple[float, float] | None = None
+    unit: str | None = None
+    doc: str = ""
+
+
+@dataclass(frozen=True, slots=True)
+class Let:
+    name: str
+    formula: Formula
+    span: Span
+
+
+# ------------------------------------------------------------------ behaviours
+
+
+@dataclass(frozen=True, slots=True)
+class Move:
+    """Head along a vector; speed its length (at most 1) unless the behaviour gives `speed`."""
+
+    vector: Formula
+
+
+@dataclass(frozen=True, slots=True)
+class Steer:
+    """Turn to an absolute heading; speed 1 unless the behaviour gives `speed`."""
+
+    heading: Formula
+
+
+@dataclass(frozen=True, slots=True)
+class Use:
+    """Run another behaviour (or role) by name."""
+
+    target: Ref
+
+
+@dataclass(frozen=True, slots=True)
+class Case:
+    """One case of a `select`: the behaviour runs when `when` holds (None: always)."""
+
+    when: Formula | None
+    behaviour: Behaviour
+
+
+@dataclass(frozen=True, slots=True)
+class Select:
+    cases: tuple[Case, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Table:
+    """Run the action at index `state` (rounded down, clamped to the list)."""
+
+    state: Formula
+    actions: tuple[Ref, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Idle:
+    """Keep the heading and stop: a behaviour that gave nothing to do (reported)."""
+
+
+Action = Move | Steer | Use | Select | Table | Idle
+
+
+@dataclass(frozen=True, slots=True)
+class Behaviour:
+    """What a robot does this step. `speed` and `kick` are a motor's own (with `Move` and
+    `Steer`), or override what the chosen behaviour says (with `Use`, `Select` and `Table`)."""
+
+    name: str
+    span: Span
+    action: Action
+    speed: Formula | None = None
+    kick: Formula | None = None
+    doc: str = ""
+
+    @property
+    def is_motor(self) -> bool:
+        return isinstance(self.action, Move | Steer | Idle)
+
+    def formulas(self) -> Iterator[Formula]:
+        action = self.action
+        if isinstance(action, Move):
+            yield action.vector
+        elif isinstance(action, Steer):
+            yield action.heading
+        elif isinstance(action, Table):
+            yield action.state
+        elif isinstance(action, Select):
+            for case in action.cases:
+                if case.when is not None:
+                    yield case.when
+                yield from case.behaviour.formulas()
+        for f in (self.speed, self.kick):
+            if f is not None:
+                yield f
+
+    def references(self) -> Iterator[Ref]:
+        """The behaviours this one runs by name (`use`, table actions), in its cases too."""
+        action = self.action
+        if isinstance(action, Use):
+            yield action.target
+        elif isinstance(action, Table):
+            yield from action.actions
+        elif isinstance(action, Select):
+            for case in action.cases:
+                yield from case.behaviour.references()
+
+
+# ------------------------------------------------------------------ assignment steps
+
+
+@dataclass(frozen=True, slots=True)
+class PlayerStep:
+    """`role: {player: 0}` or `{players: [1, 2]}`: static roles by player number."""
+
+    role: Ref
+    players: tuple[int, ...]
+    players_span: Span
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class ClosestStep:
+    """`role: {closest: point}`: the robot(s) closest to a point, by sensing."""
+
+    role: Ref
+    point: Formula
+    span: Span
+    count: int | None = None
+    below: Formula | None = None
+    hysteresis: Formula | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class LowestStep:
+    """`role: {lowest: let}`: the robot(s) with the lowest value of a broadcast let."""
+
+    role: Ref
+    cost: Ref
+    span: Span
+    count: int | None = None
+    below: Formula | None = None
+    hysteresis: Formula | None = None
+    fallback: Formula | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class RestStep:
+    """`role: {rest: true}`: every robot not yet assigned."""
+
+    role: Ref
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class OptimalStep:
+    """`optimal: {role: cost_let, ...}`: the roles go to the robots that cost least in all."""
+
+    roles: tuple[tuple[Ref, Ref], ...]  # (role, its broadcast cost let)
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Feature:
+    """One entry of a `learn` step's state: a formula, or one per robot of a set (`each`)."""
+
+    name: str
+    span: Span
+    formula: Formula
+    each: Ref | None = None
+    range: tuple[float, float] | None = None
+    tiles: int = 8
+
+
+@dataclass(frozen=True, slots=True)
+class Reward:
+    goal_for: float = 1.0
+    goal_against: float = -1.0
+    shaping: Formula | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Setting:
+    """A learner setting as written (checked against the learner's settings by the checker)."""
+
+    key: str
+    value: object
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class LearnStep:
+    """`learn: {...}`: Q(λ) chooses a role for each robot the steps before it leave."""
+
+    span: Span
+    actions: tuple[Ref, ...] = ()
+    state: tuple[Feature, ...] = ()
+    every: float = 0.5
+    reward: Reward = field(default_factory=Reward)
+    learner: tuple[Setting, ...] = ()
+    model: str | None = None
+    model_span: Span | None = None
+
+    def settings(self) -> dict[str, object]:
+        return {s.key: s.value for s in self.learner}
+
+
+AssignStep = PlayerStep | ClosestStep | LowestStep | RestStep | OptimalStep | LearnStep
+
+
+def step_roles(step: AssignStep) -> tuple[Ref, ...]:
+    """The roles a step can give."""
+    if isinstance(step, OptimalStep):
+        return tuple(role for role, _ in step.roles)
+    if isinstance(step, LearnStep):
+        return step.actions
+    return (step.role,)
+
+
+def step_kind(step: AssignStep) -> str:
+    """The step's kind as written: player, closest, lowest, rest, optimal or learn."""
+    return _KINDS[type(step)]
+
+
+_KINDS: dict[type, str] = {
+    PlayerStep: "player",
+    ClosestStep: "closest",
+    LowestStep: "lowest",
+    RestStep: "rest",
+    OptimalStep: "optimal",
+    LearnStep: "learn",
+}
+
+
+# ------------------------------------------------------------------ the whole file
+
+
+@dataclass(frozen=True)
+class Strategy:
+    """A team file with everything it extends merged in, in the order the compiler needs."""
+
+    path: str
+    team: str = ""
+    description: str = ""
+    params: Mapping[str, Param] = field(default_factory=dict)
+    lets: Mapping[str, Let] = field(default_factory=dict)  # in definition order
+    broadcast: tuple[Ref, ...] = ()
+    memory: float = 0.5
+    behaviours: Mapping[str, Behaviour] = field(default_factory=dict)
+    roles: Mapping[str, Behaviour] = field(default_factory=dict)
+    assign: tuple[AssignStep, ...] = ()
+    sources: Mapping[str, str] = field(default_factory=dict)  # file -> its text
+    files: tuple[str, ...] = ()  # every file read, bases first
+    is_base: bool = False  # a file without `team:`: parts for other files to extend
+
+    @property
+    def learn_step(self) -> LearnStep | None:
+        """The `learn` step, when the assignment ends with one."""
+        last = self.assign[-1] if self.assign else None
+        return last if isinstance(last, LearnStep) else None
+
+    def formulas(self) -> Iterator[Formula]:
+        for let in self.lets.values():
+            yield let.formula
+        for b in [*self.behaviours.values(), *self.roles.values()]:
+            yield from b.formulas()
+        for step in self.assign:
+            if isinstance(step, ClosestStep):
+                yield step.point
+            if isinstance(step, ClosestStep | LowestStep):
+                yield from (f for f in (step.below, step.hysteresis) if f is not None)
+            if isinstance(step, LowestStep) and step.fallback is not None:
+                yield step.fallback
+            if isinstance(step, LearnStep):
+                yield from (f.formula for f in step.state)
+                if step.reward.shaping is not None:
+                    yield step.reward.shaping

@@ -1,0 +1,211 @@
+"""Geometry: lengths, directions, points on the field and the paper's grid of cells.
+
+Vectors are Python complex numbers x + yj, egocentric (from the robot's centre) in the field's
+global orientation, in metres. Functions marked `frame="field"` take or give absolute field
+points; the compiler converts with the robot's position.
+"""
+
+from __future__ import annotations
+
+import ast as py
+import cmath
+import math
+
+from teamplay.util.angles import wrap_angle
+
+from .inline import bind, binop, call, const, name, part
+from .registry import NUMBER, ROBOTS, VECTOR, functions_of, p
+
+INF = math.inf
+
+
+def unit_vector(v: complex) -> complex:
+    d = abs(v)
+    return v / d if d > 0.0 else 0j
+
+
+def _inline_unit(t: str, v: py.expr) -> py.expr:
+    """`u / d if (d := abs(u)) > 0.0 else 0j`: unit_vector written out."""
+    first, u = bind(f"{t}u", v)
+    length = py.NamedExpr(target=py.Name(id=f"{t}d", ctx=py.Store()), value=call("abs", first))
+    return py.IfExp(
+        test=py.Compare(left=length, ops=[py.Gt()], comparators=[const(0.0)]),
+        body=binop(u, py.Div(), name(f"{t}d")),
+        orelse=const(0j),
+    )
+
+
+def _dot(a: complex, b: complex) -> float:
+    return a.real * b.real + a.imag * b.imag
+
+
+def _inline_dot(t: str, a: py.expr, b: py.expr) -> py.expr:
+    """`a.real * b.real + a.imag * b.imag`."""
+    a_first, a_later = bind(f"{t}a", a)
+    b_first, b_later = bind(f"{t}b", b)
+    return binop(
+        binop(part(a_first, "real"), py.Mult(), part(b_first, "real")),
+        py.Add(),
+        binop(part(a_later, "imag"), py.Mult(), part(b_later, "imag")),
+    )
+
+
+def _angle_between(a: complex, b: complex) -> float:
+    return abs(wrap_angle(cmath.phase(b) - cmath.phase(a)))
+
+
+def _inline_angle_between(t: str, a: py.expr, b: py.expr) -> py.expr:
+    """`abs(wrap(phase(b) - phase(a)))`."""
+    difference = binop(call("_phase", b), py.Sub(), call("_phase", a))
+    return call("abs", call("_wrap", difference))
+
+
+def _behind(point: complex, target: complex, distance: float) -> complex:
+    return point + distance * unit_vector(point - target)
+
+
+def _inline_behind(t: str, point: py.expr, target: py.expr, distance: py.expr) -> py.expr:
+    """`point + distance * unit(point - target)`."""
+    first, later = bind(f"{t}p", point)
+    away = binop(later, py.Sub(), target)
+    return binop(first, py.Add(), binop(distance, py.Mult(), _inline_unit(t, away)))
+
+
+def _spot(x: float, y: float, attack: float) -> complex:
+    return complex(attack * x, y)
+
+
+def _inline_spot(t: str, x: py.expr, y: py.expr, attack: py.expr) -> py.expr:
+    """`complex(attack * x, y)`."""
+    return call("complex", binop(attack, py.Mult(), x), y)
+
+
+def _field_point(point: complex) -> complex:
+    return point
+
+
+def _inline_field_point(t: str, point: py.expr) -> py.expr:
+    return point
+
+
+def _cell(point: complex, attack: float, half_length: float, half_width: float) -> float:
+    """The paper's 12-cell grid, seen from the attacking side: 4·row + column."""
+    x, y = point.real * attack, point.imag * attack  # the east team's field turned 180°
+    column = math.floor((x + half_length) / (half_length / 2))  # 4 sections of the length
+    row = math.floor((y + half_width) / (2 * half_width / 3))  # 3 bands of the width
+    column = 0 if column < 0 else 3 if column > 3 else column
+    row = 0 if row < 0 else 2 if row > 2 else row
+    return float(4 * row + column)
+
+
+def _closest(robots: list, to: complex) -> complex:
+    best, best_d = 0j, INF
+    for r in robots:
+        d = abs(r - to)
+        if d < best_d:
+            best, best_d = r, d
+    return best
+
+
+function = functions_of("Geometry")
+
+N, V, R = NUMBER, VECTOR, ROBOTS
+function("dist", [p("v", V)], N, "m", "Length of a vector: distance from me to a point.", abs)
+function("angle", [p("v", V)], N, "rad", "Direction of a vector, in (-π, π].", cmath.phase)
+function(
+    "unit",
+    [p("v", V)],
+    V,
+    None,
+    "Unit vector along v (the zero vector for zero).",
+    unit_vector,
+    inline=_inline_unit,
+)
+function("vec", [p("x", N), p("y", N)], V, "same", "The vector (x, y).", complex)
+function(
+    "rotate",
+    [p("v", V), p("a", N)],
+    V,
+    "same",
+    "v turned counter-clockwise by a.",
+    lambda v, a: v * cmath.exp(1j * a),
+)
+function("dot", [p("a", V), p("b", V)], N, None, "Dot product.", _dot, inline=_inline_dot)
+function(
+    "angle_between",
+    [p("a", V), p("b", V)],
+    N,
+    "rad",
+    "Unsigned angle between the directions of a and b, in [0, π].",
+    _angle_between,
+    inline=_inline_angle_between,
+)
+function(
+    "clip",
+    [p("v", V), p("length", N)],
+    V,
+    "same",
+    "v shortened to at most `length`.",
+    lambda v, n: v / abs(v) * n if abs(v) > n else v,
+)
+function(
+    "behind",
+    [p("point", V), p("target", V), p("distance", N)],
+    V,
+    "same",
+    "The point `distance` beyond `point` on the far side from `target`: the spot to stand "
+    "on to push `point` toward `target` (TeamBots' sweet spot).",
+    _behind,
+    inline=_inline_behind,
+)
+function(
+    "spot",
+    [p("x", N), p("y", N)],
+    V,
+    "m",
+    "Vector to the field point (x, y) written as if attacking east; x is mirrored for the "
+    "team attacking west, so one formula serves both sides.",
+    _spot,
+    needs=("value:attack",),
+    frame="field",
+    inline=_inline_spot,
+)
+function(
+    "at",
+    [p("x", N), p("y", N)],
+    V,
+    "m",
+    "Vector to the absolute field point (x, y), not mirrored.",
+    complex,
+    frame="field",
+)
+function(
+    "field_point",
+    [p("v", V, frame="field")],
+    V,
+    "m",
+    "Absolute position of the point v.",
+    _field_point,
+    inline=_inline_field_point,
+)
+function(
+    "cell",
+    [p("point", V, frame="field")],
+    N,
+    None,
+    "The paper's grid (its Fig. 5): the number, 0 to 11, of the cell that holds the point. "
+    "Columns 0-3 run from our end to theirs (backward, two midfield sections, forward), rows "
+    "0-2 from the right wing to the left as seen attacking; cell = 4·row + column, the same "
+    "from either end of the field. `count(opponents, cell(it) == 5)` counts a cell.",
+    _cell,
+    needs=("value:attack", "rule:half_length", "rule:half_width"),
+    kernel="cell",
+)
+function(
+    "closest",
+    [p("robots", R), p("to", V, "me")],
+    V,
+    "m",
+    "The robot of the set closest to `to` (default: to me), as a vector; zero if empty.",
+    _closest,
+)

@@ -1,0 +1,210 @@
+"""Motor schemas and fields: vectors a behaviour sums into its `move` (TeamBots' convention:
+the direction is the heading, the length the speed, at most 1)."""
+
+from __future__ import annotations
+
+import ast as py
+import cmath
+import math
+
+from teamplay.util.angles import wrap_angle
+
+from .geometry import _inline_unit, unit_vector
+from .inline import bind, binop, call, const, name, part
+from .registry import NUMBER, ROBOTS, VECTOR, functions_of, p
+
+
+def _linear_attraction(v: complex, full: float, dead: float) -> complex:
+    d = abs(v)
+    if d <= dead or d == 0.0:
+        return 0j
+    strength = 1.0 if d >= full or full <= dead else (d - dead) / (full - dead)
+    return v / d * strength
+
+
+def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex:
+    total = 0j
+    biggest = 0.0
+    for v in robots:
+        centre = abs(v)
+        if centre == 0.0:
+            continue
+        d = centre - radius  # to the robot's surface, 0 when touching
+        if d < 0.0:
+            d = 0.0
+        if d < safety:
+            strength = 1e14
+        elif d < sphere:
+            strength = (sphere - d) / (sphere - safety)
+        else:
+            continue
+        total -= v / centre * strength
+        if strength > biggest:
+            biggest = strength
+    length = abs(total)
+    if length > 1.0:
+        total = total / length * biggest
+    return total
+
+
+def _swirl(obstacle: complex, ref: complex, sphere: float, safety: float) -> complex:
+    d = abs(obstacle)
+    if d >= sphere or d == 0.0:
+        return 0j
+    delta = wrap_angle(cmath.phase(ref) - cmath.phase(obstacle))
+    if abs(delta) >= math.pi / 2:
+        return 0j
+    strength = 1.0 if d < safety or sphere <= safety else (sphere - d) / (sphere - safety)
+    turn = -1j if delta < 0 else 1j
+    return obstacle / d * turn * strength
+
+
+def _inverse_square(v: complex, strength: float) -> complex:
+    d2 = v.real * v.real + v.imag * v.imag
+    if d2 == 0.0:
+        return 0j
+    return v / math.sqrt(d2) * (strength / d2)
+
+
+def _inline_inverse_square(t: str, v: py.expr, strength: py.expr) -> py.expr:
+    """`0j if (d2 := u.real * u.real + u.imag * u.imag) == 0.0 else u / sqrt(d2) *
+    (strength / d2)`, as the built-in."""
+    first, u = bind(f"{t}u", v)
+    squares = binop(
+        binop(part(first, "real"), py.Mult(), part(u, "real")),
+        py.Add(),
+        binop(part(u, "imag"), py.Mult(), part(u, "imag")),
+    )
+    d2 = py.NamedExpr(target=py.Name(id=f"{t}d", ctx=py.Store()), value=squares)
+    scaled = binop(
+        binop(u, py.Div(), call("_sqrt", name(f"{t}d"))),
+        py.Mult(),
+        binop(strength, py.Div(), name(f"{t}d")),
+    )
+    return py.IfExp(
+        test=py.Compare(left=d2, ops=[py.Eq()], comparators=[const(0.0)]),
+        body=const(0j),
+        orelse=scaled,
+    )
+
+
+def _walls(strength: float, position: complex, half_length: float, half_width: float) -> complex:
+    x, y = position.real, position.imag
+    fx = (
+        1.0 / (half_length + x) ** 2 - 1.0 / (half_length - x) ** 2 if abs(x) < half_length else 0.0
+    )
+    fy = 1.0 / (half_width + y) ** 2 - 1.0 / (half_width - y) ** 2 if abs(y) < half_width else 0.0
+    return complex(fx, fy) * strength
+
+
+def _free_direction(
+    target: complex, robots: list, reach: float, clearance: float, radius: float
+) -> complex:
+    """`target` turned to the nearest direction that no robot blocks (same length).
+
+    A robot blocks when it touches my clearance circle, or when it is within `reach`, no farther
+    than the target and nearer to the target than I am. It blocks the angles within
+    asin(clearance / distance) of its bearing (±99° when touching); overlapping blocked arcs
+    merge, and the direction moves to the nearer edge of the arc that holds it.
+    """
+    length = abs(target)
+    if length == 0.0:
+        return target
+    bearing = cmath.phase(target)
+    arcs = []
+    far = clearance if clearance > reach else reach  # beyond both tests below
+    for r in robots:
+        d = abs(r)
+        if d > far or d == 0.0:
+            continue
+        if d <= clearance:
+            half = 1.1 * math.pi / 2
+        elif d <= reach and d < length + radius and abs(r - target) < length:
+            half = math.asin(clearance / d)
+        else:
+            continue
+        centre = wrap_angle(cmath.phase(r) - bearing)
+        arcs.append((centre - half, centre + half))
+    low = high = 0.0
+    changed = True
+    while changed:  # grow the blocked arc around the bearing until no arc overlaps it
+        changed = False
+        for a, b in arcs:
+            if a < high and b > low and (a < low or b > high):
+                low, high, changed = min(low, a), max(high, b), True
+    if high - low >= 2 * math.pi or (low == 0.0 and high == 0.0):
+        return target
+    turn = low if -low < high else high
+    return cmath.rect(length, bearing + turn)
+
+
+function = functions_of("Motor schemas and fields")
+
+N, V, R = NUMBER, VECTOR, ROBOTS
+function(
+    "toward",
+    [p("v", V)],
+    V,
+    None,
+    "Motor schema: unit vector toward a point (TeamBots' to-point schemas).",
+    unit_vector,
+    inline=_inline_unit,
+)
+function(
+    "linear_attraction",
+    [p("v", V), p("full", N, 0.0), p("dead", N, 0.0)],
+    V,
+    None,
+    "Motor schema: toward v, 0 inside `dead`, rising linearly to 1 at `full` and beyond.",
+    _linear_attraction,
+)
+function(
+    "avoid",
+    [p("robots", R), p("sphere", N, 1.0), p("safety", N, 0.16)],
+    V,
+    None,
+    "Motor schema: away from each robot whose surface is within `sphere`; strength "
+    "(sphere-d)/(sphere-safety), huge inside `safety`; a sum over 1 is rescaled to the "
+    "largest single strength.",
+    _avoid,
+    needs=("rule:robot_radius",),
+    kernel="avoid",
+)
+function(
+    "swirl",
+    [p("obstacle", V), p("ref", V), p("sphere", N, 0.5), p("safety", N, 0.0)],
+    V,
+    None,
+    "Motor schema: sideways around an obstacle, on the side of `ref`; 1 inside `safety`, "
+    "falling to 0 at `sphere`; 0 when ref points away from the obstacle.",
+    _swirl,
+)
+function(
+    "inverse_square",
+    [p("v", V), p("strength", N, 1.0)],
+    V,
+    None,
+    "Field: toward v with magnitude strength/d² (negative strength repels).",
+    _inverse_square,
+    inline=_inline_inverse_square,
+)
+function(
+    "walls",
+    [p("strength", N, 1.0)],
+    V,
+    None,
+    "Field: repulsion 1/d² from all four walls, from my absolute position.",
+    _walls,
+    needs=("value:position", "rule:half_length", "rule:half_width"),
+)
+function(
+    "free_direction",
+    [p("target", V), p("robots", R), p("reach", N, 0.3), p("clearance", N, 0.14)],
+    V,
+    "same",
+    "Obstacle avoidance: `target` turned to the nearest direction the robots of the set leave "
+    "free (a robot within `reach`, between me and the target, blocks the angles within "
+    "asin(clearance/d) of its bearing, ±99° when touching; blocked arcs merge).",
+    _free_direction,
+    needs=("rule:robot_radius",),
+)
