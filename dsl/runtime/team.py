@@ -16,7 +16,8 @@ import numpy as np
 
 from teamplay.engine.protocol import Command, Percept
 from teamplay.engine.rules import Rules
-from teamplay.learn.qlambda import Feature, QLambda, Settings
+from teamplay.learn.qlambda import QLambda, Settings
+from teamplay.learn.tiles import Feature
 from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntimeError
 
 from ..check import Checked

@@ -8,13 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pytest
 
-from teamplay.learn.qlambda import (
-    Feature,
-    IndexTable,
-    QLambda,
-    Settings,
-    TileCoder,
-)
+from teamplay.learn.qlambda import QLambda, Settings
+from teamplay.learn.tiles import Feature, IndexTable, TileCoder
 from teamplay.util.errors import ModelError
 
 
