@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow bench lint docs reproduce clean
+.PHONY: demo test test-slow bench lint typecheck docs reproduce clean
 
 # setuptools notes every editable install ("be careful with folders named like the package");
 # no folder here is named `teamplay`, so the note is filtered out, nothing else
@@ -23,7 +23,9 @@ demo: $(STAMP)
 	$(BIN)/teamplay render out/demo.jsonl.gz --gif out/demo.gif --every 10
 	@echo "demo: wrote out/demo.jsonl.gz (replay) and out/demo.gif (animation)"
 
-test: $(STAMP)
+# ruff, mypy and the import-layer contract (tests/test_layers.py) before the suite; warnings
+# are errors (pyproject.toml)
+test: lint typecheck
 	$(BIN)/python -m pytest -q -m "not slow"
 
 test-slow: $(STAMP)
@@ -44,8 +46,11 @@ lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
+typecheck: $(STAMP)
+	$(BIN)/mypy $$($(BIN)/python tools/linktree.py build/typecheck)
+
 docs: $(STAMP)
 	$(BIN)/python -m teamplay.dsl.docgen
 
 clean:
-	rm -rf $(VENV) out .pytest_cache
+	rm -rf $(VENV) out build .pytest_cache

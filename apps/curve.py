@@ -16,8 +16,11 @@ FIELDS = ["epoch", "matches", "won", "drawn", "lost", "goals_for", "goals_agains
 
 
 class Scores(Protocol):
-    goals_for: int
-    goals_against: int
+    @property
+    def goals_for(self) -> int: ...
+
+    @property
+    def goals_against(self) -> int: ...
 
 
 def curve_path(model: Path) -> Path:

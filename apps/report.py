@@ -121,7 +121,7 @@ def markdown(
     team = t.compiled(spec_with_model(e.team, models)).name
     names = {n: t.compiled(spec_with_model(n, models)).name for n in e.against}
     ours = records(results, spec_with_model(e.team, models))
-    table = [list(TABLE_HEADER)]
+    table: list[list[object]] = [list(TABLE_HEADER)]
     for key in e.against:
         r = ours.get(names[key], Record(names[key]))
         row = [r.played, r.won, r.drawn, r.lost, r.goals_for, r.goals_against]
@@ -151,7 +151,7 @@ def markdown(
         markdown_table(table),
     ]
     if published.table:
-        paper = [list(TABLE_HEADER)]
+        paper: list[list[object]] = [list(TABLE_HEADER)]
         for key in e.against:
             if key in published.table:
                 p = published.table[key]

@@ -70,10 +70,17 @@ def tally(scores: Iterable[tuple[int, int]], team: str = "") -> Record:
 class Scored(Protocol):
     """What results need of a played match (tournament results carry these fields)."""
 
-    home_team: str
-    away_team: str
-    home_goals: int
-    away_goals: int
+    @property
+    def home_team(self) -> str: ...
+
+    @property
+    def away_team(self) -> str: ...
+
+    @property
+    def home_goals(self) -> int: ...
+
+    @property
+    def away_goals(self) -> int: ...
 
 
 def standings(results: Iterable[Scored]) -> list[Record]:

@@ -34,7 +34,9 @@ class Probe(Protocol):
 
     def recorder(self, rules: Rules) -> Recorder: ...
 
-    def summary(self, recorder: Recorder) -> Any: ...
+    def summary(self, recorder: Any) -> Any:
+        """What the recorder this probe made saw."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -91,7 +93,7 @@ def play_fixture(fixture: Fixture) -> FixtureResult:
         result.away_goals,
         result.steps,
         result.as_dict(),
-        None if fixture.probe is None else fixture.probe.summary(recorder),
+        None if fixture.probe is None or recorder is None else fixture.probe.summary(recorder),
     )
 
 
@@ -128,7 +130,7 @@ def fixtures(teams: Sequence[str], seeds: int, both_sides: bool, rules: Rules) -
     pairs = list(itertools.combinations(teams, 2))
     if both_sides:
         pairs += [(b, a) for a, b in pairs]
-    out = []
+    out: list[Fixture] = []
     for home, away in pairs:
         for seed in range(1, seeds + 1):
             out.append(Fixture(len(out), home, away, seed, rules))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from typing import Any
+from typing import Any, NoReturn
 
 EXIT_OK, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 WORKERS = os.cpu_count() or 1
@@ -16,7 +16,7 @@ class UsageError(Exception):
 
 
 class Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # type: ignore[override]  # argparse's usage errors: one line
+    def error(self, message: str) -> NoReturn:  # argparse's own usage errors: one line
         self.print_usage(sys.stderr)
         raise UsageError(message)
 

@@ -13,7 +13,7 @@ from types import ModuleType
 
 from teamplay.util.errors import TeamplayError
 
-from . import lint, match, render, reproduce, schema, tournament, train
+from . import lint, match, render, reproduce, schema, teams, tournament, train
 from .common import EXIT_USAGE, Parser, UsageError
 
 COMMANDS: dict[str, ModuleType] = {
@@ -24,29 +24,37 @@ COMMANDS: dict[str, ModuleType] = {
     "train": train,
     "reproduce": reproduce,
     "schema": schema,
+    "teams": teams,
 }
 
 
 def _version() -> str:
-    from teamplay import __version__
+    from importlib.metadata import PackageNotFoundError, version
+
     from teamplay.dsl import native
     from teamplay.engine import world
 
     built = native.ACTIVE and world._move_robots is not None
     code = "native kernels" if built else "pure Python: no native kernels, slower, same results"
-    return f"teamplay {__version__} ({code})"
+    try:
+        installed = version("teamplay")
+    except PackageNotFoundError:  # pragma: no cover - running from a source tree
+        installed = "unknown"
+    return f"teamplay {installed} ({code})"
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog="teamplay",
         description="Robot-soccer teams written as strategy files, played on SoccerBots rules.",
-        epilog="examples:  teamplay match market aik-homog --seed 3 --replay m.jsonl.gz\n"
+        epilog="examples:  teamplay teams                        (the shipped teams, by name)\n"
+        "           teamplay match HOME AWAY --seed 3 --replay m.jsonl.gz\n"
         "           teamplay lint my-team.yaml\n"
-        "           teamplay tournament market riy static --seeds 3 --both-sides\n"
-        "           teamplay train market-ql-grid --against riy market --matches 100\n"
+        "           teamplay tournament TEAM TEAM TEAM --seeds 3 --both-sides\n"
+        "           teamplay train LEARNING-TEAM --against TEAM TEAM --matches 100\n"
         "           teamplay reproduce --out out/reproduce\n"
-        "a learning team plays another model as TEAM=MODEL.npz\n"
+        "a team is a strategy file or a shipped team's name; a learning team plays another "
+        "model as TEAM=MODEL.npz\n"
         "docs: docs/language.md (the language), docs/teams.md (the shipped teams), "
         "docs/learning.md",
         formatter_class=argparse.RawDescriptionHelpFormatter,

@@ -7,6 +7,7 @@ with what it catches, why it matters and a bad example; docs/lint-rules.md is ge
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from .ast import Span
@@ -270,7 +271,7 @@ def diagnostic(code: str, message: str, span: Span, hint: str | None = None) -> 
     return Diagnostic(code, RULES[code].severity, message, span, hint)
 
 
-def render(diag: Diagnostic, sources: dict[str, str]) -> str:
+def render(diag: Diagnostic, sources: Mapping[str, str]) -> str:
     """`path:line:col: CODE message`, the source line, and a caret under the span."""
     s = diag.span
     where = f"{s.path}:{s.line}:{s.column}" if s.line else s.path

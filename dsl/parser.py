@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from importlib import resources
 
-from lark import Lark, Token, Transformer, v_args
+from lark import Lark, Transformer, v_args
 from lark.exceptions import (
     UnexpectedCharacters,
     UnexpectedEOF,
@@ -104,9 +104,6 @@ class _ToAst(Transformer):
 
     def _s(self, meta) -> Span:
         return _span(self.origin, meta.line, meta.column, meta.end_line, meta.end_column)
-
-    def _tok(self, token: Token) -> Span:
-        return _span(self.origin, token.line, token.column, token.end_line, token.end_column)
 
     def number(self, meta, children):
         return ast.Number(self._s(meta), float(children[0]))
@@ -241,7 +238,8 @@ def _translate(exc: UnexpectedInput, text: str, origin: Origin) -> FormulaSyntax
     line = getattr(exc, "line", 1) or 1
     column = getattr(exc, "column", 1) or 1
     if isinstance(exc, UnexpectedCharacters):
-        char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
+        at = exc.pos_in_stream or 0
+        char = text[at] if at < len(text) else ""
         span = _span(origin, line, column, line, column + 1)
         hint = None
         if char in "\"'":

@@ -6,6 +6,8 @@ checker is the authority: a file the schema accepts can still have formula error
 
 from __future__ import annotations
 
+from typing import Any
+
 from teamplay.learn.qlambda import Settings
 
 from .load.fields import (
@@ -22,7 +24,7 @@ from .load.fields import (
 _FORMULA = {"type": ["string", "number", "boolean"], "description": "a formula"}
 _NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
 
-_BEHAVIOUR = {
+_BEHAVIOUR: dict[str, Any] = {
     "oneOf": [
         {"type": "string", "description": "shorthand for {move: <formula>}"},
         {
@@ -57,7 +59,7 @@ _BEHAVIOUR = {
     ]
 }
 
-_STEP_MODES = {
+_STEP_MODES: dict[str, Any] = {
     "player": {"type": "integer", "minimum": 0, "description": "this player number"},
     "players": {"type": "array", "items": {"type": "integer", "minimum": 0}},
     "closest": {**_FORMULA, "description": "the robot(s) closest to this point (by sensing)"},
@@ -71,7 +73,7 @@ _STEP_MODES = {
 assert set(_STEP_MODES) == ASSIGN_KEYS
 
 _SETTING_KINDS = {float: {"type": "number"}, int: {"type": "integer"}, str: {"type": "string"}}
-_LEARN = {
+_LEARN: dict[str, Any] = {
     "type": "object",
     "additionalProperties": False,
     "required": ["actions", "state"],
@@ -141,7 +143,7 @@ _LEARN = {
 assert set(_LEARN["properties"]) == set(LEARN_KEYS)
 assert set(_LEARN["properties"]["reward"]["properties"]) == set(REWARD_KEYS)
 
-SCHEMA = {
+SCHEMA: dict[str, Any] = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
     "$id": "https://teamplay.invalid/strategy.schema.json",
     "title": "teamplay strategy file",

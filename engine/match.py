@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -62,17 +62,17 @@ class MatchResult:
         }
 
 
-class Recorder:
-    """Receives every frame of a match; `engine.replay.ReplayWriter` writes them to a file."""
+class Recorder(Protocol):
+    """Receives every frame of a match; `engine.replay.ReplayWriter` writes them to a file.
+    A recorder may also have `abort()`, called when the match fails or is cut short."""
 
     def start(self, header: dict[str, Any]) -> None: ...
 
-    def frame(self, world: World, step: int, time: float, score: Sequence[int], events) -> None: ...
+    def frame(
+        self, world: World, step: int, time: float, score: Sequence[int], events: list[Event]
+    ) -> None: ...
 
     def finish(self, result: MatchResult) -> None: ...
-
-    def abort(self) -> None:
-        """The match failed or was interrupted: drop what was recorded."""
 
 
 class Match:

@@ -87,11 +87,11 @@ class Percept:
         self.time = time
         self.side = side
         self.player = player
-        self.position_z = position if type(position) is complex else complex(*position)
+        self.position_z = _complex(position)
         self.heading = heading
-        self.ball_z = ball if type(ball) is complex else complex(*ball)
-        self.own_goal_z = own_goal if type(own_goal) is complex else complex(*own_goal)
-        self.opp_goal_z = opp_goal if type(opp_goal) is complex else complex(*opp_goal)
+        self.ball_z = _complex(ball)
+        self.own_goal_z = _complex(own_goal)
+        self.opp_goal_z = _complex(opp_goal)
         self.teammates_z = _complex_list(teammates)
         self.teammate_players = teammate_players
         self.opponents_z = _complex_list(opponents)
@@ -124,6 +124,10 @@ class Percept:
     @property
     def opponents(self) -> list[tuple[float, float]]:
         return [(v.real, v.imag) for v in self.opponents_z]
+
+
+def _complex(vector: Vector | complex) -> complex:
+    return vector if isinstance(vector, complex) else complex(*vector)
 
 
 def _complex_list(vectors) -> list:

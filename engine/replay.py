@@ -21,7 +21,7 @@ from typing import Any
 from teamplay.util.errors import Place, ReplayError
 from teamplay.util.files import ordinary_mode
 
-from .match import MatchResult, Recorder
+from .match import MatchResult
 from .world import World
 
 FORMAT = "teamplay-replay"
@@ -48,7 +48,7 @@ class _Output:
         self.raw.close()
 
 
-class ReplayWriter(Recorder):
+class ReplayWriter:
     """Records a match to `path` (see the module docstring for the format)."""
 
     def __init__(self, path: str | Path):
@@ -81,9 +81,10 @@ class ReplayWriter(Recorder):
         summary = result.as_dict()
         summary.pop("events")
         self._write({"result": summary})
-        self._out.close()
-        os.chmod(self._out.temp, ordinary_mode())
-        os.replace(self._out.temp, self.path)
+        out = self._started()
+        out.close()
+        os.chmod(out.temp, ordinary_mode())
+        os.replace(out.temp, self.path)
         self._out = None
 
     def abort(self) -> None:
@@ -93,8 +94,13 @@ class ReplayWriter(Recorder):
             Path(self._out.temp).unlink(missing_ok=True)
             self._out = None
 
+    def _started(self) -> _Output:
+        if self._out is None:
+            raise RuntimeError("the replay was not started")
+        return self._out
+
     def _write(self, record: dict[str, Any]) -> None:
-        self._out.write(json.dumps(record, separators=(",", ":")) + "\n")
+        self._started().write(json.dumps(record, separators=(",", ":")) + "\n")
 
 
 @dataclass(frozen=True)

@@ -251,76 +251,57 @@ class World:
             _bodies.raw_set_velocity,
         ):
             return
-        (
-            dt,
-            max_turn,
-            step_length,
-            x_limit,
-            y_limit,
-            min_gap2,
-            corner_gap2,
-            corner_x,
-            corner_y,
-            window,
-        ) = self._motion
+        self._move_robots(headings, speeds)
+
+    def _move_robots(self, headings: list[float], speeds: list[float]) -> None:
+        """World's own kinematics, which the native kernel does operation for operation."""
+        motion = self._motion
         xs, ys, hs, moved = self.x, self.y, self.heading, self.speed
-        count = self.count
-        pi, two_pi, fmod, cos, sin = math.pi, TWO_PI, math.fmod, math.cos, math.sin
         set_velocity, handles, velocity = _bodies.raw_set_velocity, self._handles, self._velocity
         still = (0.0, 0.0)
-        for i in range(count):
+        for i in range(self.count):
             h0 = hs[i]
-            turn = fmod(headings[i] - h0 + pi, two_pi)  # wrap the turn to (-pi, pi]
-            if turn <= 0.0:
-                turn += two_pi
-            turn -= pi
-            if turn > max_turn:
-                turn = max_turn
-            elif turn < -max_turn:
-                turn = -max_turn
+            turn = wrap_angle(headings[i] - h0)
+            turn = min(max(turn, -motion.max_turn), motion.max_turn)
             h = h0 + turn
-            if h > pi:
-                h -= two_pi
-            elif h <= -pi:
-                h += two_pi
+            if h > math.pi:
+                h -= TWO_PI
+            elif h <= -math.pi:
+                h += TWO_PI
             hs[i] = h
             x0, y0 = xs[i], ys[i]
-            length = speeds[i] * step_length
-            blocked = length == 0.0
-            if not blocked:
-                nx = x0 + length * cos(h)
-                ny = y0 + length * sin(h)
-                if nx > x_limit:
-                    nx = x_limit
-                elif nx < -x_limit:
-                    nx = -x_limit
-                if ny > y_limit:
-                    ny = y_limit
-                elif ny < -y_limit:
-                    ny = -y_limit
-                blocked = (abs(nx) - corner_x) ** 2 + (abs(ny) - corner_y) ** 2 < corner_gap2
-                if not blocked:
-                    for j, xj in enumerate(xs):
-                        dx = nx - xj
-                        if (
-                            -window < dx < window
-                            and j != i
-                            and dx * dx + (ny - ys[j]) ** 2 < min_gap2
-                        ):
-                            blocked = True
-                            break
-            if blocked:
+            to = self._destination(i, h, speeds[i] * motion.step_length)
+            if to is None:
                 moved[i] = 0.0
                 if velocity[i] != still:
                     velocity[i] = still
                     set_velocity(handles[i], still)
                 continue
-            xs[i], ys[i] = nx, ny
-            moved[i] = math.hypot(nx - x0, ny - y0) / dt
-            v = ((nx - x0) / dt, (ny - y0) / dt)
+            xs[i], ys[i] = nx, ny = to
+            moved[i] = math.hypot(nx - x0, ny - y0) / motion.dt
+            v = ((nx - x0) / motion.dt, (ny - y0) / motion.dt)
             if v != velocity[i]:
                 velocity[i] = v
                 set_velocity(handles[i], v)
+
+    def _destination(self, i: int, h: float, length: float) -> tuple[float, float] | None:
+        """Where robot i goes moving `length` along `h`, walls clamping each axis; None when it
+        stands still or the move would overlap another robot or a corner circle."""
+        if length == 0.0:
+            return None
+        m = self._motion
+        nx = self.x[i] + length * math.cos(h)
+        ny = self.y[i] + length * math.sin(h)
+        nx = m.x_limit if nx > m.x_limit else -m.x_limit if nx < -m.x_limit else nx
+        ny = m.y_limit if ny > m.y_limit else -m.y_limit if ny < -m.y_limit else ny
+        if (abs(nx) - m.corner_x) ** 2 + (abs(ny) - m.corner_y) ** 2 < m.corner_gap2:
+            return None
+        window, ys = m.window, self.y
+        for j, xj in enumerate(self.x):
+            dx = nx - xj
+            if -window < dx < window and j != i and dx * dx + (ny - ys[j]) ** 2 < m.min_gap2:
+                return None
+        return nx, ny
 
     def advance(self) -> None:
         """Brake the ball, let pymunk move it against walls, corners and robots, then settle."""

@@ -205,7 +205,8 @@ class QLambda:
     def load(cls, path: str | Path, seed: int = 0) -> QLambda:
         path = Path(path)
         try:
-            with np.load(path, allow_pickle=False) as data:
+            # the file opened here, so that it is closed even when numpy cannot read it
+            with open(path, "rb") as handle, np.load(handle, allow_pickle=False) as data:
                 meta = json.loads(str(data["meta"]))
                 weights = data["weights"]
                 table = data["index"]
@@ -348,6 +349,7 @@ class Agent:
             self._index, self._trace = _NO_INDEX, _NO_TRACE
             self._state = None
             return None
+        assert next_action is not None  # (chosen above whenever state is not None)
         self._state, self._action = state, next_action
         return next_action
 

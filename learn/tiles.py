@@ -141,11 +141,12 @@ class TileCoder:
             found = found.ravel()
         else:
             # each tile's key, (tiling, action, *tiles), built and looked up by map (C loops)
-            keys = [(t, action, *c) for t, c in enumerate(coords)]
-            out = list(map(self.table.indices.get, keys))
-            if None in out:  # tiles seen for the first time
-                out = list(map(self.table.index, keys))
-            found = np.array(out, dtype=np.intp)
+            joint = [(t, action, *c) for t, c in enumerate(coords)]
+            indices = list(map(self.table.indices.get, joint))
+            if None in indices:  # tiles seen for the first time
+                found = np.array(list(map(self.table.index, joint)), dtype=np.intp)
+            else:
+                found = np.array(indices, dtype=np.intp)
         if len(self._memo) >= 64:
             self._memo.clear()
         self._memo[key] = found

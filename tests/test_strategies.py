@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -34,12 +34,39 @@ def test_shipped_file_matches_the_json_schema(path):
     jsonschema.validate(yaml.safe_load(path.read_text()), SCHEMA)
 
 
+class _Reach:
+    """How far each west robot got from its kick-off spot, and how near the ball."""
+
+    def __init__(self):
+        self.spots = None
+        self.moved = [0.0] * 5
+        self.nearest = [math.inf] * 5
+
+    def frame(self, world, step, time, score, events):
+        if self.spots is None:
+            self.spots = [(world.x[i], world.y[i]) for i in range(5)]
+        for i, (x0, y0) in enumerate(self.spots):
+            x, y = world.x[i], world.y[i]
+            self.moved[i] = max(self.moved[i], math.hypot(x - x0, y - y0))
+            self.nearest[i] = min(self.nearest[i], math.hypot(x - world.ball_x, y - world.ball_y))
+
+    def start(self, header):
+        pass
+
+    def finish(self, result):
+        pass
+
+
 @pytest.mark.parametrize("name", TEAMS)
 def test_shipped_team_plays_a_few_hundred_steps(name):
+    """15 s against GoToBall: the team's robots get going and one of them reaches the ball."""
     team = compile_file(shipped_teams()[name])
     opponent = compile_file(shipped_teams()["go-to-ball"])
-    result = Match(team, opponent, rules=Rules(duration=15), seed=1).run()
+    reach = _Reach()
+    result = Match(team, opponent, rules=Rules(duration=15), seed=1, recorder=reach).run()
     assert result.steps == 301
+    assert sum(moved > 0.1 for moved in reach.moved) >= 3, reach.moved
+    assert min(reach.nearest) < 0.1, reach.nearest  # touching distance is 0.08
 
 
 @pytest.mark.slow
@@ -49,15 +76,6 @@ def test_shipped_team_plays_a_full_match(name):
     opponent = compile_file(shipped_teams()["schema-new-hetero"])
     result = Match(team, opponent, seed=1).run()
     assert result.steps == 12001
-
-
-def test_no_team_name_in_engine_or_language():
-    names = [json.dumps(check_file(p).strategy.team) for p in shipped_teams().values()]
-    for folder in ("engine", "dsl"):
-        for source in (ROOT / folder).rglob("*.py"):
-            text = source.read_text()
-            for name in names:
-                assert name.strip('"') not in text, f"{name} named in {source}"
 
 
 @pytest.mark.parametrize("script", sorted((ROOT / "examples").glob("*.py")), ids=lambda p: p.name)

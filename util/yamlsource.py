@@ -60,7 +60,8 @@ class YamlList(list):
         return self.item_places[index] if 0 <= index < len(self.item_places) else self.place
 
 
-def place_of(path: str, mark: yaml.Mark | None) -> Place:
+def place_of(path: str, mark: Any) -> Place:
+    """The place of a PyYAML mark (None: the file as a whole)."""
     if mark is None:
         return Place(path)
     return Place(path, mark.line + 1, mark.column + 1)
@@ -222,7 +223,7 @@ class _Builder:
             out[key] = value
         return out
 
-    def _origin(self, node: yaml.Node, value: str) -> tuple[Place, bool]:
+    def _origin(self, node: Any, value: str) -> tuple[Place, bool]:
         start, end = node.start_mark, node.end_mark
         raw = self.text[start.index : end.index]
         if node.style in ('"', "'"):

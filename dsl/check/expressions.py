@@ -355,7 +355,7 @@ class ExpressionChecker:
                 self.report("TP105", f"{fn.name}() takes numbers, not a {t}", a.span)
                 return ANY, None
             units.add(u)
-        known = units - {None, WEIGHTED}
+        known = {u for u in units if u is not None and u != WEIGHTED}
         if len(known) > 1:
             self.report("TP106", f"{fn.name}() of {' and '.join(sorted(known))}", node.span)
         return NUMBER, known.pop() if len(known) == 1 else None

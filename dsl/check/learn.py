@@ -75,7 +75,7 @@ def _settings(checker: TeamChecker, step: LearnStep) -> dict[str, object]:
             )
             continue
         try:
-            Settings(**{key: value})  # type: ignore[arg-type]
+            Settings(**{key: value})
         except ValueError as exc:
             checker.report("TP113", f"learner setting {exc}", setting.span)
             continue

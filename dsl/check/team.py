@@ -247,9 +247,9 @@ class TeamChecker(ExpressionChecker):
             if isinstance(step, ClosestStep | LowestStep):
                 self.formula(step.below, NUMBER, "`below`")
                 self.formula(step.hysteresis, NUMBER, "`hysteresis`")
-        for name, role in s.roles.items():
+        for name, behaviour in s.roles.items():
             if name not in assigned:
-                self.report("TP109", f"role `{name}` is never assigned", role.span)
+                self.report("TP109", f"role `{name}` is never assigned", behaviour.span)
 
     def _players(self, step: PlayerStep) -> None:
         place = step.players_span

@@ -44,7 +44,7 @@ class AssignmentCompiler(BehaviourCompiler):
                     PlanStep(
                         "keys",
                         roles.index(step.role.name),
-                        count=count,
+                        winners=count,
                         heard=heard,
                         fallback=fallback,
                     )

@@ -9,6 +9,8 @@ first needed.
 from __future__ import annotations
 
 import ast as py
+import sys
+from typing import Any
 
 from ..vocabulary import VALUES
 from . import pyast as a
@@ -99,6 +101,7 @@ class Generator(AssignmentCompiler):
         return out
 
     def _module(self, prologue: list[py.stmt], body: list[py.stmt]) -> py.Module:
+        since_312: dict[str, Any] = {"type_params": []} if sys.version_info >= (3, 12) else {}
         fn = py.FunctionDef(
             name="step",
             args=py.arguments(
@@ -111,12 +114,12 @@ class Generator(AssignmentCompiler):
             body=[*prologue, *body],
             decorator_list=[],
             returns=None,
-            type_params=[],
+            **since_312,
         )
         fn.lineno = 1
         module = py.fix_missing_locations(py.Module(body=[fn], type_ignores=[]))
         for node in py.walk(module):  # children placed after their parent's start line
-            if not hasattr(node, "lineno"):
+            if not isinstance(node, py.stmt | py.expr):
                 continue
             if node.end_lineno is None or node.end_lineno < node.lineno:
                 node.end_lineno = node.lineno

@@ -69,7 +69,8 @@ def read_behaviour(
             f"behaviour `{name}` does nothing: give `move`, `heading`, `use`, `select` or `table`",
             value.place,
         )
-    actions = [_use(read, value), _select(read, name, value), _table(read, value)]
+    actions: list[Action | None] = [_use(read, value), _select(read, name, value)]
+    actions.append(_table(read, value))
     vector, heading = formulas.get("move"), formulas.get("heading")
     actions += [Move(vector) if vector else None, Steer(heading) if heading else None]
     action: Action = next((a for a in actions if a is not None), Idle())

@@ -31,7 +31,7 @@ def _param(read: Reader, name: str, value: Any, place: Place, vplace: Place) -> 
         return None
     read.unknown_keys(value, PARAM_KEYS, f"unknown field `{{}}` in param `{name}`", "a param")
     number = value.get("value")
-    if not is_number(number):
+    if not isinstance(number, int | float) or isinstance(number, bool):
         read.report("TP002", f"param `{name}` needs a numeric `value`", value.place)
         return None
     bounds = None

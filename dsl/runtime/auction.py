@@ -27,7 +27,7 @@ class PlanStep(NamedTuple):
     """One assign step as the auction runs it.
 
     kind "players" gives `role` to the player numbers in `players`; "rest" to everyone left;
-    "keys" to the `count` free robots with the lowest keys below `below`, each key the robot's
+    "keys" to the `winners` free robots with the lowest keys below `below`, each key the robot's
     value of the broadcast let `heard`, or (`heard` None) its sensed distance to the step's
     point; "optimal" gives `roles` together, each ranked by a broadcast cost let in `costs`.
     """
@@ -35,7 +35,7 @@ class PlanStep(NamedTuple):
     kind: str
     role: int = 0
     players: tuple[int, ...] = ()
-    count: int = 1
+    winners: int = 1
     heard: str | None = None
     fallback: bool = False
     roles: tuple[int, ...] = ()
@@ -88,7 +88,7 @@ def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previou
     """The winners of a "keys" step."""
     me, mates, everyone, state, robots = context
     keys = _keys(step.heard, key, mates, state, robots)
-    if step.count == 1:  # the common case: the one cheapest, ties to the lower number
+    if step.winners == 1:  # the common case: the one cheapest, ties to the lower number
         winners, known = _cheapest(keys, everyone, free, below, previous, margin, me)
         if not known and step.fallback:  # I hear no free teammate: my radio is out,
             keys = _keys(None, fallback, mates, state, robots)  # decide by what I sense
@@ -105,7 +105,7 @@ def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previou
         for k, q in zip(keys, everyone)
         if q in free and k < below
     )
-    return tuple(q for _, q in ranked[: step.count])
+    return tuple(q for _, q in ranked[: step.winners])
 
 
 def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, robots=()):

@@ -57,5 +57,6 @@ class RobotLearner:
         self._last = step
         agent = self.agent
         action = agent.step(shaping, state) if agent.active else agent.start(state)
+        assert action is not None  # a decision is never the end of an episode
         self.role = self.actions[action]
         return self.role

@@ -11,6 +11,7 @@ from __future__ import annotations
 import ast as py
 import cmath
 import math
+from typing import Any
 
 from teamplay.util.angles import wrap_angle
 
@@ -25,7 +26,7 @@ def store(id_: str) -> py.Name:
     return py.Name(id=id_, ctx=py.Store())
 
 
-def const(value: object) -> py.Constant:
+def const(value: Any) -> py.Constant:
     return py.Constant(value=value)
 
 

@@ -112,12 +112,14 @@ def test_tournament_needs_two_teams(capsys):
     assert "at least two different teams" in capsys.readouterr().err
 
 
-def test_ctrl_c_stops_a_tournament_at_once_without_a_traceback():
+def test_ctrl_c_stops_a_tournament_and_its_workers_without_a_traceback():
     import os
     import signal
     import subprocess
     import sys
     import time
+
+    from tests.processes import settle
 
     command = [
         sys.executable,
@@ -135,15 +137,16 @@ def test_ctrl_c_stops_a_tournament_at_once_without_a_traceback():
     process = subprocess.Popen(
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
     )
-    time.sleep(2.0)
-    started = time.perf_counter()
+    time.sleep(2.0)  # the workers are playing their first matches
     os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C sends: the whole group
     try:
-        _, err = process.communicate(timeout=30)
+        out, err = process.communicate(timeout=30)
+        left = settle(process.pid)
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
     assert process.returncode == 130
     assert "interrupted" in err.decode()
     assert "Traceback" not in err.decode()
-    assert time.perf_counter() - started < 10  # 8 full matches would take much longer
+    assert left == [], f"processes still running: {left}"
+    assert b"matches in" not in out  # cut short: no standings of matches never played

@@ -51,10 +51,13 @@ def test_match_json_has_the_documented_fields(capsys):
 
 def test_same_seed_same_json(capsys):
     outputs = []
+    argv = ["match", "schema-demo", "go-to-ball", "--duration", "15", "--seed", "9", "--json"]
     for _ in range(2):
-        main(["match", "schema-demo", "go-to-ball", "--duration", "15", "--seed", "9", "--json"])
+        assert main(argv) == 0
         outputs.append(capsys.readouterr().out)
     assert outputs[0] == outputs[1]
+    assert main([*argv[:-3], "--seed", "10", "--json"]) == 0
+    assert capsys.readouterr().out != outputs[0]  # a different seed, a different match
 
 
 def test_match_takes_a_rules_file(tmp_path, capsys):

@@ -25,7 +25,7 @@ def test_greedy_assignment_with_counts_thresholds_and_ties():
     key_of = {0: 5.0, 1: 1.0, 2: 1.0, 3: 9.0, 4: 0.5}
     plan = (
         PlanStep("players", 0, (0,)),
-        PlanStep("keys", 1, count=2, heard="k"),
+        PlanStep("keys", 1, winners=2, heard="k"),
         PlanStep("rest", 2),
     )
     roles = {}

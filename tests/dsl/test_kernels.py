@@ -113,7 +113,7 @@ _STEP = st.one_of(
         auction.PlanStep,
         st.just("keys"),
         st.integers(0, 3),
-        count=st.sampled_from([1, 1, 1, 2]),
+        winners=st.sampled_from([1, 1, 1, 2]),
         heard=st.one_of(st.none(), _LET),
         fallback=st.booleans(),
     ),

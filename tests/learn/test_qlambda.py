@@ -107,7 +107,6 @@ def _one_exploratory_step(traces: str) -> tuple[int, int]:
     learner = QLambda(
         Settings(alpha=0.1, epsilon=0.0, traces=traces, approximator="tabular"), actions=2, seed=0
     )
-    learner.weights[:] = 0.0
     learner.start((0,))
     learner.step(0.0, (1,))
     after_greedy = len(learner.traces)
