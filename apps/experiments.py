@@ -18,7 +18,6 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +25,7 @@ from teamplay.dsl.teams import find_strategy, resolve_team
 from teamplay.engine.rules import Rules
 from teamplay.learn.qlambda import QLambda
 from teamplay.util.errors import ExperimentError, Place
+from teamplay.util.files import find_file, shipped_files
 from teamplay.util.names import did_you_mean
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml_file
 
@@ -88,25 +88,9 @@ _EVALUATION = {"team", "against", "matches", "cells"}
 _PUBLISHED = {"source", "table", "cells", "labels"}
 
 
-def experiments_folder() -> Path:
-    return Path(str(resources.files("teamplay.experiments")))
-
-
 def find_experiment(spec: str) -> Path:
     """A path to an experiment file, or the name of a shipped one (`paper`)."""
-    path = Path(spec)
-    if path.suffix in (".yaml", ".yml") or path.exists():
-        if not path.is_file():
-            raise ExperimentError("no such experiment file", Place(spec))
-        return path
-    shipped = {p.stem: p for p in sorted(experiments_folder().glob("*.yaml"))}
-    if spec in shipped:
-        return shipped[spec]
-    hint = did_you_mean(spec, shipped)
-    raise ExperimentError(
-        f"no experiment file or shipped experiment named {spec!r}"
-        + (f"; {hint}" if hint else f" (shipped: {', '.join(shipped)})")
-    )
+    return find_file(spec, shipped_files("teamplay.experiments"), "experiment")
 
 
 class _Reader:

@@ -20,14 +20,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from teamplay.dsl.compiler import _compiled  # noqa: E402
-from teamplay.dsl.teams import check_file, compile_file, shipped_teams  # noqa: E402
-from teamplay.dsl.vocabulary import FUNCTIONS, RUNTIME  # noqa: E402
+from teamplay.dsl.pipeline import check_file, compile_file  # noqa: E402
+from teamplay.dsl.teams import shipped_teams  # noqa: E402
+from teamplay.dsl.vocabulary import FUNCTIONS  # noqa: E402
 from teamplay.engine.match import Match  # noqa: E402
 from teamplay.engine.rules import Rules  # noqa: E402
 
-avoid, swirl, linear = RUNTIME["avoid"], RUNTIME["swirl"], RUNTIME["linear_attraction"]
-unit = RUNTIME["unit_vector"]
+avoid, swirl = FUNCTIONS["avoid"].call, FUNCTIONS["swirl"].call
+linear, unit = FUNCTIONS["linear_attraction"].call, FUNCTIONS["unit"].call
 behind = FUNCTIONS["behind"].impl
 
 
@@ -103,7 +103,7 @@ def main() -> None:
         started = time.perf_counter()
         for path in shipped_teams().values():
             team = compile_file(path)
-            _compiled(team, Rules())  # code generation and Python compile
+            team.compiled(Rules())  # code generation and Python compile
         compile_times.append(time.perf_counter() - started)
     print(
         f"lint {len(files)} files: median {statistics.median(lint_times) * 1e3:.1f} ms; "

@@ -6,7 +6,7 @@ from importlib import resources
 from pathlib import Path
 
 from teamplay.util.errors import Place, TeamplayError
-from teamplay.util.names import did_you_mean
+from teamplay.util.files import find_file, shipped_files
 
 from .pipeline import compile_file
 from .runtime.team import CompiledTeam
@@ -18,25 +18,12 @@ def strategies_folder() -> Path:
 
 def shipped_teams() -> dict[str, Path]:
     """Every shipped team file by name (file stem); files under `base/` are building blocks."""
-    folder = strategies_folder()
-    return {p.stem: p for p in sorted(folder.glob("*.yaml"))}
+    return shipped_files("teamplay.strategies")
 
 
 def find_strategy(spec: str) -> Path:
-    """A path to a strategy file, or the name of a shipped one."""
-    path = Path(spec)
-    if path.suffix in (".yaml", ".yml") or path.exists():
-        if not path.exists():
-            raise TeamplayError("no such strategy file", Place(spec))
-        return path
-    shipped = shipped_teams()
-    if spec in shipped:
-        return shipped[spec]
-    close = did_you_mean(spec, shipped)
-    hint = f"; {close}" if close else ""
-    raise TeamplayError(
-        f"no strategy file or shipped team named {spec!r}{hint} (shipped: {', '.join(shipped)})"
-    )
+    """A path to a strategy file, or the name of a shipped team."""
+    return find_file(spec, shipped_teams(), "strategy", "team")
 
 
 def split_spec(spec: str) -> tuple[str, str | None]:

@@ -58,3 +58,32 @@ def interrupts_deferred() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
     if caught and previous not in (signal.SIG_IGN, None):
         raise KeyboardInterrupt
+
+
+def shipped_files(package: str) -> dict[str, Path]:
+    """The YAML files a data package ships, by name (file stem)."""
+    from importlib import resources
+
+    folder = Path(str(resources.files(package)))
+    return {p.stem: p for p in sorted(folder.glob("*.yaml"))}
+
+
+def find_file(spec: str, shipped: dict[str, Path], what: str, kind: str = "") -> Path:
+    """A path to a `what` file, or the name of a shipped one (a shipped `kind`, if named);
+    a clear error naming the closest."""
+    from .errors import Place, TeamplayError
+    from .names import did_you_mean
+
+    path = Path(spec)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        if not path.is_file():
+            raise TeamplayError(f"no such {what} file", Place(spec))
+        return path
+    if spec in shipped:
+        return shipped[spec]
+    close = did_you_mean(spec, shipped)
+    hint = f"; {close}" if close else ""
+    raise TeamplayError(
+        f"no {what} file or shipped {kind or what} named {spec!r}{hint} "
+        f"(shipped: {', '.join(shipped)})"
+    )

@@ -8,7 +8,6 @@ import copy
 import hashlib
 import math
 import os
-import struct
 import subprocess
 import sys
 
@@ -20,6 +19,7 @@ from teamplay.dsl import native
 from teamplay.dsl.runtime import auction
 from teamplay.dsl.runtime.state import RobotState
 from teamplay.dsl.vocabulary import costs, geometry, schemas
+from tests.bits import outcome
 
 KERNELS = native._kernels
 
@@ -29,21 +29,8 @@ def test_the_native_kernels_are_built():
     assert native.ACTIVE, "teamplay was installed without its native kernels (no C compiler?)"
 
 
-def _outcome(fn, *args):
-    """What a call gives, in a form that compares bits: each float's IEEE bytes, or the error."""
-    try:
-        value = fn(*args)
-    except Exception as exc:  # the references' own errors: OverflowError, ValueError, ...
-        return ("raises", type(exc))
-    if type(value) is complex:
-        return ("complex", struct.pack("<dd", value.real, value.imag))
-    if type(value) is float:
-        return ("float", struct.pack("<d", value))
-    return (type(value).__name__, value)
-
-
 def _same(name, reference, *args):
-    assert _outcome(getattr(KERNELS, name), *args) == _outcome(reference, *args), args
+    assert outcome(getattr(KERNELS, name), *args) == outcome(reference, *args), args
 
 
 _ODD = st.sampled_from([0.0, -0.0, math.inf, -math.inf, math.nan, 1e308, -1e308, 5e-324, 1e-160])
@@ -170,7 +157,7 @@ def test_the_auction_is_its_reference(me, plan_values, heard, remembered, robots
             state.step = 100
             state.heard = copy.deepcopy(heard)
             memory = copy.deepcopy(remembered)
-            result = _outcome(assign, me, mates, plan, values, memory, state, robots)
+            result = outcome(assign, me, mates, plan, values, memory, state, robots)
             outcomes.append((result, memory, state.heard))
     assert outcomes[0] == outcomes[1]
 

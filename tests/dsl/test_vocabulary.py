@@ -6,7 +6,6 @@ from __future__ import annotations
 import ast as py
 import builtins
 import math
-import struct
 
 import pytest
 from hypothesis import given, settings
@@ -14,23 +13,12 @@ from hypothesis import strategies as st
 
 from teamplay.dsl.vocabulary import FUNCTIONS, HELPERS, NUMBER, VALUES, VECTOR
 from teamplay.engine.rules import Rules
+from tests.bits import outcome
 
 INLINED = sorted(name for name, fn in FUNCTIONS.items() if fn.inline is not None)
 _ODD = st.sampled_from([0.0, -0.0, math.inf, -math.inf, math.nan, 1e308, -1e308, 5e-324, 1e-160])
 _FLOAT = st.one_of(st.floats(-3.0, 3.0), st.floats(allow_nan=True, allow_infinity=True), _ODD)
 _COMPLEX = st.builds(complex, _FLOAT, _FLOAT)
-
-
-def _outcome(fn, args):
-    try:
-        value = fn(*args)
-    except Exception as exc:
-        return ("raises", type(exc))
-    if type(value) is complex:
-        return ("complex", struct.pack("<dd", value.real, value.imag))
-    if type(value) is float:
-        return ("float", struct.pack("<d", value))
-    return (type(value).__name__, value)
 
 
 def _template_function(fn):
@@ -76,7 +64,7 @@ def test_inline_template_is_its_implementation(name):
     @settings(max_examples=400, deadline=None, derandomize=True)
     @given(st.tuples(*arguments))
     def same(args):
-        assert _outcome(template, args) == _outcome(fn.impl, args), args
+        assert outcome(template, *args) == outcome(fn.impl, *args), args
 
     same()
 
