@@ -26,10 +26,10 @@ class CellCounter:
         self._robots = range(first, first + rules.team_size)
         self._half = (rules.half_length, rules.half_width)
 
-    def start(self, header) -> None:
+    def start(self, header, world) -> None:
         pass
 
-    def frame(self, world, step, time, score, events) -> None:
+    def frame(self, world, step, time, score, events, notes) -> None:
         cell, attack, (hl, hw), counts = self._cell, self._attack, self._half, self.counts
         for i in self._robots:
             counts[int(cell(complex(world.x[i], world.y[i]), attack, hl, hw))] += 1

@@ -398,15 +398,23 @@ k_listen(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 #define VALUES_PER_STEP 4 /* key, below, margin, fallback point: runtime/auction.py */
 #define PLAN_FIELDS 8     /* kind, role, players, count, heard, fallback, roles, costs */
 
-/* assign(me, mates, plan, values, memory, state, robots): runtime/auction._assign, for auctions
+/* assign(me, mates, plan, values, memory, state, robots[, why]): runtime/auction._assign, for auctions
    made of "players" steps, "rest" steps and "keys" steps that choose one robot by a broadcast
    let or by sensed distances to a point. Anything else (an "optimal" step, several winners, a
    key that is not a float, a step where no free teammate is heard and the fallback point
    decides) goes to the reference before anything is written, so it starts from the same
    memory. `plan` is a tuple of PlanStep named tuples, `values` the flat tuple of each step's
-   (key, below, margin, fallback point). */
+   (key, below, margin, fallback point). `why`, a list, receives what each keys step decided,
+   as the reference's _why_keys says, once the whole auction has run. */
 struct heard_state;
 static PyObject *assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h);
+/* what a keys step decided, for the trace: the winner, the best of the others (-1: none) and
+   their ranked keys, my own key, the margin, last step's winners */
+struct decision {
+    long winner, rival;
+    double winner_key, rival_key, mine, margin;
+    unsigned long long previous;
+};
 
 static int
 same_word(PyObject *kind, PyObject *word)
@@ -517,6 +525,79 @@ remembered(PyObject *memory, Py_ssize_t index, unsigned long long *previous)
         return r_ == -1 ? decline(ASSIGN, args, nargs) : fall_back(ASSIGN, args, nargs);       \
     } while (0)
 
+/* a number in thousandths, truncated (util/numbers.milli), or None for inf and nan */
+static PyObject *
+milli(double value)
+{
+    double scaled = value * 1e3;
+    if (!isfinite(scaled))
+        Py_RETURN_NONE;
+    return PyLong_FromDouble(scaled);
+}
+
+/* a list of the players in a bit set, in increasing order */
+static PyObject *
+players_of(unsigned long long set)
+{
+    PyObject *out = PyList_New(0);
+    for (long q = 0; out != NULL && q < MAX_PLAYERS; q++) {
+        if (!(set >> q & 1))
+            continue;
+        PyObject *number = PyLong_FromLong(q);
+        if (number == NULL || PyList_Append(out, number) < 0)
+            Py_CLEAR(out);
+        Py_XDECREF(number);
+    }
+    return out;
+}
+
+/* append to `why` what each explained keys step decided, as runtime/auction._why_keys builds
+   it: [step, winners, their keys, rival, its key, mine, last winners, margin, False] */
+static int
+explain(PyObject *why, const struct decision *decided, const int *explained, Py_ssize_t count)
+{
+    for (Py_ssize_t index = 0; index < count; index++) {
+        if (!explained[index])
+            continue;
+        const struct decision *d = &decided[index];
+        int won = d->winner >= 0;
+        PyObject *items[9] = {
+            PyLong_FromSsize_t(index),
+            won ? Py_BuildValue("[l]", d->winner) : PyList_New(0),
+            won ? PyList_New(1) : PyList_New(0),
+            PyLong_FromLong(d->rival),
+            milli(d->rival_key),
+            milli(d->mine),
+            players_of(d->previous),
+            milli(d->margin),
+            Py_NewRef(Py_False),
+        };
+        PyObject *entry = PyList_New(9);
+        int failed = entry == NULL;
+        for (int k = 0; k < 9; k++)
+            failed |= items[k] == NULL;
+        if (!failed && won) {
+            PyObject *key = milli(d->winner_key);
+            failed = key == NULL;
+            if (!failed)
+                PyList_SET_ITEM(items[2], 0, key);
+        }
+        if (failed) {
+            for (int k = 0; k < 9; k++)
+                Py_XDECREF(items[k]);
+            Py_XDECREF(entry);
+            return -1;
+        }
+        for (int k = 0; k < 9; k++)
+            PyList_SET_ITEM(entry, k, items[k]);
+        int appended = PyList_Append(why, entry);
+        Py_DECREF(entry);
+        if (appended < 0)
+            return -1;
+    }
+    return 0;
+}
+
 static PyObject *
 k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
@@ -529,10 +610,12 @@ k_assign(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 static PyObject *
 assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
 {
-    if (nargs != 7)
+    if (nargs != 7 && nargs != 8)
         return decline(ASSIGN, args, nargs);
     PyObject *mates = args[1], *plan = args[2], *values = args[3], *memory = args[4];
-    PyObject *state = args[5], *robots = args[6];
+    PyObject *state = args[5], *robots = args[6], *why = nargs == 8 ? args[7] : Py_None;
+    if (why != Py_None && !PyList_CheckExact(why))
+        return decline(ASSIGN, args, nargs);
     long me, players[MAX_PLAYERS];
     if (!get_index(args[0], &me, MAX_PLAYERS) || !PyTuple_Check(plan) || !PyTuple_Check(values) ||
         (memory != Py_None && !PyDict_CheckExact(memory)) || !is_sequence(mates))
@@ -551,6 +634,8 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
     }
     long written[MAX_STEPS]; /* the winner each keys step writes to memory, -1 for none */
     int writes[MAX_STEPS] = {0};
+    struct decision decided[MAX_STEPS];
+    int explained[MAX_STEPS] = {0};
     PyObject *mine = NULL, *last = NULL;
     for (Py_ssize_t index = 0; index < count; index++) {
         if (!free)
@@ -612,9 +697,10 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
                     HAND_OVER(ok);
             }
             /* the free robot with the lowest key below `below`, last step's winners getting
-               `margin` off, ties to the lower number; whether a free teammate's key is known */
-            long best_q = -1;
-            double best_k = 0.0;
+               `margin` off, ties to the lower number; whether a free teammate's key is known;
+               and the best of the others, for the trace */
+            long best_q = -1, second_q = -1;
+            double best_k = 0.0, second_k = Py_HUGE_VAL;
             int known = 0;
             for (Py_ssize_t j = 0; j < ranked; j++) {
                 long q = j == 0 ? me : players[j - 1];
@@ -627,11 +713,22 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
                     if (previous >> q & 1)
                         k -= margin;
                     if (best_q < 0 || k < best_k || (k == best_k && q < best_q)) {
+                        second_q = best_q;
+                        second_k = best_k;
                         best_q = q;
                         best_k = k;
                     }
+                    else if (second_q < 0 || k < second_k || (k == second_k && q < second_q)) {
+                        second_q = q;
+                        second_k = k;
+                    }
                 }
             }
+            if (second_q < 0)
+                second_k = Py_HUGE_VAL;
+            decided[index] = (struct decision){best_q, second_q, best_k, second_k, keys[0],
+                                               margin, previous};
+            explained[index] = 1;
             if (!known && fallback == Py_True)
                 return fall_back(ASSIGN, args, nargs); /* decided by what I sense */
             if (best_q >= 0)
@@ -666,6 +763,8 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
         Py_DECREF(key);
         Py_DECREF(winners);
     }
+    if (why != Py_None && explain(why, decided, explained, count) < 0)
+        return NULL;
     if (mine != NULL)
         return Py_NewRef(mine);
     if (last != NULL)

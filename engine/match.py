@@ -62,14 +62,30 @@ class MatchResult:
         }
 
 
+# what a robot said of one step, for recorders that ask (`Recorder.wants_notes`): its
+# controller's `explain()` (None when it has none) and the message it broadcast
+Note = tuple[Any, Any]
+
+
 class Recorder(Protocol):
     """Receives every frame of a match; `engine.replay.ReplayWriter` writes them to a file.
-    A recorder may also have `abort()`, called when the match fails or is cut short."""
 
-    def start(self, header: dict[str, Any]) -> None: ...
+    `start` gets the header and the world before the first step (the kick-off formation, or
+    the scenario's set-up); `frame` the world after each step with its events and, when the
+    recorder has a true `wants_notes` attribute, each robot's `Note` (else an empty list): the
+    match then switches on the controllers' tracing (`tracing(True)`, where a controller has
+    it). A recorder may also have `abort()`, called when the match fails or is cut short."""
+
+    def start(self, header: dict[str, Any], world: World) -> None: ...
 
     def frame(
-        self, world: World, step: int, time: float, score: Sequence[int], events: list[Event]
+        self,
+        world: World,
+        step: int,
+        time: float,
+        score: Sequence[int],
+        events: list[Event],
+        notes: list[Note | None],
     ) -> None: ...
 
     def finish(self, result: MatchResult) -> None: ...
@@ -136,6 +152,9 @@ class Match:
         self._speeds = [0.0] * count
         self._kicks = [False] * count
         self._started = False
+        self.tracing = bool(getattr(recorder, "wants_notes", False))
+        self._notes: list[Note | None] = [None] * count if self.tracing else []
+        self._explain: list[Callable[[], Any] | None] = []
 
     # ------------------------------------------------------------------ the whole match
 
@@ -175,8 +194,14 @@ class Match:
         if self.scenario is not None:
             self.scenario(self.world)  # a test or tutorial sets up a situation instead
         self.referee.start(self.world)
+        if self.tracing:
+            for controller in self.controllers:
+                tracing = getattr(controller, "tracing", None)
+                if tracing is not None:
+                    tracing(True)
+            self._explain = [getattr(c, "explain", None) for c in self.controllers]
         if self.recorder is not None:
-            self.recorder.start(self._header())
+            self.recorder.start(self._header(), self.world)
 
     def sense(self) -> list[Percept | None]:
         """This step's percepts, robot by robot (west 0..n, then east; None for a robot that
@@ -215,7 +240,7 @@ class Match:
         if events:
             self.events.extend(events)
         if self.recorder is not None:
-            self.recorder.frame(world, k, t, self.referee.score, events)
+            self.recorder.frame(world, k, t, self.referee.score, events, self._notes)
         self.k += 1
         return events
 
@@ -261,6 +286,8 @@ class Match:
         n = self.rules.team_size
         for i, percept in enumerate(percepts):
             if percept is None:  # stopped
+                if self.tracing:
+                    self._notes[i] = None
                 if not self._faulted[i]:
                     self._faulted[i] = True
                     events.append(Event(k, t, "fault", SIDES[i // n], i % n, {"fault": "stop"}))
@@ -285,6 +312,9 @@ class Match:
             if heading - heading != 0.0:  # nan or ±inf
                 heading = hs[i]
             headings[i], speeds[i], kicks[i] = heading, speed, bool(kick)
+            if self.tracing:
+                explain = None if i in commands else self._explain[i]
+                self._notes[i] = (None if explain is None else explain(), message)
             if k < self._mute_at[i]:
                 if message is not None:
                     sent[i // n][i % n] = message
@@ -309,10 +339,11 @@ class Match:
                 events.append(Event(k, t, "kick", SIDES[i // n], i % n))
 
     def _header(self) -> dict[str, Any]:
+        """What a replay's header says of the match: seed, teams, rules, the robots in frame
+        order, and each team's own description of its decisions (when it has `describe`)."""
         n = self.rules.team_size
+        describe = [getattr(team, "describe", None) for team in self.teams]
         return {
-            "format": "teamplay-replay",
-            "version": 1,
             "seed": self.seed,
             "home": self.teams[0].name,
             "away": self.teams[1].name,
@@ -321,4 +352,5 @@ class Match:
                 {"team": self.teams[i // n].name, "side": SIDES[i // n], "player": i % n}
                 for i in range(2 * n)
             ],
+            "teams": [None if d is None or not self.tracing else d(self.rules) for d in describe],
         }

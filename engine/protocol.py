@@ -165,7 +165,8 @@ class Event:
     data: Mapping[str, Any] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {"step": self.step, "time": self.time, "kind": self.kind}
+        """The event as JSON: its time rounded to the microsecond (steps are exact)."""
+        out: dict[str, Any] = {"step": self.step, "time": round(self.time, 6), "kind": self.kind}
         if self.side is not None:
             out["side"] = self.side
         if self.player is not None:

@@ -55,13 +55,14 @@ class Referee:
             elif k - since >= self.free_steps:
                 qx, qy = self.rules.quarter_centre(bx, by)
                 world.place_ball(qx, qy)
-                data: dict[str, Any] = {"from": [bx, by], "to": [qx, qy]}
+                data: dict[str, Any] = {"from": [round(bx, 5), round(by, 5)], "to": [qx, qy]}
                 events.append(Event(k, t, "free_ball", data=data))
                 self.anchor, self.clock_start = (qx, qy, k), k
                 self.last_kicker = -1
         if self.clock_steps and k - self.clock_start >= self.clock_steps:
+            data = {"from": [round(world.ball_x, 5), round(world.ball_y, 5)], "to": [0.0, 0.0]}
             world.place_ball(0.0, 0.0)
-            events.append(Event(k, t, "shot_clock", data={"to": [0.0, 0.0]}))
+            events.append(Event(k, t, "shot_clock", data=data))
             self.anchor, self.clock_start = (0.0, 0.0, k), k
             self.last_kicker = -1
         return scored
@@ -90,7 +91,9 @@ class Referee:
         data: dict[str, Any] = {"score": list(score)}
         if self.last_toucher >= 0:
             data["by"] = self.players[self.last_toucher]
+            data["by_side"] = self.sides[self.last_toucher]
             data["own_goal"] = (self.last_toucher // self.team_size) != scorer
+        data["ball"] = [round(world.ball_x, 5), round(world.ball_y, 5)]  # where it crossed
         events.append(Event(k, t, "goal", SIDES[scorer], None, data))
         kicking = SIDES[1 - scorer]
         world.place_formation(kicking)

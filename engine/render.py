@@ -1,46 +1,65 @@
-"""Draw replays: PNG frames or an animated GIF. Optional: needs Pillow (`teamplay[render]`).
+"""Draw replays: an animated GIF, PNG frames, or an MP4 video, one frame at a time.
 
-The engine never imports this module; the command line does, when asked to render.
+Optional: needs Pillow (`teamplay[render]`), and for MP4 imageio-ffmpeg (`teamplay[video]`). The
+engine never imports this module; the command line does, when asked to render. Frames are
+drawn and written one by one (the GIF is written as it goes, with one fixed palette), so a
+whole match renders in bounded memory. With a traced replay each robot carries its role.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import atomic_output
 
 from .replay import Replay
 
-TEAM_COLOURS = {"west": (40, 90, 220), "east": (220, 60, 40)}
-GRASS = (34, 120, 52)
-LINE = (235, 235, 235)
-BALL = (255, 150, 0)
+# the palette every frame is drawn in, by name
+COLOURS = {
+    "grass": (34, 120, 52),
+    "line": (235, 235, 235),
+    "goal": (200, 200, 200),
+    "banner": (20, 20, 20),
+    "west": (40, 90, 220),
+    "east": (220, 60, 40),
+    "ball": (255, 150, 0),
+    "white": (255, 255, 255),
+    "black": (0, 0, 0),
+    "goal_banner": (250, 210, 40),
+    "label": (255, 255, 180),
+}
+INK = {name: index for index, name in enumerate(COLOURS)}
+BANNER_SECONDS = 1.5  # a goal's banner stays this long
 
 
 def _pillow():
     try:
-        from PIL import Image, ImageDraw, ImageFont
+        from PIL import GifImagePlugin, Image, ImageDraw, ImageFont
     except ImportError:
         raise TeamplayError("rendering needs Pillow: pip install 'teamplay[render]'") from None
-    return Image, ImageDraw, ImageFont
+    return Image, ImageDraw, ImageFont, GifImagePlugin
+
+
+def _palette() -> list[int]:
+    flat = [c for rgb in COLOURS.values() for c in rgb]
+    return flat + [0] * (768 - len(flat))
 
 
 class FieldPainter:
-    """Turns one replay frame into an image, `scale` pixels per metre."""
+    """Turns one replay frame into a palette image, `scale` pixels per metre."""
 
     def __init__(self, replay: Replay, scale: float = 200.0):
-        self.Image, self.ImageDraw, ImageFont = _pillow()
+        self.Image, self.ImageDraw, ImageFont, _ = _pillow()
         self.font = ImageFont.load_default()
         self.replay = replay
         rules = replay.rules
-        self.length = rules["field_length"]
-        self.width = rules["field_width"]
-        self.goal = rules["goal_width"]
-        self.depth = rules["goal_depth"]
-        self.robot = rules["robot_radius"]
-        self.ball = rules["ball_radius"]
+        self.length, self.width = rules["field_length"], rules["field_width"]
+        self.goal, self.depth = rules["goal_width"], rules["goal_depth"]
+        self.robot, self.ball = rules["robot_radius"], rules["ball_radius"]
         self.scale = scale
         self.margin = 0.12
         self.banner = 18
@@ -49,6 +68,11 @@ class FieldPainter:
             round((self.width + 2 * self.margin) * scale) + self.banner,
         )
         self.names = {"west": replay.header["home"], "east": replay.header["away"]}
+        teams = replay.header.get("teams") or [None, None]
+        self.roles = {
+            side: (team or {}).get("roles", []) for side, team in zip(("west", "east"), teams)
+        }
+        self._field = self._background()
 
     def to_pixels(self, x: float, y: float) -> tuple[float, float]:
         s = self.scale
@@ -58,106 +82,184 @@ class FieldPainter:
         )
 
     def _background(self):
-        image = self.Image.new("RGB", self.size, GRASS)
+        image = self.Image.new("P", self.size, INK["grass"])
+        image.putpalette(_palette())
         draw = self.ImageDraw.Draw(image)
         hl, hw, hg = self.length / 2, self.width / 2, self.goal / 2
-        draw.rectangle([self.to_pixels(-hl, hw), self.to_pixels(hl, -hw)], outline=LINE, width=2)
-        draw.line([self.to_pixels(0, hw), self.to_pixels(0, -hw)], fill=LINE, width=1)
+        draw.rectangle(
+            [self.to_pixels(-hl, hw), self.to_pixels(hl, -hw)], outline=INK["line"], width=2
+        )
+        draw.line([self.to_pixels(0, hw), self.to_pixels(0, -hw)], fill=INK["line"], width=1)
         r = 0.25 * self.scale
         cx, cy = self.to_pixels(0, 0)
-        draw.ellipse([cx - r, cy - r, cx + r, cy + r], outline=LINE, width=1)
+        draw.ellipse([cx - r, cy - r, cx + r, cy + r], outline=INK["line"], width=1)
         for sign in (-1, 1):
-            (x0, y0), (x1, y1) = (
-                self.to_pixels(sign * hl, hg),
-                self.to_pixels(sign * (hl + self.depth), -hg),
-            )
-            draw.rectangle(
-                [min(x0, x1), y0, max(x0, x1), y1], outline=LINE, width=2, fill=(200, 200, 200)
-            )
-        draw.rectangle([0, 0, self.size[0], self.banner], fill=(20, 20, 20))
+            (x0, y0) = self.to_pixels(sign * hl, hg)
+            (x1, y1) = self.to_pixels(sign * (hl + self.depth), -hg)
+            box = [min(x0, x1), y0, max(x0, x1), y1]
+            draw.rectangle(box, outline=INK["line"], width=2, fill=INK["goal"])
+        draw.rectangle([0, 0, self.size[0], self.banner], fill=INK["banner"])
         return image
 
-    def paint(self, frame: dict):
-        image = self._background()
+    def paint(self, frame: dict, decisions: list | None = None, goal: dict | None = None):
+        """The frame; `decisions` (each robot's record) labels roles, `goal` shows a banner."""
+        image = self._field.copy()
         draw = self.ImageDraw.Draw(image)
-        s = self.scale
-        for info, (x, y, heading) in zip(self.replay.robots, frame["robots"]):
-            colour = TEAM_COLOURS.get(info["side"], (200, 200, 200))
+        r = self.robot * self.scale
+        for i, (info, (x, y, heading)) in enumerate(zip(self.replay.robots, frame["robots"])):
             px, py = self.to_pixels(x, y)
-            r = self.robot * s
-            draw.ellipse([px - r, py - r, px + r, py + r], fill=colour, outline=(0, 0, 0))
+            draw.ellipse([px - r, py - r, px + r, py + r], fill=INK[info["side"]], outline=0)
             tip = (px + r * math.cos(heading), py - r * math.sin(heading))
-            draw.line([px, py, *tip], fill=(255, 255, 255), width=2)
-            draw.text(
-                (px, py),
-                str(info["player"]),
-                fill=(255, 255, 255),
-                font=self.font,
-                anchor="mm",
-                stroke_width=2,
-                stroke_fill=(0, 0, 0),
-            )
-        bx, by = self.to_pixels(*frame["ball"])
-        r = max(2.0, self.ball * s)
-        draw.ellipse([bx - r, by - r, bx + r, by + r], fill=BALL, outline=(0, 0, 0))
+            draw.line([px, py, *tip], fill=INK["white"], width=2)
+            draw.text((px, py), str(info["player"]), fill=INK["white"], font=self.font, anchor="mm")
+            role = self._role(info["side"], decisions[i] if decisions else None)
+            if role:
+                draw.text((px, py + r + 1), role, fill=INK["label"], font=self.font, anchor="mt")
+        bx, by = self.to_pixels(*(goal["ball"] if goal and "ball" in goal else frame["ball"]))
+        rb = max(2.0, self.ball * self.scale)
+        draw.ellipse([bx - rb, by - rb, bx + rb, by + rb], fill=INK["ball"], outline=0)
+        self._banner(draw, frame, goal)
+        return image
+
+    def _role(self, side: str, record: dict | None) -> str:
+        roles = self.roles.get(side) or []
+        if not record or "role" not in record or not 0 <= record["role"] < len(roles):
+            return ""
+        return roles[record["role"]]
+
+    def _banner(self, draw, frame: dict, goal: dict | None) -> None:
         west, east = frame.get("score", [0, 0])
         t = frame.get("t", 0.0)
         text = (
-            f"{self.names['west']} {west} : {east} {self.names['east']}"
+            f"{self.names['west']} (blue) {west} : {east} {self.names['east']} (red)"
             f"    {int(t // 60):02d}:{t % 60:04.1f}"
         )
-        draw.text((6, 3), text, fill=(255, 255, 255), font=self.font)
-        return image
+        draw.text((6, 3), text, fill=INK["white"], font=self.font)
+        if goal is not None:
+            scorer = self.names[goal["side"]]
+            by = goal.get("by")
+            who = (
+                ""
+                if by is None
+                else f" by #{by} of {self.names[goal.get('by_side', goal['side'])]}"
+            )
+            label = f"OWN GOAL{who}" if goal.get("own_goal") else f"GOAL {scorer}{who}"
+            x = self.size[0] - 6 - draw.textlength(label, font=self.font)
+            draw.text((x, 3), label, fill=INK["goal_banner"], font=self.font)
 
 
-def frames_of(replay: Replay, every: int = 10, start: float = 0.0, end: float | None = None):
-    for frame in replay.frames[:: max(1, every)]:
+def chosen_frames(
+    replay: Replay, every: int = 10, start: float = 0.0, end: float | None = None
+) -> Iterator[tuple[int, dict, list | None, dict | None]]:
+    """(index, frame, decisions, goal on show) for every `every`-th frame between start and
+    end."""
+    goal = None
+    goal_until = -1.0
+    decisions = replay.decisions() if replay.traced else None
+    for index, frame in enumerate(replay.frames):
+        records = next(decisions) if decisions is not None else None
         t = frame.get("t", 0.0)
-        if t >= start and (end is None or t <= end):
-            yield frame
+        for event in frame.get("events", []):
+            if event.get("kind") == "goal":
+                goal, goal_until = event, t + BANNER_SECONDS
+        if index % max(1, every) or t < start or (end is not None and t > end):
+            continue
+        yield index, frame, records, goal if t <= goal_until else None
 
 
-def save_gif(
+def _count(replay: Replay, every: int, start: float, end: float | None) -> int:
+    return sum(
+        1
+        for index, frame in enumerate(replay.frames)
+        if index % max(1, every) == 0
+        and frame.get("t", 0.0) >= start
+        and (end is None or frame.get("t", 0.0) <= end)
+    )
+
+
+def render(
     replay: Replay,
     out: str | Path,
+    kind: str,
     every: int = 10,
     fps: float = 20.0,
     scale: float = 200.0,
     start: float = 0.0,
     end: float | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> int:
-    """Write an animated GIF (atomically) and return the number of frames in it."""
-    painter = FieldPainter(replay, scale)
-    images = [painter.paint(f) for f in frames_of(replay, every, start, end)]
-    if not images:
-        raise TeamplayError("no frames in that time range")
-    with atomic_output(out, suffix=".gif") as temp:
-        images[0].save(
-            temp,
-            format="GIF",
-            save_all=True,
-            append_images=images[1:],
-            duration=round(1000 / fps),
-            loop=0,
-            optimize=False,
+    """Write `kind` ("gif", "png" folder or "mp4") of the chosen frames; return how many."""
+    total = _count(replay, every, start, end)
+    if total == 0:
+        last = replay.frames[-1].get("t", 0.0) if replay.frames else 0.0
+        raise TeamplayError(
+            f"no frames between {start:g} s and {'the end' if end is None else f'{end:g} s'} "
+            f"(the replay runs from 0 to {last:g} s)"
         )
-    return len(images)
-
-
-def save_pngs(
-    replay: Replay,
-    folder: str | Path,
-    every: int = 10,
-    scale: float = 200.0,
-    start: float = 0.0,
-    end: float | None = None,
-) -> int:
-    """Write one PNG per chosen frame, `frame-000000.png` by step; return how many."""
     painter = FieldPainter(replay, scale)
-    folder = Path(folder)
+    images = (
+        (index, painter.paint(frame, records, goal))
+        for index, frame, records, goal in chosen_frames(replay, every, start, end)
+    )
+    writer = {"gif": _write_gif, "png": _write_pngs, "mp4": _write_mp4}[kind]
+    done = 0
+
+    def counted() -> Iterator[tuple[int, Any]]:
+        nonlocal done
+        for item in images:
+            yield item
+            done += 1
+            if progress is not None:
+                progress(done, total)
+
+    writer(counted(), Path(out), fps)
+    return done
+
+
+def _write_gif(images: Iterator[tuple[int, Any]], out: Path, fps: float) -> None:
+    """A GIF written as the frames come (one palette for all), atomically."""
+    _, _, _, gif = _pillow()
+    duration = round(1000 / fps)
+    with atomic_output(out, suffix=".gif") as temp, open(temp, "wb") as handle:
+        first = True
+        for _, image in images:
+            if first:
+                header, _ = gif.getheader(image, None, {"loop": 0})
+                handle.writelines(header)
+                first = False
+            handle.writelines(gif.getdata(image, offset=(0, 0), duration=duration))
+        handle.write(b";")
+
+
+def _write_pngs(images: Iterator[tuple[int, Any]], folder: Path, fps: float) -> None:
+    """`frame-000100.png` is the replay's frame 100 (at 5 s with 50 ms steps)."""
     folder.mkdir(parents=True, exist_ok=True)
-    count = 0
-    for frame in frames_of(replay, every, start, end):
-        painter.paint(frame).save(folder / f"frame-{frame['step']:06d}.png")
-        count += 1
-    return count
+    for index, image in images:
+        with atomic_output(folder / f"frame-{index:06d}.png", suffix=".png") as temp:
+            image.save(temp, format="PNG")
+
+
+def _write_mp4(images: Iterator[tuple[int, Any]], out: Path, fps: float) -> None:
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise TeamplayError("MP4 needs imageio-ffmpeg: pip install 'teamplay[video]'") from None
+    Image = _pillow()[0]
+    with atomic_output(out, suffix=".mp4") as temp:
+        writer = None
+        size = (0, 0)
+        for _, image in images:
+            rgb = image.convert("RGB")
+            if writer is None:
+                size = (rgb.width + rgb.width % 2, rgb.height + rgb.height % 2)  # even sizes
+                writer = imageio_ffmpeg.write_frames(
+                    temp, size, fps=fps, macro_block_size=1, quality=7
+                )
+                writer.send(None)
+            if rgb.size != size:
+                canvas = Image.new("RGB", size)
+                canvas.paste(rgb)
+                rgb = canvas
+            writer.send(rgb.tobytes())
+        if writer is not None:
+            writer.close()

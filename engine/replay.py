@@ -1,81 +1,209 @@
-"""Replay files: every step of a match as JSON Lines, readable by any tool (docs/engine.md).
+"""Replay files: a match frame by frame as JSON Lines, readable by any tool (docs/engine.md).
 
-Line 1 is a header (format, version, seed, teams, rules, the robot roster); then one line per step
-(`{"step", "t", "ball", "robots", "score", "events"}` with robots in roster order as
-`[x, y, heading]`); the last line is `{"result": ...}`. A path ending in `.gz` is gzip-compressed.
-The file is written to a temporary name and moved into place when the match ends, so an
-interrupted match never leaves a half-written replay under the requested name.
+Version 2 (written): line 1 is the header (format, version, seed, teams, rules, the robot
+roster, and each team's description of its decisions); then one line per frame, frame 0 the
+world before the first move, frame i the world after step i - 1: `{"t", "ball", "robots",
+"score"}` with `"events"` when the step had any and `"trace"` when a robot's decision record
+changed (only what changed, robot by robot); the last line is `{"result": ...}`. A path ending
+in `.gz` is gzip-compressed. The file is written to a temporary name and moved into place when
+the match ends, so an interrupted match never leaves a half-written replay under its name.
+
+Version 1 files (one frame per step, after it, without a trace) still load.
 """
 
 from __future__ import annotations
 
 import gzip
-import json
+import math
 import os
+import queue
 import tempfile
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import IO, Any, cast
+
+import orjson
 
 from teamplay.util.errors import Place, ReplayError
 from teamplay.util.files import ordinary_mode
+from teamplay.util.numbers import milli
 
-from .match import MatchResult
+from .match import MatchResult, Note
+from .protocol import Event
 from .world import World
 
 FORMAT = "teamplay-replay"
-VERSION = 1
+VERSION = 2
+READS = (1, 2)
 _DIGITS = 5  # 10 micrometres and 10 microradians: far below anything a robot can sense
+MAX_BYTES = 1 << 30  # what a replay may hold, uncompressed: a full traced match is ~20 MB
+MAX_LINE = 4 << 20  # one frame
+COMPRESSION = 3  # gzip level: a fifth of level 9's time for a tenth more bytes
+BATCH = 256  # lines written to the file at a time
+
+
+def _number(value: float, digits: int = 6) -> float | None:
+    """A float for JSON: rounded; None for inf and nan (JSON has neither)."""
+    return round(value, digits) if math.isfinite(value) else None
+
+
+def _plain(value: Any) -> Any:
+    """A trace value as JSON: tuples as lists, floats in thousandths (`milli`)."""
+    if type(value) is float:
+        return milli(value)
+    if isinstance(value, tuple | list):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    return value
 
 
 class _Output:
-    """Text out to a temporary file, gzip-compressed for `.gz` (mtime 0: same bytes every run)."""
+    """Text out to a temporary file, gzip-compressed for `.gz` (mtime 0: same bytes every run),
+    a batch of lines at a time. Compressing and writing happen on a thread of their own (zlib
+    lets go of the interpreter while it works), in order, so the match goes on meanwhile; an
+    error there (a full disk) is raised here, at the next batch or at the close."""
 
     def __init__(self, path: Path):
         fd, self.temp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
         self.raw = os.fdopen(fd, "wb")
         self.gz = (
-            gzip.GzipFile(fileobj=self.raw, mode="wb", mtime=0) if path.suffix == ".gz" else None
+            gzip.GzipFile(fileobj=self.raw, mode="wb", mtime=0, compresslevel=COMPRESSION)
+            if path.suffix == ".gz"
+            else None
         )
+        self.lines: list[bytes] = []
+        self._queue: queue.Queue[bytes | None] = queue.Queue(maxsize=4)
+        self._failed: BaseException | None = None
+        self._thread = threading.Thread(target=self._drain, daemon=True)
+        self._thread.start()
 
-    def write(self, text: str) -> None:
-        (self.gz or self.raw).write(text.encode("utf-8"))
+    def _drain(self) -> None:
+        sink = self.gz or self.raw
+        while (chunk := self._queue.get()) is not None:
+            if self._failed is None:
+                try:
+                    sink.write(chunk)
+                except BaseException as exc:  # kept for the writer to raise
+                    self._failed = exc
+
+    def write(self, line: bytes) -> None:
+        self.lines.append(line)
+        if len(self.lines) >= BATCH:
+            self.flush()
+
+    def flush(self) -> None:
+        if self._failed is not None:
+            raise self._failed
+        self._queue.put(b"".join(self.lines))
+        self.lines.clear()
 
     def close(self) -> None:
-        if self.gz is not None:
-            self.gz.close()
-        self.raw.close()
+        try:
+            self.flush()
+        finally:
+            self._queue.put(None)
+            self._thread.join()
+            try:
+                if self.gz is not None:
+                    self.gz.close()
+            finally:
+                self.raw.close()
+        if self._failed is not None:
+            raise self._failed
+
+
+def _sent(message: Any) -> Any:
+    """A broadcast as the trace holds it: numbers in thousandths, booleans as they are."""
+    if not isinstance(message, dict):
+        return _plain(message)
+    return {str(k): milli(v) if type(v) is float else _plain(v) for k, v in message.items()}
 
 
 class ReplayWriter:
-    """Records a match to `path` (see the module docstring for the format)."""
+    """Records a match to `path` (see the module docstring for the format); `trace=False`
+    leaves the decision trace out (and the controllers untraced)."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, trace: bool = True):
         self.path = Path(path)
         if not self.path.parent.exists():
             raise ReplayError("folder does not exist", Place(str(self.path.parent)))
+        self.wants_notes = trace
         self._out: _Output | None = None
+        self._last: list[Note | None] = []
+        self._keys: list[str] = []
 
-    def start(self, header: dict[str, Any]) -> None:
+    def start(self, header: dict[str, Any], world: World) -> None:
         self._out = _Output(self.path)
-        self._write(header)
+        self._write({"format": FORMAT, "version": VERSION, **header})
+        self._last = [None] * world.count
+        self._keys = [str(i) for i in range(world.count)]
+        self._write(self._state(world, 0.0, [0, 0]))
 
-    def frame(self, world: World, step: int, time: float, score: Sequence[int], events) -> None:
+    def frame(
+        self,
+        world: World,
+        step: int,
+        time: float,
+        score: Sequence[int],
+        events: list[Event],
+        notes: list[Note | None],
+    ) -> None:
+        record = self._state(world, (step + 1) * world.rules.step, score)
+        if events:
+            record["events"] = [e.as_dict() for e in events]
+        changes = self._changes(notes)
+        if changes:
+            record["trace"] = changes
+        self._write(record)
+
+    def _state(self, world: World, t: float, score: Sequence[int]) -> dict[str, Any]:
         robots = [
             [round(x, _DIGITS), round(y, _DIGITS), round(h, _DIGITS)]
             for x, y, h in zip(world.x, world.y, world.heading)
         ]
-        self._write(
-            {
-                "step": step,
-                "t": round(time, 6),
-                "ball": [round(world.ball_x, _DIGITS), round(world.ball_y, _DIGITS)],
-                "robots": robots,
-                "score": list(score),
-                "events": [e.as_dict() for e in events],
-            }
-        )
+        return {
+            "t": round(t, 6),
+            "ball": [round(world.ball_x, _DIGITS), round(world.ball_y, _DIGITS)],
+            "robots": robots,
+            "score": list(score),
+        }
+
+    def _changes(self, notes: list[Note | None]) -> dict[str, dict[str, Any]]:
+        """Each robot's record where it differs from the last one written: only the fields
+        that changed (a robot that stopped is recorded as {"stopped": true})."""
+        out = {}
+        last, keys = self._last, self._keys
+        for i, note in enumerate(notes):
+            before = last[i]
+            if note == before:
+                continue
+            last[i] = note
+            if note is None:
+                out[keys[i]] = {"stopped": True}
+                continue
+            explained, sent = note
+            changed: dict[str, Any] = {}
+            if explained is not None:
+                was = before[0] if before is not None else None
+                role, why, branch, values = explained
+                if was is None:
+                    changed.update(role=role, why=why, branch=branch, values=_plain(values))
+                else:
+                    if role != was[0]:
+                        changed["role"] = role
+                    if why != was[1]:
+                        changed["why"] = why  # (as the auction writes it: JSON already)
+                    if branch != was[2]:
+                        changed["branch"] = branch
+                    if values != was[3]:
+                        changed["values"] = _plain(values)
+            if before is None or sent != before[1]:
+                changed["sent"] = _sent(sent)
+            out[keys[i]] = changed
+        return out
 
     def finish(self, result: MatchResult) -> None:
         summary = result.as_dict()
@@ -100,14 +228,23 @@ class ReplayWriter:
         return self._out
 
     def _write(self, record: dict[str, Any]) -> None:
-        self._started().write(json.dumps(record, separators=(",", ":")) + "\n")
+        self._started().write(orjson.dumps(record, option=orjson.OPT_APPEND_NEWLINE))
+
+
+# ------------------------------------------------------------------ reading
 
 
 @dataclass(frozen=True)
 class Replay:
+    """A replay file read back: its header, its frames (each with `t`) and its result."""
+
     header: dict[str, Any]
     frames: list[dict[str, Any]]
     result: dict[str, Any] | None
+
+    @property
+    def version(self) -> int:
+        return int(self.header["version"])
 
     @property
     def robots(self) -> list[dict[str, Any]]:
@@ -117,37 +254,69 @@ class Replay:
     def rules(self) -> dict[str, Any]:
         return self.header["rules"]
 
+    @property
+    def traced(self) -> bool:
+        return any("trace" in frame for frame in self.frames)
+
+    def decisions(self) -> Iterator[list[dict[str, Any] | None]]:
+        """Each frame's decision record of every robot (what the trace's changes add up to);
+        None for a robot with no record yet, or one that has stopped."""
+        current: list[dict[str, Any] | None] = [None] * len(self.robots)
+        for frame in self.frames:
+            for key, change in frame.get("trace", {}).items():
+                i = int(key)
+                if change.get("stopped"):
+                    current[i] = None
+                else:
+                    current[i] = {**(current[i] or {}), **change}
+            yield list(current)
+
+
+def _lines(path: Path) -> Iterator[bytes]:
+    """The file's lines, with limits: the whole (uncompressed) and each line."""
+    total = 0
+    with open(path, "rb") as raw:
+        handle: IO[bytes] = raw
+        if path.suffix == ".gz":
+            handle = cast(IO[bytes], gzip.GzipFile(fileobj=raw))
+        while True:
+            line = handle.readline(MAX_LINE + 1)
+            if not line:
+                return
+            total += len(line)
+            if len(line) > MAX_LINE:
+                raise ReplayError(f"a line longer than {MAX_LINE} bytes", Place(str(path)))
+            if total > MAX_BYTES:
+                raise ReplayError(f"more than {MAX_BYTES} bytes uncompressed", Place(str(path)))
+            yield line
+
 
 def read_replay(path: str | Path) -> Replay:
-    """Read a replay file, with a clear error for anything that is not one."""
+    """Read a replay file (version 1 or 2), with a clear error for anything that is not one."""
     path = Path(path)
     name = str(path)
+    records = []
     try:
-        if path.suffix == ".gz":
-            with gzip.open(path, "rt", encoding="utf-8") as handle:
-                lines = handle.read().splitlines()
-        else:
-            lines = path.read_text(encoding="utf-8").splitlines()
+        for number, line in enumerate(_lines(path), start=1):
+            try:
+                records.append(orjson.loads(line))
+            except orjson.JSONDecodeError as exc:
+                raise ReplayError(f"not JSON: {exc.msg}", Place(name, number, exc.colno)) from None
     except FileNotFoundError:
         raise ReplayError("no such file", Place(name)) from None
-    except (OSError, UnicodeDecodeError, EOFError) as exc:
+    except (OSError, UnicodeDecodeError, EOFError, gzip.BadGzipFile) as exc:
         raise ReplayError(f"cannot read replay: {exc}", Place(name)) from None
-    if not lines:
+    if not records:
         raise ReplayError("empty file, not a replay", Place(name))
-    records = []
-    for number, line in enumerate(lines, start=1):
-        try:
-            records.append(json.loads(line))
-        except json.JSONDecodeError as exc:
-            raise ReplayError(f"not JSON: {exc.msg}", Place(name, number, exc.colno)) from None
     header = records[0]
     if not isinstance(header, dict) or header.get("format") != FORMAT:
         raise ReplayError(
             f"not a {FORMAT} file (line 1 has no matching `format`)", Place(name, 1, 1)
         )
-    if header.get("version") != VERSION:
+    if header.get("version") not in READS:
         raise ReplayError(
-            f"replay version {header.get('version')!r}; this teamplay reads version {VERSION}",
+            f"replay version {header.get('version')!r}; this teamplay reads versions "
+            f"{', '.join(map(str, READS))}",
             Place(name, 1, 1),
         )
     result = None
@@ -155,6 +324,6 @@ def read_replay(path: str | Path) -> Replay:
         result = records.pop()["result"]
     frames = records[1:]
     for number, frame in enumerate(frames, start=2):
-        if not isinstance(frame, dict) or not {"step", "ball", "robots"} <= frame.keys():
-            raise ReplayError("a frame needs `step`, `ball` and `robots`", Place(name, number, 1))
+        if not isinstance(frame, dict) or not {"t", "ball", "robots"} <= frame.keys():
+            raise ReplayError("a frame needs `t`, `ball` and `robots`", Place(name, number, 1))
     return Replay(header=header, frames=frames, result=result)

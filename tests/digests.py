@@ -59,10 +59,10 @@ class _Hasher:
     def __init__(self) -> None:
         self.sha = hashlib.sha256()
 
-    def start(self, header) -> None:
+    def start(self, header, world) -> None:
         pass
 
-    def frame(self, world, step, time, score, events) -> None:
+    def frame(self, world, step, time, score, events, notes) -> None:
         poses = [v for xyh in zip(world.x, world.y, world.heading) for v in xyh]
         ball = (world.ball_x, world.ball_y, world.ball_vx, world.ball_vy)
         self.sha.update(struct.pack(f"<i{len(poses) + 4}d2i", step, *poses, *ball, *score))

@@ -73,10 +73,10 @@ class FrameLog:
     def __init__(self):
         self.frames = []
 
-    def start(self, header):
+    def start(self, header, world):
         self.header = header
 
-    def frame(self, world, step, time, score, events):
+    def frame(self, world, step, time, score, events, notes):
         self.frames.append(
             {
                 "step": step,

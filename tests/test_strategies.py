@@ -42,7 +42,7 @@ class _Reach:
         self.moved = [0.0] * 5
         self.nearest = [math.inf] * 5
 
-    def frame(self, world, step, time, score, events):
+    def frame(self, world, step, time, score, events, notes):
         if self.spots is None:
             self.spots = [(world.x[i], world.y[i]) for i in range(5)]
         for i, (x0, y0) in enumerate(self.spots):
@@ -50,7 +50,7 @@ class _Reach:
             self.moved[i] = max(self.moved[i], math.hypot(x - x0, y - y0))
             self.nearest[i] = min(self.nearest[i], math.hypot(x - world.ball_x, y - world.ball_y))
 
-    def start(self, header):
+    def start(self, header, world):
         pass
 
     def finish(self, result):

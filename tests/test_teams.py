@@ -20,10 +20,10 @@ class RoleLog:
         self.match = None
         self.roles: list[list[str]] = []
 
-    def start(self, header):
+    def start(self, header, world):
         pass
 
-    def frame(self, world, step, time, score, events):
+    def frame(self, world, step, time, score, events, notes):
         self.roles.append([c.role for c in self.match.controllers[:5]])
 
     def finish(self, result):

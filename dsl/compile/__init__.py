@@ -23,9 +23,10 @@ from ..check import Checked
 from ..runtime import auction
 from ..runtime.helpers import clamp_index
 from ..vocabulary import FUNCTIONS, HELPERS, OPERATORS
+from .behaviours import Branch
 from .function import Generator
 
-__all__ = ["Compiled", "Generator", "compile_step", "namespace"]
+__all__ = ["Branch", "Compiled", "Generator", "compile_step", "namespace"]
 
 _BUILTINS = ("complex", "abs", "float", "int", "zip", "min", "max", "tuple")
 
@@ -53,18 +54,27 @@ class Compiled:
     lines: tuple[tuple[str, int], ...]  # generated line number -> (file, line) of the formula
     plan: auction.Plan
     static: bool  # the assignment depends on player numbers alone
+    branches: tuple[Branch, ...] = ()  # traced: where each command can come from
 
 
 def compile_step(
-    checked: Checked, rules: Rules, filename: str, lets_only: bool = False
+    checked: Checked, rules: Rules, filename: str, lets_only: bool = False, trace: bool = False
 ) -> Compiled:
-    generator = Generator(checked, rules)
+    """The step function; `trace` makes one that also records the robot's decisions (in its
+    state: `why`, `branch`) at some cost, for replays."""
+    generator = Generator(checked, rules, trace)
     module = generator.function(lets_only=lets_only)
     code = compile(module, filename=filename, mode="exec")
     names = namespace()
     names["PLAN"] = generator.plan()
     exec(code, names)  # the code object was built from our AST above, never from text
-    return Compiled(names["step"], tuple(generator.lines), names["PLAN"], generator.is_static())
+    return Compiled(
+        names["step"],
+        tuple(generator.lines),
+        names["PLAN"],
+        generator.is_static(),
+        tuple(generator.branches),
+    )
 
 
 def source(checked: Checked, rules: Rules) -> str:

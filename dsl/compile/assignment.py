@@ -78,8 +78,7 @@ class AssignmentCompiler(BehaviourCompiler):
         for step in self.s.assign:
             values += self._values(step, body)
         self.used_sets.add("teammates")
-        call = a.call(
-            "_assign",
+        args = [
             a.name("V_player_int"),
             a.name("P_teammates"),
             a.name("PLAN"),
@@ -87,8 +86,12 @@ class AssignmentCompiler(BehaviourCompiler):
             a.part(a.name("S"), "winners"),
             a.name("S"),
             a.name("T_teammates"),
-        )
-        body.append(a.assign("ROLE", call, line))
+        ]
+        if self.trace:  # what each ranked step decided, into S.why
+            why = py.Attribute(value=a.name("S"), attr="why", ctx=py.Store())
+            body.append(py.Assign(targets=[why], value=py.List(elts=[], ctx=py.Load())))
+            args.append(a.part(a.name("S"), "why"))
+        body.append(a.assign("ROLE", a.call("_assign", *args), line))
         learn = self.s.learn_step
         if learn is not None:
             body.append(self._learn(learn))

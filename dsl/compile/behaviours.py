@@ -1,20 +1,54 @@
-"""Behaviours to statements that set the command: `H` (heading), `SP` (speed), `K` (kick)."""
+"""Behaviours to statements that set the command: `H` (heading), `SP` (speed), `K` (kick).
+
+Traced (`teamplay match --replay`), each place a command can come from (a motor behaviour at
+the end of a chain of roles, uses, select cases and table actions) also records its number in
+`S.branch`; `branches` says, for each number, the chain and the file and line it ends at.
+"""
 
 from __future__ import annotations
 
 import ast as py
+from typing import NamedTuple
 
+from ..ast import Span
 from ..strategy import Behaviour, Case, Idle, Move, Select, Steer, Table, Use
 from . import pyast as a
 from .expressions import ExpressionCompiler
 
 
+class Branch(NamedTuple):
+    """Where a command came from: the chain of behaviours and cases, and the file and line."""
+
+    path: str
+    file: str
+    line: int
+
+
 class BehaviourCompiler(ExpressionCompiler):
-    def __init__(self, checked, rules) -> None:
+    def __init__(self, checked, rules, trace: bool = False) -> None:
         super().__init__(checked, rules)
         self.tables = 0  # `table` behaviours compiled so far: each gets its own index local
+        self.trace = trace
+        self.branches: list[Branch] = []
+        self._path: list[str] = []
 
     def behaviour(self, b: Behaviour) -> list[py.stmt]:
+        self._path.append(b.name)
+        try:
+            return self._behaviour(b)
+        finally:
+            self._path.pop()
+
+    def _branch(self, span: Span, last: str = "") -> list[py.stmt]:
+        """`S.branch = n` (traced only): the command comes from here."""
+        if not self.trace:
+            return []
+        path = " > ".join([*self._path, last] if last else self._path)
+        self.branches.append(Branch(path, span.path, span.line))
+        target = py.Attribute(value=a.name("S"), attr="branch", ctx=py.Store())
+        return [py.Assign(targets=[target], value=a.const(len(self.branches) - 1))]
+
+    def _behaviour(self, b: Behaviour) -> list[py.stmt]:
         if b.is_motor:
             return self._motor(b)
         body = self._composite(b)
@@ -54,15 +88,16 @@ class BehaviourCompiler(ExpressionCompiler):
         body = self.behaviour(case.behaviour)
         if case.when is None:
             return body
-        orelse = self._select(rest) if rest else self._idle()
+        orelse = self._select(rest) if rest else self._idle(case.behaviour.span, "(no case holds)")
         pre, test = self.capture(case.when.node)
         node = py.If(test=test, body=body, orelse=orelse)
         node.lineno = self.line(case.when.span)
         return [*pre, node]
 
-    def _idle(self) -> list[py.stmt]:
-        """No case holds: keep the heading and stop."""
+    def _idle(self, span: Span, label: str = "") -> list[py.stmt]:
+        """Nothing to do (no case holds): keep the heading and stop."""
         return [
+            *self._branch(span, label),
             a.assign("H", self.value("heading"), 1),
             a.assign("SP", a.const(0.0), 1),
             a.assign("K", a.const(False), 1),
@@ -90,9 +125,9 @@ class BehaviourCompiler(ExpressionCompiler):
                 out.append(a.assign("SP", a.const(1.0), self.line(action.heading.span)))
         else:
             assert isinstance(action, Idle)
-            return self._idle()
+            return self._idle(b.span)
         if b.kick is not None:
             out += self.assign_to("K", b.kick.node)
         else:
             out.append(a.assign("K", a.const(False), self.line(b.span)))
-        return out
+        return [*self._branch(b.span), *out]

@@ -19,8 +19,8 @@ from .optimise import place_lets, prune
 
 
 class Generator(AssignmentCompiler):
-    def __init__(self, checked, rules) -> None:
-        super().__init__(checked, rules)
+    def __init__(self, checked, rules, trace: bool = False) -> None:
+        super().__init__(checked, rules, trace)
         self.needs_player = False  # the auction ranks by player number
 
     def function(self, lets_only: bool = False) -> py.Module:

@@ -14,6 +14,8 @@ import itertools
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
+from teamplay.util.numbers import milli
+
 from ..native import native
 from ..vocabulary import INF
 from .state import RobotState
@@ -85,7 +87,8 @@ def _cheapest(keys, everyone, free, below, previous, margin, me):
 
 
 def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previous):
-    """The winners of a "keys" step."""
+    """The winners of a "keys" step, the keys they were ranked by, and whether those were
+    sensed distances to the fallback point (no free teammate heard)."""
     me, mates, everyone, state, robots = context
     keys = _keys(step.heard, key, mates, state, robots)
     if step.winners == 1:  # the common case: the one cheapest, ties to the lower number
@@ -93,22 +96,50 @@ def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previou
         if not known and step.fallback:  # I hear no free teammate: my radio is out,
             keys = _keys(None, fallback, mates, state, robots)  # decide by what I sense
             winners, _ = _cheapest(keys, everyone, free, below, previous, margin, me)
-        return winners
+            return winners, keys, True
+        return winners, keys, False
+    sensed = False
     if step.fallback:
         for k, q in zip(keys, everyone):
             if k != INF and q != me and q in free:
                 break
         else:  # as above
             keys = _keys(None, fallback, mates, state, robots)
+            sensed = True
     ranked = sorted(
         (k - margin if q in previous else k, q)
         for k, q in zip(keys, everyone)
         if q in free and k < below
     )
-    return tuple(q for _, q in ranked[: step.winners])
+    return tuple(q for _, q in ranked[: step.winners]), keys, sensed
 
 
-def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, robots=()):
+def _why_keys(index, winners, keys, everyone, free, below, previous, margin, sensed):
+    """What a "keys" step decided, as the trace records it: [step, winners, their keys, the best
+    robot that did not win (-1: none), its key, my own key, last time's winners, the margin they
+    had, whether the keys were sensed distances to the fallback point]. Keys are the ranked
+    ones (a last winner's with the margin off), in thousandths (`milli`: None for inf)."""
+    adjusted = {
+        q: (k - margin if q in previous else k)
+        for k, q in zip(keys, everyone)
+        if q in free and k < below
+    }
+    rivals = sorted((k, q) for q, k in adjusted.items() if q not in winners)
+    rival, rival_key = (rivals[0][1], rivals[0][0]) if rivals else (-1, INF)
+    return [
+        index,
+        list(winners),
+        [milli(adjusted[q]) for q in winners],
+        rival,
+        milli(rival_key),
+        milli(keys[0]),
+        sorted(previous),
+        milli(margin),
+        sensed,
+    ]
+
+
+def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, robots=(), why=None):
     """Ordered assignment over this robot's view of the team; returns the index of my role.
 
     Each step works over the robots not yet assigned (see `PlanStep`); a robot whose key is
@@ -116,6 +147,8 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
     a step with a fallback ranks by sensed distance to the fallback point instead. Ties go to
     the lower player number. `memory` keeps each keys step's winners, whose keys get the step's
     margin off next time (hysteresis). A robot that no step assigns takes the last step's role.
+    `why`, a list, receives what each ranked step decided (`_why_keys`, and for an "optimal"
+    step [step, [[role, player], ...], my costs in thousandths]): the decision trace.
     """
     everyone = (me, *mates)
     context = (me, mates, everyone, state, robots)
@@ -134,6 +167,9 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
                 for name, mine_value in zip(step.costs, key)
             ]
             chosen = _optimal(step.roles, costs, everyone, free)
+            if why is not None:
+                given = [[chosen[q], q] for q in sorted(chosen)]
+                why.append([index, given, [milli(c[0]) for c in costs]])
             if me in chosen and mine is None:
                 mine = chosen[me]
             free.difference_update(chosen)
@@ -149,7 +185,13 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
             winners = tuple(filter(free.__contains__, step.players))
         else:
             previous = memory.get(index, ()) if memory is not None and margin else ()
-            winners = _ranked(step, key, below, margin, fallback, context, free, previous)
+            winners, keys, sensed = _ranked(
+                step, key, below, margin, fallback, context, free, previous
+            )
+            if why is not None:
+                why.append(
+                    _why_keys(index, winners, keys, everyone, free, below, previous, margin, sensed)
+                )
             if memory is not None:
                 memory[index] = winners
         if me in winners and mine is None:

@@ -26,6 +26,8 @@ class RobotLearner:
         "role",
         "_last",
         "_seen",
+        "tracing",
+        "values",
     )
 
     def __init__(
@@ -44,6 +46,8 @@ class RobotLearner:
         self.role = self.actions[0]
         self._last = -(10**9)  # the step of the last decision
         self._seen = -(10**9)  # the last step this robot was covered by the learn step
+        self.tracing = False  # keep each decision's action values (for the trace)
+        self.values: tuple[float, ...] = ()  # those of the last decision, when tracing
 
     def goal(self, just_scored: int) -> None:
         if self.agent.active:
@@ -58,5 +62,7 @@ class RobotLearner:
         agent = self.agent
         action = agent.step(shaping, state) if agent.active else agent.start(state)
         assert action is not None  # a decision is never the end of an episode
+        if self.tracing:  # (after the decision, so that the tiles are numbered as ever)
+            self.values = tuple(agent.learner.values(state))
         self.role = self.actions[action]
         return self.role

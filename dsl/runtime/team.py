@@ -9,6 +9,7 @@ values greedily and change nothing.
 from __future__ import annotations
 
 import traceback
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -22,27 +23,73 @@ from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntim
 
 from ..check import Checked
 from ..compile import Compiled, compile_step, source
-from ..strategy import LearnStep
+from ..strategy import (
+    ClosestStep,
+    LearnStep,
+    LowestStep,
+    OptimalStep,
+    step_kind,
+    step_roles,
+)
 from .learner import RobotLearner
 from .state import RobotState
 
 
+def shown(path: str) -> str:
+    """A file's name as a reader wants it: relative to the working folder when inside it, and
+    `strategies/...` for a shipped file."""
+    from ..teams import strategies_folder
+
+    full = Path(path).resolve()
+    for base, prefix in ((Path.cwd(), ""), (strategies_folder().resolve(), "strategies/")):
+        if full.is_relative_to(base):
+            return prefix + str(full.relative_to(base))
+    return path
+
+
 class CompiledController:
-    """One robot's controller: the compiled step function and that robot's memory."""
+    """One robot's controller: the compiled step function and that robot's memory.
 
-    __slots__ = ("_fn", "_state", "_attack", "_lines", "_roles")
+    `tracing(True)` switches it to the traced function, and `explain()` then says what it
+    decided at its last step (the engine records it in replays)."""
 
-    def __init__(self, compiled: Compiled, memory_steps: int, attack: float, roles, role: int = 0):
+    __slots__ = ("_fn", "_state", "_attack", "_lines", "_roles", "_traced")
+
+    def __init__(
+        self,
+        compiled: Compiled,
+        memory_steps: int,
+        attack: float,
+        roles,
+        role: int = 0,
+        traced: Callable[[], Compiled] | None = None,
+    ):
         self._fn = compiled.step
         self._lines = compiled.lines
         self._state = RobotState(memory_steps, role)
         self._attack = attack
         self._roles = roles
+        self._traced = traced
 
     @property
     def role(self) -> str:
         """The role this robot gave itself at its last step."""
         return self._roles[self._state.current]
+
+    def tracing(self, on: bool) -> None:
+        """Record decisions from now on (a slower step function with the same commands)."""
+        if on and self._traced is not None:
+            compiled = self._traced()
+            self._fn, self._lines = compiled.step, compiled.lines
+            if self._state.learn is not None:
+                self._state.learn.tracing = True
+
+    def explain(self) -> tuple:
+        """(role, what each ranked assign step decided, the branch the command came from, the
+        learned action values of the last decision or ()) at the last step."""
+        state = self._state
+        learned = state.learn.values if state.learn is not None else ()
+        return (state.current, state.why, state.branch, learned)
 
     def step(self, percept: Percept, inbox) -> Command:
         try:
@@ -81,7 +128,7 @@ class CompiledTeam:
         self.model = Path(model) if model is not None else None
         self.learner: QLambda | None = None
         self.training = False
-        self._compiled: dict[Rules, Compiled] = {}
+        self._compiled: dict[tuple[Rules, bool], Compiled] = {}
 
     # -------------------------------------------------------------- learning
 
@@ -158,11 +205,43 @@ class CompiledTeam:
 
     # -------------------------------------------------------------- playing
 
-    def compiled(self, rules: Rules) -> Compiled:
-        found = self._compiled.get(rules)
+    def compiled(self, rules: Rules, trace: bool = False) -> Compiled:
+        found = self._compiled.get((rules, trace))
         if found is None:
-            found = self._compiled[rules] = compile_step(self.checked, rules, self.path)
+            found = compile_step(self.checked, rules, self.path, trace=trace)
+            self._compiled[(rules, trace)] = found
         return found
+
+    def describe(self, rules: Rules) -> dict[str, Any]:
+        """What a reader of this team's decision trace needs (the replay's header holds it):
+        its roles, its assign steps, the branches a command can come from, its learn step."""
+        steps = []
+        for step in self.checked.strategy.assign:
+            roles = [r.name for r in step_roles(step)]
+            entry: dict[str, Any] = {"kind": step_kind(step), "roles": roles}
+            entry["at"] = f"{shown(step.span.path)}:{step.span.line}"
+            if isinstance(step, LowestStep | ClosestStep):
+                entry["count"] = step.count or 1
+            if isinstance(step, LowestStep):
+                entry["by"] = step.cost.name
+            elif isinstance(step, ClosestStep):
+                entry["by"] = f"dist({step.point.text})"
+            elif isinstance(step, OptimalStep):
+                entry["by"] = [cost.name for _, cost in step.roles]
+            steps.append(entry)
+        branches = [
+            [b.path, shown(b.file), b.line] for b in self.compiled(rules, trace=True).branches
+        ]
+        learn = self.learn_step
+        return {
+            "team": self.name,
+            "file": shown(self.path),
+            "roles": list(self.checked.strategy.roles),
+            "steps": steps,
+            "branches": branches,
+            "learn": None if learn is None else [a.name for a in learn.actions],
+            "broadcast": [b.name for b in self.checked.strategy.broadcast],
+        }
 
     def controllers(self, side: str, rules: Rules, rng: np.random.Generator) -> list[Any]:
         from ..compile import Generator
@@ -191,7 +270,9 @@ class CompiledTeam:
         out = []
         for player in range(rules.team_size):
             role = generator.static_role(player, rules.team_size) if compiled.static else 0
-            controller = CompiledController(compiled, memory_steps, attack, roles, role)
+            controller = CompiledController(
+                compiled, memory_steps, attack, roles, role, lambda: self.compiled(rules, True)
+            )
             if learner is not None:
                 learn = self._learn()
                 agent = learner.agent(np.random.default_rng(rng.integers(2**63)), self.training)

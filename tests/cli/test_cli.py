@@ -37,7 +37,10 @@ def test_match_prints_the_score_and_writes_a_replay(tmp_path, capsys):
     assert lines[1].startswith("east  GoToBall")
     assert "401 steps, 20.0 s of play" in out
     assert f"replay written to {replay}" in out
-    assert len(read_replay(replay).frames) == 401
+    frames = read_replay(replay).frames
+    assert len(frames) == 402  # the kick-off formation, then the world after each step
+    assert frames[0]["t"] == 0.0 and frames[0]["robots"][3] == [-0.15, 0.0, 0.0]
+    assert frames[-1]["t"] == 20.05
 
 
 def test_match_json_has_the_documented_fields(capsys):

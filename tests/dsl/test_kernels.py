@@ -153,13 +153,17 @@ def test_the_auction_is_its_reference(me, plan_values, heard, remembered, robots
     outcomes = []
     with native.strict():
         for assign in (KERNELS.assign, auction._assign):
-            state = RobotState(memory_steps=5)
-            state.step = 100
-            state.heard = copy.deepcopy(heard)
-            memory = copy.deepcopy(remembered)
-            result = outcome(assign, me, mates, plan, values, memory, state, robots)
-            outcomes.append((result, memory, state.heard))
-    assert outcomes[0] == outcomes[1]
+            for traced in (False, True):
+                state = RobotState(memory_steps=5)
+                state.step = 100
+                state.heard = copy.deepcopy(heard)
+                memory = copy.deepcopy(remembered)
+                why: list | None = [] if traced else None
+                args = (me, mates, plan, values, memory, state, robots)
+                result = outcome(assign, *args, *([why] if traced else []))
+                outcomes.append((result, memory, state.heard, repr(why)))
+    assert outcomes[0][:3] == outcomes[1][:3]  # the trace changes nothing
+    assert outcomes[0] == outcomes[2] and outcomes[1] == outcomes[3]  # and the C writes the same
 
 
 def test_a_plan_without_the_interface_is_an_error_when_strict():
@@ -213,9 +217,9 @@ from teamplay.engine.rules import Rules
 class Frames:
     def __init__(self):
         self.hash = hashlib.sha256()
-    def start(self, header):
+    def start(self, header, world):
         pass
-    def frame(self, world, k, time, score, events):
+    def frame(self, world, k, time, score, events, notes):
         seen = (world.x, world.y, world.heading, world.ball_x, world.ball_y)
         self.hash.update(repr(seen).encode())
     def finish(self, result):

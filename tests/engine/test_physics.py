@@ -147,10 +147,10 @@ class _BodyCheck:
         self.steps = 0
         self.stopped = self.mismatches = 0
 
-    def start(self, header):
+    def start(self, header, world):
         pass
 
-    def frame(self, world, step, time, score, events):
+    def frame(self, world, step, time, score, events, notes):
         self.steps += 1
         for i, body in enumerate(world.robot_bodies):
             if tuple(body.position) != (world.x[i], world.y[i]):

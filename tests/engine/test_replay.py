@@ -9,7 +9,7 @@ import pytest
 from teamplay.engine.match import Match
 from teamplay.engine.replay import ReplayWriter, read_replay
 from teamplay.engine.rules import Rules
-from teamplay.util.errors import ReplayError
+from teamplay.util.errors import ReplayError, TeamplayError
 from tests.pyteams import chasers
 
 RULES = Rules(duration=20)
@@ -38,10 +38,11 @@ def test_replay_holds_every_step_and_the_result(tmp_path):
     assert replay.header["format"] == "teamplay-replay"
     assert [r["player"] for r in replay.robots] == [0, 1, 2, 3, 4] * 2
     assert [r["side"] for r in replay.robots] == ["west"] * 5 + ["east"] * 5
-    assert len(replay.frames) == RULES.steps
-    assert [f["step"] for f in replay.frames] == list(range(RULES.steps))
+    assert len(replay.frames) == RULES.steps + 1  # the kick-off formation, then every step
+    assert [f["t"] for f in replay.frames] == [round(k * RULES.step, 6) for k in range(402)]
+    assert replay.frames[0]["robots"][0] == [-1.2, 0.0, 0.0]  # before any move
     assert replay.result["home"]["goals"] == result.home_goals
-    replay_goals = [e for f in replay.frames for e in f["events"] if e["kind"] == "goal"]
+    replay_goals = [e for f in replay.frames for e in f.get("events", []) if e["kind"] == "goal"]
     assert len(replay_goals) == result.count("goal")
     assert replay.frames[-1]["score"] == [result.home_goals, result.away_goals]
     assert replay.rules["field_length"] == 2.74
@@ -90,20 +91,23 @@ def test_render_gif_and_pngs(tmp_path):
     pytest.importorskip("PIL")
     from PIL import Image
 
-    from teamplay.engine.render import save_gif, save_pngs
+    from teamplay.engine.render import render
 
     path = tmp_path / "m.jsonl"
     _record(path, 1)
     replay = read_replay(path)
     gif = tmp_path / "m.gif"
-    frames = save_gif(replay, gif, every=20, scale=100)
-    assert frames == len(range(0, RULES.steps, 20))
+    frames = render(replay, gif, "gif", every=20, scale=100)
+    assert frames == len(range(0, RULES.steps + 1, 20))
     with Image.open(gif) as image:
         assert image.n_frames == frames
         assert image.size == (round((2.74 + 0.24) * 100), round((1.525 + 0.24) * 100) + 18)
-    count = save_pngs(replay, tmp_path / "png", every=10, start=5, end=10)
+    count = render(replay, tmp_path / "png", "png", every=10, start=5, end=10)
     assert count == 11
     assert sorted(p.name for p in (tmp_path / "png").iterdir())[0] == "frame-000100.png"
+    with pytest.raises(TeamplayError, match="no frames between 30 s and the end"):
+        render(replay, tmp_path / "none.gif", "gif", start=30)
+    assert not (tmp_path / "none.gif").exists()
 
 
 def test_written_files_get_ordinary_permissions(tmp_path):
@@ -138,3 +142,15 @@ def test_a_ctrl_c_during_a_deferred_write_arrives_after_it_finishes():
         assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     finally:
         signal.signal(signal.SIGINT, before)
+
+
+def test_a_version_1_replay_still_loads():
+    """Version 1 (one frame per step, after it, no trace) from an earlier teamplay."""
+    from pathlib import Path
+
+    replay = read_replay(Path(__file__).with_name("fixtures") / "replay-v1.jsonl")
+    assert replay.version == 1 and not replay.traced
+    assert len(replay.frames) == 39 and replay.frames[0]["step"] == 0
+    assert [f["t"] for f in replay.frames[:3]] == [0.0, 0.05, 0.1]
+    assert replay.result["home"]["team"] == "MarketTeam"
+    assert all(records == [None] * 10 for records in replay.decisions())
