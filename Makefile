@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow bench lint typecheck docs reproduce clean
+.PHONY: demo test test-slow bench lint typecheck browser docs reproduce clean
 
 # setuptools notes every editable install ("be careful with folders named like the package");
 # no folder here is named `teamplay`, so the note is filtered out, nothing else
@@ -21,11 +21,12 @@ demo: $(STAMP)
 	$(BIN)/teamplay lint strategies
 	$(BIN)/teamplay match market basic-team --seed 1 --duration 120 --replay out/demo.jsonl.gz
 	$(BIN)/teamplay render out/demo.jsonl.gz --gif out/demo.gif --every 10
-	@echo "demo: wrote out/demo.jsonl.gz (replay) and out/demo.gif (animation)"
+	$(BIN)/teamplay view out/demo.jsonl.gz -o out/demo.html
+	@echo "demo: wrote out/demo.jsonl.gz (replay), out/demo.gif (animation) and out/demo.html (viewer)"
 
 # ruff, mypy and the import-layer contract (tests/test_layers.py) before the suite; warnings
-# are errors (pyproject.toml)
-test: lint typecheck
+# are errors (pyproject.toml); the viewer's tests need a browser (below)
+test: lint typecheck browser
 	$(BIN)/python -m pytest -q -m "not slow"
 
 test-slow: $(STAMP)
@@ -37,10 +38,23 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/match_speed.py
 	$(BIN)/python benchmarks/train_speed.py
 	$(BIN)/python benchmarks/native_speed.py
+	$(BIN)/python benchmarks/trace_speed.py
 
 # the paper's experiments: train both learning teams, play Table 1, write out/reproduce/report.md
 reproduce: $(STAMP)
 	$(BIN)/teamplay reproduce --out out/reproduce
+
+# the viewer's tests drive a real headless Chromium through Playwright: the system's browser
+# ($$TEAMPLAY_CHROMIUM, or chromium on the PATH), installed from Debian's packages when missing
+browser:
+	@if [ -n "$$TEAMPLAY_CHROMIUM" ] || command -v chromium >/dev/null 2>&1 \
+	    || command -v chromium-browser >/dev/null 2>&1; then exit 0; fi; \
+	if ! command -v apt-get >/dev/null 2>&1; then \
+	    echo "the viewer's tests need Chromium: install it, or set TEAMPLAY_CHROMIUM" >&2; exit 1; fi; \
+	echo "installing Chromium (Debian's package) for the viewer's tests"; \
+	if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	$$SUDO apt-get update -qq && \
+	DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends chromium
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -13,7 +13,7 @@ from types import ModuleType
 
 from teamplay.util.errors import TeamplayError
 
-from . import lint, match, render, reproduce, schema, teams, tournament, train
+from . import lint, match, render, reproduce, schema, teams, tournament, trace, train, view
 from .common import EXIT_USAGE, Parser, UsageError
 
 COMMANDS: dict[str, ModuleType] = {
@@ -25,6 +25,8 @@ COMMANDS: dict[str, ModuleType] = {
     "reproduce": reproduce,
     "schema": schema,
     "teams": teams,
+    "trace": trace,
+    "view": view,
 }
 
 

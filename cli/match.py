@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from pathlib import Path
 
 from .common import EXIT_OK, count, progress_bar, seconds, seed
 
@@ -21,7 +22,12 @@ def register(commands) -> None:
     match.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
     match.add_argument("--rules", metavar="FILE", help="match file: rule overrides and faults")
     match.add_argument("--json", action="store_true", help="print the result as one JSON object")
-    match.add_argument("--replay", metavar="PATH", help="write a replay (.jsonl, or .jsonl.gz)")
+    match.add_argument(
+        "--replay", metavar="PATH", help="write a replay with the decision trace (.jsonl[.gz])"
+    )
+    match.add_argument(
+        "--view", metavar="FILE.html", help="write the match viewer (and the replay beside it)"
+    )
     match.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -37,7 +43,11 @@ def run(args: argparse.Namespace) -> int:
         rules = rules.replace(duration=args.duration)
     home = resolve_team(args.home)
     away = resolve_team(args.away)
-    recorder = ReplayWriter(args.replay) if args.replay else None
+    page = Path(args.view) if args.view else None
+    replay = args.replay
+    if page is not None and replay is None:  # the viewer reads a replay: write one beside it
+        replay = str(page.with_name(page.name.removesuffix(".html") + ".jsonl.gz"))
+    recorder = ReplayWriter(replay) if replay else None
     match = Match(home, away, rules=rules, seed=args.seed, faults=setup.faults, recorder=recorder)
     started = time.perf_counter()
     if args.quiet or args.json:
@@ -50,6 +60,10 @@ def run(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - started
     if args.json:
         print(json.dumps(result.as_dict()))
+        if page is not None:
+            from .view import write
+
+            write(Path(replay), page, open_it=False)
         return EXIT_OK
     width = max(len(result.home), len(result.away))
     print(f"west  {result.home:<{width}}  {result.home_goals}")
@@ -57,6 +71,11 @@ def run(args: argparse.Namespace) -> int:
     names = {"goal": "goal", "kick": "kick", "pass": "pass", "free_ball": "free ball"}
     counts = ", ".join(count(result.count(k), name) for k, name in names.items())
     print(f"{result.steps} steps, {result.sim_seconds:.1f} s of play in {wall:.2f} s; {counts}")
-    if args.replay:
-        print(f"replay written to {args.replay}")
+    if replay:
+        print(f"replay written to {replay}")
+    if page is not None:
+        from .view import write
+
+        write(Path(replay), page, open_it=False)
+        print(f"viewer written to {page}")
     return EXIT_OK

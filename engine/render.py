@@ -54,7 +54,8 @@ class FieldPainter:
 
     def __init__(self, replay: Replay, scale: float = 200.0):
         self.Image, self.ImageDraw, ImageFont, _ = _pillow()
-        self.font = ImageFont.load_default()
+        self.font = _font(ImageFont, max(10, round(0.06 * scale)))
+        self.big = _font(ImageFont, max(14, round(0.12 * scale)))
         self.replay = replay
         rules = replay.rules
         self.length, self.width = rules["field_length"], rules["field_width"]
@@ -62,7 +63,7 @@ class FieldPainter:
         self.robot, self.ball = rules["robot_radius"], rules["ball_radius"]
         self.scale = scale
         self.margin = 0.12
-        self.banner = 18
+        self.banner = round(self.font.size * 1.5) if hasattr(self.font, "size") else 18
         self.size = (
             round((self.length + 2 * self.margin) * scale),
             round((self.width + 2 * self.margin) * scale) + self.banner,
@@ -134,18 +135,36 @@ class FieldPainter:
             f"{self.names['west']} (blue) {west} : {east} {self.names['east']} (red)"
             f"    {int(t // 60):02d}:{t % 60:04.1f}"
         )
-        draw.text((6, 3), text, fill=INK["white"], font=self.font)
+        draw.text((6, self.banner / 2), text, fill=INK["white"], font=self.font, anchor="lm")
         if goal is not None:
-            scorer = self.names[goal["side"]]
-            by = goal.get("by")
-            who = (
-                ""
-                if by is None
-                else f" by #{by} of {self.names[goal.get('by_side', goal['side'])]}"
+            label = goal_label(goal, self.names)
+            # a band across the top of the field, the label large in it
+            width = draw.textlength(label, font=self.big)
+            cx, top = self.size[0] / 2, self.banner + 0.2 * self.scale
+            height = getattr(self.big, "size", 14) * 1.6
+            draw.rectangle(
+                [cx - width / 2 - 12, top, cx + width / 2 + 12, top + height], fill=INK["banner"]
             )
-            label = f"OWN GOAL{who}" if goal.get("own_goal") else f"GOAL {scorer}{who}"
-            x = self.size[0] - 6 - draw.textlength(label, font=self.font)
-            draw.text((x, 3), label, fill=INK["goal_banner"], font=self.font)
+            draw.text(
+                (cx, top + height / 2), label, fill=INK["goal_banner"], font=self.big, anchor="mm"
+            )
+
+
+def goal_label(goal: dict, names: dict[str, str]) -> str:
+    """ "GOAL Team (#3)", or for an own goal "OWN GOAL (Other #2) for Team"."""
+    scorer, by = names[goal["side"]], goal.get("by")
+    if goal.get("own_goal"):
+        who = "" if by is None else f" ({names[goal.get('by_side', goal['side'])]} #{by})"
+        return f"OWN GOAL{who} for {scorer}"
+    return f"GOAL {scorer}" + ("" if by is None else f" (#{by})")
+
+
+def _font(ImageFont, size: int):
+    """Pillow's own font at `size` pixels (its bitmap font where FreeType is missing)."""
+    try:
+        return ImageFont.load_default(size=size)
+    except (TypeError, ImportError, OSError):
+        return ImageFont.load_default()
 
 
 def chosen_frames(

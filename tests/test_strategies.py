@@ -28,7 +28,7 @@ def test_shipped_file_lints_clean(path):
 
 @pytest.mark.parametrize("path", ALL_FILES, ids=lambda p: p.name)
 def test_shipped_file_matches_the_json_schema(path):
-    jsonschema = pytest.importorskip("jsonschema")
+    import jsonschema
     import yaml
 
     jsonschema.validate(yaml.safe_load(path.read_text()), SCHEMA)

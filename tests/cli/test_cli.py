@@ -114,7 +114,6 @@ def test_match_with_a_broken_strategy_reports_its_diagnostics(tmp_path, capsys):
 
 
 def test_render_writes_a_gif(tmp_path, capsys):
-    pytest.importorskip("PIL")
     replay = tmp_path / "m.jsonl"
     main(
         [

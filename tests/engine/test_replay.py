@@ -88,7 +88,6 @@ def test_bad_replays_are_refused_with_a_reason(tmp_path, content, expected):
 
 
 def test_render_gif_and_pngs(tmp_path):
-    pytest.importorskip("PIL")
     from PIL import Image
 
     from teamplay.engine.render import render
@@ -101,7 +100,9 @@ def test_render_gif_and_pngs(tmp_path):
     assert frames == len(range(0, RULES.steps + 1, 20))
     with Image.open(gif) as image:
         assert image.n_frames == frames
-        assert image.size == (round((2.74 + 0.24) * 100), round((1.525 + 0.24) * 100) + 18)
+        width, height = image.size
+        assert width == round((2.74 + 0.24) * 100)  # the field and a 12 cm margin each side
+        assert 12 <= height - round((1.525 + 0.24) * 100) <= 30  # and a strip for the score
     count = render(replay, tmp_path / "png", "png", every=10, start=5, end=10)
     assert count == 11
     assert sorted(p.name for p in (tmp_path / "png").iterdir())[0] == "frame-000100.png"

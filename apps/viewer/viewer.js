@@ -1,0 +1,535 @@
+// The teamplay match viewer: plays a replay embedded in this page (no network, no build step).
+// window.teamplayViewer is its interface, for people at the console and for tests.
+"use strict";
+
+(function () {
+  const viewer = (window.teamplayViewer = { errors: [] });
+  window.addEventListener("error", (e) => viewer.errors.push(String(e.message)));
+  viewer.ready = load().then(start).catch((e) => {
+    viewer.errors.push(String(e && e.stack ? e.stack : e));
+    document.getElementById("panel").innerHTML = "<h2>Cannot read the replay</h2><p>" +
+      escapeHtml(String(e)) + "</p>";
+    throw e;
+  });
+
+  // ------------------------------------------------------------------ the replay
+
+  async function load() {
+    const text64 = document.getElementById("replay-data").textContent.trim();
+    const binary = atob(text64);
+    const bytes = new Uint8Array(binary.length);
+    for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
+    const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
+    const text = await new Response(stream).text();
+    const lines = text.split("\n").filter((line) => line.length);
+    const header = JSON.parse(lines[0]);
+    const frames = [];
+    let result = null;
+    for (let i = 1; i < lines.length; i++) {
+      const record = JSON.parse(lines[i]);
+      if (record.result) result = record.result;
+      else frames.push(record);
+    }
+    const marks = JSON.parse(document.getElementById("marks-data").textContent);
+    return { header, frames, result, marks };
+  }
+
+  function decisionsOf(frames, count) {
+    // each frame's record of every robot: the trace's changes carried forward
+    const out = new Array(frames.length);
+    let current = new Array(count).fill(null);
+    frames.forEach((frame, index) => {
+      if (frame.trace) {
+        current = current.slice();
+        for (const [key, change] of Object.entries(frame.trace)) {
+          const i = Number(key);
+          current[i] = change.stopped ? null : Object.assign({}, current[i] || {}, change);
+        }
+      }
+      out[index] = current;
+    });
+    return out;
+  }
+
+  function eventsOf(frames) {
+    const out = [];
+    frames.forEach((frame, index) => {
+      for (const event of frame.events || []) {
+        if (["goal", "pass", "free_ball", "fault", "shot_clock"].includes(event.kind)) {
+          out.push(Object.assign({ frame: index }, event));
+        }
+      }
+    });
+    return out;
+  }
+
+  // ------------------------------------------------------------------ the page
+
+  function start(data) {
+    const { header, frames, marks } = data;
+    const rules = header.rules;
+    const robots = header.robots;
+    const teams = header.teams || [null, null];
+    const names = { west: header.home, east: header.away };
+    const colours = { west: "#285ad8", east: "#dc3c28" };
+    const decisions = decisionsOf(frames, robots.length);
+    const events = eventsOf(frames);
+    const field = document.getElementById("field");
+    const ctx = field.getContext("2d");
+    const timeline = document.getElementById("timeline");
+    const tctx = timeline.getContext("2d");
+    const scrubber = document.getElementById("scrubber");
+    const state = { frame: 0, playing: false, speed: 1, selected: -1, trails: false, heat: false };
+    const L = rules.field_length, W = rules.field_width, depth = rules.goal_depth;
+    const margin = 0.08;
+    const scale = field.width / (L + 2 * depth + 2 * margin);
+    field.height = Math.round((W + 2 * margin) * scale);
+    const px = (x, y) => [(x + L / 2 + depth + margin) * scale, (W / 2 + margin - y) * scale];
+    scrubber.max = String(frames.length - 1);
+    const heat = heatMap(frames, rules);
+    const goalAt = new Map(events.filter((e) => e.kind === "goal").map((e) => [e.frame, e]));
+
+    document.getElementById("legend").innerHTML = ["west", "east"].map((side) =>
+      `<span class="team"><span class="swatch" style="background:${colours[side]}"></span>` +
+      `${escapeHtml(names[side])} (${side === "west" ? "west, kicks off" : "east"})</span>`).join("");
+
+    function teamOf(i) { return teams[robots[i].side === "west" ? 0 : 1]; }
+
+    function roleOf(i, frame) {
+      const record = decisions[frame][i];
+      const team = teamOf(i);
+      if (!record || record.role === undefined || !team) return "";
+      return team.roles[record.role] || "";
+    }
+
+    function doubledAt(frame) {
+      const out = new Set();
+      for (const mark of marks) {
+        if (mark.start <= frame && frame <= mark.end) {
+          robots.forEach((r, i) => {
+            if (r.side === mark.side && mark.players.includes(r.player)) out.add(i);
+          });
+        }
+      }
+      return out;
+    }
+
+    function ballAt(frame) {
+      const goal = goalAt.get(frame);
+      return goal && goal.ball ? goal.ball : frames[frame].ball;
+    }
+
+    // -------------------------------------------------------------- drawing
+
+    function drawField() {
+      ctx.fillStyle = "#227834";
+      ctx.fillRect(0, 0, field.width, field.height);
+      ctx.strokeStyle = "#ececec";
+      ctx.lineWidth = 2;
+      const [x0, y0] = px(-L / 2, W / 2), [x1, y1] = px(L / 2, -W / 2);
+      ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
+      ctx.lineWidth = 1;
+      ctx.beginPath(); ctx.moveTo(...px(0, W / 2)); ctx.lineTo(...px(0, -W / 2)); ctx.stroke();
+      ctx.beginPath(); ctx.arc(...px(0, 0), 0.25 * scale, 0, 2 * Math.PI); ctx.stroke();
+      for (const sign of [-1, 1]) {
+        const [gx0, gy0] = px(sign * L / 2, rules.goal_width / 2);
+        const [gx1, gy1] = px(sign * (L / 2 + depth), -rules.goal_width / 2);
+        ctx.fillStyle = "#c8c8c8";
+        ctx.fillRect(Math.min(gx0, gx1), gy0, Math.abs(gx1 - gx0), gy1 - gy0);
+        ctx.lineWidth = 2;
+        ctx.strokeRect(Math.min(gx0, gx1), gy0, Math.abs(gx1 - gx0), gy1 - gy0);
+      }
+    }
+
+    function drawHeat() {
+      const { grid, columns, rows, top } = heat;
+      const cw = L / columns, ch = W / rows;
+      for (let c = 0; c < columns; c++) {
+        for (let r = 0; r < rows; r++) {
+          const v = grid[c * rows + r] / top;
+          if (v <= 0) continue;
+          const [x, y] = px(-L / 2 + c * cw, W / 2 - r * ch);
+          ctx.fillStyle = `rgba(255, 200, 0, ${Math.min(0.75, v * 0.9)})`;
+          ctx.fillRect(x, y, cw * scale + 0.5, ch * scale + 0.5);
+        }
+      }
+    }
+
+    function trail(from, to, at) {
+      // the path from frame `from` to `to`, lifted where it jumps (a free ball, a goal's reset)
+      let last = null;
+      for (let k = from; k <= to; k++) {
+        const [x, y] = at(k);
+        const jump = last === null || Math.hypot(x - last[0], y - last[1]) > 0.25;
+        const [cx, cy] = px(x, y);
+        if (jump) ctx.moveTo(cx, cy); else ctx.lineTo(cx, cy);
+        last = [x, y];
+      }
+    }
+
+    function drawTrails(frame) {
+      const from = Math.max(0, frame - 60);
+      robots.forEach((r, i) => {
+        ctx.strokeStyle = r.side === "west" ? "rgba(40,90,216,0.45)" : "rgba(220,60,40,0.45)";
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        trail(from, frame, (k) => frames[k].robots[i]);
+        ctx.stroke();
+      });
+      ctx.strokeStyle = "rgba(255,150,0,0.6)";
+      ctx.beginPath();
+      trail(from, frame, (k) => frames[k].ball);
+      ctx.stroke();
+    }
+
+    function drawRobots(frame) {
+      const r = rules.robot_radius * scale;
+      const doubled = doubledAt(frame);
+      frames[frame].robots.forEach(([x, y, heading], i) => {
+        const [cx, cy] = px(x, y);
+        ctx.fillStyle = colours[robots[i].side];
+        ctx.beginPath(); ctx.arc(cx, cy, r, 0, 2 * Math.PI); ctx.fill();
+        ctx.strokeStyle = "#000"; ctx.lineWidth = 1; ctx.stroke();
+        ctx.strokeStyle = "#fff"; ctx.lineWidth = 2;
+        ctx.beginPath(); ctx.moveTo(cx, cy);
+        ctx.lineTo(cx + r * Math.cos(heading), cy - r * Math.sin(heading)); ctx.stroke();
+        if (i === state.selected) {
+          ctx.strokeStyle = "#ffe14d"; ctx.lineWidth = 3;
+          ctx.beginPath(); ctx.arc(cx, cy, r + 4, 0, 2 * Math.PI); ctx.stroke();
+        }
+        if (doubled.has(i)) {
+          ctx.strokeStyle = "#ffb000"; ctx.setLineDash([4, 3]); ctx.lineWidth = 2;
+          ctx.beginPath(); ctx.arc(cx, cy, r + 8, 0, 2 * Math.PI); ctx.stroke();
+          ctx.setLineDash([]);
+        }
+        ctx.fillStyle = "#fff"; ctx.font = "bold 13px system-ui, sans-serif";
+        ctx.textAlign = "center"; ctx.textBaseline = "middle";
+        ctx.fillText(String(robots[i].player), cx, cy);
+        const role = roleOf(i, frame);
+        if (role) {
+          ctx.font = "11px system-ui, sans-serif"; ctx.fillStyle = "#fff7c2";
+          ctx.fillText(role, cx, cy + r + 9);
+        }
+      });
+    }
+
+    function drawBall(frame) {
+      const [bx, by] = px(...ballAt(frame));
+      ctx.fillStyle = "#ff9600";
+      ctx.beginPath(); ctx.arc(bx, by, Math.max(3, rules.ball_radius * scale), 0, 2 * Math.PI);
+      ctx.fill(); ctx.strokeStyle = "#000"; ctx.lineWidth = 1; ctx.stroke();
+      const goal = goalAt.get(frame);
+      if (goal) {
+        const team = names[goal.side], known = goal.by !== undefined && goal.by !== null;
+        const label = goal.own_goal
+          ? `OWN GOAL${known ? ` (${names[goal.by_side || goal.side]} #${goal.by})` : ""} for ${team}`
+          : `GOAL ${team}${known ? ` (#${goal.by})` : ""}`;
+        ctx.font = "bold 24px system-ui, sans-serif"; ctx.textAlign = "center";
+        ctx.fillStyle = "rgba(0,0,0,0.55)";
+        ctx.fillRect(field.width / 2 - 230, 14, 460, 38);
+        ctx.fillStyle = "#ffe14d"; ctx.fillText(label, field.width / 2, 34);
+      }
+    }
+
+    function drawTimeline(frame) {
+      const w = timeline.width, h = timeline.height, last = Math.max(1, frames.length - 1);
+      tctx.clearRect(0, 0, w, h);
+      for (const mark of marks) {
+        const x0 = (mark.start / last) * w, x1 = ((mark.end + 1) / last) * w;
+        tctx.fillStyle = "#ffb000";
+        tctx.fillRect(x0, mark.side === "west" ? 2 : 10, Math.max(2, x1 - x0), 7);
+      }
+      for (const event of events) {
+        const x = (event.frame / last) * w;
+        if (event.kind === "goal") {
+          tctx.fillStyle = colours[event.side]; tctx.fillRect(x - 1.5, 0, 3, h);
+        } else if (event.kind === "free_ball" || event.kind === "shot_clock") {
+          tctx.fillStyle = "#9aa0b4"; tctx.fillRect(x, h - 8, 1, 8);
+        } else if (event.kind === "fault") {
+          tctx.fillStyle = "#b00020"; tctx.fillRect(x - 1, h - 14, 2, 14);
+        }
+      }
+      tctx.fillStyle = "#1d2230"; tctx.fillRect((frame / last) * w - 1, 0, 2, h);
+    }
+
+    function draw() {
+      const frame = state.frame;
+      drawField();
+      if (state.heat) drawHeat();
+      if (state.trails) drawTrails(frame);
+      drawRobots(frame);
+      drawBall(frame);
+      drawTimeline(frame);
+      const f = frames[frame];
+      const [west, east] = f.score || [0, 0];
+      document.getElementById("score").textContent = `${names.west} ${west} : ${east} ${names.east}`;
+      document.getElementById("clock").textContent = clock(f.t);
+      document.getElementById("frameinfo").textContent =
+        `frame ${frame} of ${frames.length - 1} · ${f.t.toFixed(2)} s`;
+      scrubber.value = String(frame);
+      if (state.selected >= 0) panel();
+      highlightEvent(frame);
+    }
+
+    // -------------------------------------------------------------- the robot panel
+
+    function panel() {
+      const i = state.selected, frame = state.frame;
+      const robot = robots[i], team = teamOf(i), record = decisions[frame][i];
+      const el = document.getElementById("panel");
+      const head = `<h2><span class="swatch" style="background:${colours[robot.side]}"></span> ` +
+        `${escapeHtml(names[robot.side])} #${robot.player}</h2>`;
+      if (!team || !record) {
+        el.innerHTML = head + `<p class="hint">${record === null && team
+          ? "Stopped, or no decision recorded at this step." : "This replay has no decision trace (record it with teamplay match --replay)."}</p>`;
+        return;
+      }
+      const role = team.roles[record.role];
+      const rows = [["role", `<b id="panel-role">${escapeHtml(role)}</b>`]];
+      rows.push(["why", whyHtml(record, team, robot, role)]);
+      if (record.branch !== undefined && record.branch >= 0 && team.branches[record.branch]) {
+        const [path, file, line] = team.branches[record.branch];
+        rows.push(["branch", `${escapeHtml(path)}<br><code>${escapeHtml(file)}:${line}</code>`]);
+      }
+      if (record.sent) {
+        const sent = Object.entries(record.sent).map(([k, v]) =>
+          `${escapeHtml(k)} = ${typeof v === "number" ? (v / 1000).toFixed(3) : escapeHtml(String(v))}`);
+        rows.push(["broadcast", sent.join("<br>") || "—"]);
+      }
+      if (record.values && record.values.length && team.learn) {
+        const cells = team.learn.map((action, k) =>
+          `<tr class="${action === role ? "chosen" : ""}"><td>${escapeHtml(action)}</td>` +
+          `<td>${record.values[k] === null ? "—" : (record.values[k] / 1000).toFixed(3)}</td></tr>`);
+        rows.push(["learned", `<table>${cells.join("")}</table>`]);
+      }
+      el.innerHTML = head + "<dl>" + rows.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("") + "</dl>";
+    }
+
+    function number(thousandths) {
+      return thousandths === null || thousandths === undefined ? "—" : (thousandths / 1000).toFixed(3);
+    }
+
+    function whyHtml(record, team, robot, role) {
+      const parts = [];
+      let explained = false;
+      for (const entry of record.why || []) {
+        const step = team.steps[entry[0]];
+        if (!step) continue;
+        if (step.kind === "optimal") {
+          const given = entry[1].map(([r, q]) => `${team.roles[r]} to #${q}`).join(", ");
+          const mine = entry[2].map((c, k) => `${step.by[k]} ${number(c)}`).join(", ");
+          const got = entry[1].some(([, q]) => q === robot.player);
+          explained = explained || got;
+          parts.push(`<div class="why ${got ? "won" : "lost"}" data-step="${entry[0]}">step ${entry[0]}, ` +
+            `optimal (${escapeHtml(step.at)}): ${escapeHtml(given)}; my costs ${escapeHtml(mine)}</div>`);
+          continue;
+        }
+        const [index, winners, winnerKeys, rival, rivalKey, mine, held, margin, sensed] = entry;
+        const won = winners.includes(robot.player);
+        explained = explained || won;
+        const by = sensed ? "(sensed: no teammate heard) distance" : step.by;
+        const against = rival >= 0 ? ` against #${rival} at <span class="rival-key">${number(rivalKey)}</span>` : " with no rival";
+        const winner = winners.length
+          ? `${won ? "won" : `#${winners.join(", #")} won`} at <span class="winner-key">${number(winnerKeys[0])}</span>${won ? against : ""}`
+          : "nobody won";
+        const hysteresis = margin ? `; hysteresis ${number(margin)} off ${held.length ? "#" + held.join(", #") : "nobody"}` : "";
+        parts.push(`<div class="why ${won ? "won" : "lost"}" data-step="${index}">step ${index}, ` +
+          `${escapeHtml(step.kind)} ${escapeHtml(String(by))} for ${escapeHtml(step.roles.join("/"))} ` +
+          `(<code>${escapeHtml(step.at)}</code>): ${winner}; my own ${escapeHtml(String(by))} <span class="my-key">${number(mine)}</span>${hysteresis}</div>`);
+      }
+      if (!explained) {
+        const step = team.steps.find((s) => s.roles.includes(role));
+        if (step) parts.push(`<div class="why won">${escapeHtml(step.kind)} step gives ${escapeHtml(role)} (${escapeHtml(step.at)})</div>`);
+      }
+      return parts.join("") || "—";
+    }
+
+    // -------------------------------------------------------------- events and marks
+
+    const list = document.getElementById("events");
+    list.innerHTML = events.map((event, k) => `<li data-frame="${event.frame}" data-k="${k}" ` +
+      `class="kind-${event.kind === "goal" && event.own_goal ? "own_goal" : event.kind}">` +
+      `${clock(frames[event.frame].t)} ${escapeHtml(describe(event))}</li>`).join("") ||
+      "<li>no events</li>";
+    list.addEventListener("click", (e) => {
+      const li = e.target.closest("li[data-frame]");
+      if (li) seek(Number(li.dataset.frame));
+    });
+    const markList = document.getElementById("marks");
+    const longest = marks.reduce((a, m) => (a && a.seconds >= m.seconds ? a : m), null);
+    document.getElementById("marks-summary").textContent = longest
+      ? `${marks.length} stretch${marks.length === 1 ? "" : "es"} (marked in orange on the timeline); ` +
+        `the longest ${longest.seconds.toFixed(2)} s, ${names[longest.side]}'s ${longest.role} from ${clock(frames[longest.start].t)}.`
+      : "";
+    markList.innerHTML = marks.slice(0, 500).map((m) => `<li data-frame="${m.start}" class="warn">` +
+      `${clock(frames[m.start].t)} ${escapeHtml(names[m.side])}: ${escapeHtml(m.role)} held by ` +
+      `#${m.players.join(" and #")} for ${m.seconds.toFixed(2)} s</li>`).join("") ||
+      "<li>none: every role meant for one robot had one</li>";
+    markList.addEventListener("click", (e) => {
+      const li = e.target.closest("li[data-frame]");
+      if (li) seek(Number(li.dataset.frame));
+    });
+
+    function describe(event) {
+      const side = names[event.side];
+      if (event.kind === "goal") {
+        const known = event.by !== undefined && event.by !== null;
+        if (event.own_goal) {
+          const by = known ? ` by ${names[event.by_side || event.side]} #${event.by}` : "";
+          return `own goal${by}, for ${side} (${event.score.join(":")})`;
+        }
+        return `goal ${side}${known ? ` #${event.by}` : ""} (${event.score.join(":")})`;
+      }
+      if (event.kind === "pass") return `pass ${side} #${event.player} to #${event.to}`;
+      if (event.kind === "free_ball") return `free ball to (${event.to.map((v) => v.toFixed(2)).join(", ")})`;
+      if (event.kind === "shot_clock") return "shot clock: ball to the centre";
+      if (event.kind === "fault") return `fault: ${side} #${event.player} ${event.fault === "mute" ? "falls silent" : "stops"}`;
+      return event.kind;
+    }
+
+    let lastHighlighted = null;
+    function highlightEvent(frame) {
+      let current = null;
+      for (const li of list.querySelectorAll("li[data-frame]")) {
+        if (Number(li.dataset.frame) <= frame) current = li; else break;
+      }
+      if (current !== lastHighlighted) {
+        if (lastHighlighted) lastHighlighted.classList.remove("current");
+        if (current) current.classList.add("current");
+        lastHighlighted = current;
+      }
+    }
+
+    // -------------------------------------------------------------- controls
+
+    function seek(frame) {
+      state.frame = Math.max(0, Math.min(frames.length - 1, Math.round(frame)));
+      draw();
+    }
+
+    function setPlaying(on) {
+      state.playing = on;
+      document.getElementById("play-icon").setAttribute("d", on ? "M3 2h4v12H3zM9 2h4v12H9z" : "M4 2v12l10-6z");
+      if (on) { lastTime = null; requestAnimationFrame(tick); }
+    }
+
+    let lastTime = null, carried = 0;
+    function tick(now) {
+      if (!state.playing) return;
+      if (lastTime !== null) {
+        carried += ((now - lastTime) / 1000) * state.speed / rules.step;
+        const whole = Math.floor(carried);
+        if (whole > 0) {
+          carried -= whole;
+          if (state.frame + whole >= frames.length - 1) { seek(frames.length - 1); setPlaying(false); return; }
+          seek(state.frame + whole);
+        }
+      }
+      lastTime = now;
+      requestAnimationFrame(tick);
+    }
+
+    const speeds = [0.25, 0.5, 1, 2, 4, 8];
+    function setSpeed(value) {
+      state.speed = value;
+      document.getElementById("speed").value = String(value);
+    }
+
+    document.getElementById("play").onclick = () => setPlaying(!state.playing);
+    document.getElementById("back").onclick = () => { setPlaying(false); seek(state.frame - 1); };
+    document.getElementById("forward").onclick = () => { setPlaying(false); seek(state.frame + 1); };
+    document.getElementById("speed").onchange = (e) => setSpeed(Number(e.target.value));
+    document.getElementById("trails").onchange = (e) => { state.trails = e.target.checked; draw(); };
+    document.getElementById("heat").onchange = (e) => { state.heat = e.target.checked; draw(); };
+    scrubber.oninput = () => seek(Number(scrubber.value));
+    timeline.onclick = (e) => {
+      const rect = timeline.getBoundingClientRect();
+      seek(((e.clientX - rect.left) / rect.width) * (frames.length - 1));
+    };
+    field.onclick = (e) => {
+      const rect = field.getBoundingClientRect();
+      const x = ((e.clientX - rect.left) / rect.width) * field.width;
+      const y = ((e.clientY - rect.top) / rect.height) * field.height;
+      select(robotAt(x, y));
+    };
+    document.addEventListener("keydown", (e) => {
+      if (e.target.tagName === "SELECT" || e.target.tagName === "INPUT") return;
+      const second = Math.round(1 / rules.step);
+      const keys = {
+        " ": () => setPlaying(!state.playing),
+        ArrowLeft: () => { setPlaying(false); seek(state.frame - (e.shiftKey ? second : 1)); },
+        ArrowRight: () => { setPlaying(false); seek(state.frame + (e.shiftKey ? second : 1)); },
+        "[": () => setSpeed(speeds[Math.max(0, speeds.indexOf(state.speed) - 1)]),
+        "]": () => setSpeed(speeds[Math.min(speeds.length - 1, speeds.indexOf(state.speed) + 1)]),
+        Home: () => seek(0),
+        End: () => seek(frames.length - 1),
+        n: () => { const next = events.find((ev) => ev.frame > state.frame); if (next) seek(next.frame); },
+        p: () => { const prev = [...events].reverse().find((ev) => ev.frame < state.frame); if (prev) seek(prev.frame); },
+        Escape: () => select(-1),
+      };
+      if (keys[e.key]) { e.preventDefault(); keys[e.key](); }
+    });
+
+    function robotAt(x, y) {
+      const r = rules.robot_radius * scale + 4;
+      let best = -1, bestD = Infinity;
+      frames[state.frame].robots.forEach(([rx, ry], i) => {
+        const [cx, cy] = px(rx, ry);
+        const d = Math.hypot(cx - x, cy - y);
+        if (d < r && d < bestD) { best = i; bestD = d; }
+      });
+      return best;
+    }
+
+    function select(i) {
+      state.selected = i;
+      if (i < 0) {
+        document.getElementById("panel").innerHTML = '<h2>Robot</h2><p class="hint">Click a robot on the field.</p>';
+      }
+      draw();
+    }
+
+    // -------------------------------------------------------------- for tests and consoles
+
+    Object.assign(viewer, {
+      header, frames: frames.length, events, marks,
+      seek, select,
+      frame: () => state.frame,
+      state: () => ({ frame: state.frame, t: frames[state.frame].t, score: frames[state.frame].score,
+                      ball: ballAt(state.frame), robots: frames[state.frame].robots }),
+      role: (i) => roleOf(i, state.frame),
+      record: (i) => decisions[state.frame][i],
+      panelText: () => document.getElementById("panel").innerText,
+      goalFrames: () => events.filter((e) => e.kind === "goal").map((e) => e.frame),
+      canvasPoint: (x, y) => px(x, y),
+      pixel: (x, y) => Array.from(ctx.getImageData(Math.round(x), Math.round(y), 1, 1).data),
+      play: () => setPlaying(true), pause: () => setPlaying(false),
+    });
+    draw();
+    return viewer;
+  }
+
+  function heatMap(frames, rules) {
+    // where the ball was, over the whole match: 40 by 22 cells of the field
+    const columns = 40, rows = 22, grid = new Float64Array(columns * rows);
+    const L = rules.field_length, W = rules.field_width;
+    for (const frame of frames) {
+      const [x, y] = frame.ball;
+      const c = Math.min(columns - 1, Math.max(0, Math.floor(((x + L / 2) / L) * columns)));
+      const r = Math.min(rows - 1, Math.max(0, Math.floor(((W / 2 - y) / W) * rows)));
+      grid[c * rows + r] += 1;
+    }
+    let top = 0;
+    for (const v of grid) top = Math.max(top, v);
+    return { grid, columns, rows, top: top || 1 };
+  }
+
+  function clock(t) {
+    const minutes = Math.floor(t / 60), seconds = t - 60 * minutes;
+    return `${String(minutes).padStart(2, "0")}:${seconds.toFixed(1).padStart(4, "0")}`;
+  }
+
+  function escapeHtml(text) {
+    return String(text).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
+  }
+})();

@@ -1,0 +1,50 @@
+"""`teamplay view REPLAY`: the replay as one HTML page that plays the match, in any browser."""
+
+from __future__ import annotations
+
+import argparse
+import webbrowser
+from pathlib import Path
+
+from teamplay.util.errors import TeamplayError
+
+from .common import EXIT_OK
+
+
+def register(commands) -> None:
+    view = commands.add_parser(
+        "view",
+        help="write a replay's match viewer: one HTML page, no network needed",
+        description="Write one self-contained HTML page that plays the match: the field, the "
+        "robots with their numbers and roles, the ball, score and clock; play, pause, speed, "
+        "a scrubber and keys; the events, each a click away; and, for a replay recorded by "
+        "`teamplay match --replay`, why each robot does what it does (click it): the auction "
+        "that gave its role, its price against the best rival's, its behaviour's branch with "
+        "file and line, its broadcasts and learned values.",
+    )
+    view.add_argument("replay", help="replay file written by `teamplay match --replay`")
+    view.add_argument("-o", "--out", metavar="FILE.html", help="the page (default: beside REPLAY)")
+    view.add_argument("--open", action="store_true", help="open it in the web browser")
+
+
+def default_page(replay: Path) -> Path:
+    stem = replay.name.removesuffix(".gz").removesuffix(".jsonl").removesuffix(".json")
+    return replay.with_name(stem + ".html")
+
+
+def write(replay: Path, out: Path, open_it: bool) -> Path:
+    from teamplay.apps.viewer import write_viewer
+
+    if not out.parent.exists():
+        raise TeamplayError(f"folder {str(out.parent)!r} does not exist")
+    write_viewer(replay, out)
+    if open_it:
+        webbrowser.open(out.resolve().as_uri())
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    replay = Path(args.replay)
+    out = write(replay, Path(args.out) if args.out else default_page(replay), args.open)
+    print(f"viewer written to {out}")
+    return EXIT_OK
