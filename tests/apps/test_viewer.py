@@ -13,14 +13,18 @@ from tests.browser import browser
 BALL = (255, 150, 0)  # the viewer's ball colour
 
 
-@pytest.fixture(scope="module")
-def match(tmp_path_factory):
-    """market v riy, seed 3, a minute: a goal, auctions, passes; through `match --view`."""
-    folder = tmp_path_factory.mktemp("viewer")
-    page = folder / "m.html"
-    argv = ["match", "market", "riy", "--seed", "3", "--duration", "60", "--quiet"]
+def _played(folder, seed):
+    page = folder / f"m{seed}.html"
+    argv = ["match", "market", "riy", "--seed", str(seed), "--duration", "60", "--quiet"]
     assert main([*argv, "--view", str(page)]) == 0
-    return page, read_replay(folder / "m.jsonl.gz")
+    return page, read_replay(folder / f"m{seed}.jsonl.gz")
+
+
+@pytest.fixture(scope="module", params=[3, 1], ids=["seed3", "seed1"])
+def match(request, tmp_path_factory):
+    """market v riy, a minute, through `match --view`: seed 3 has a goal, seed 1 is the
+    match the docs point at."""
+    return _played(tmp_path_factory.mktemp("viewer"), request.param)
 
 
 @pytest.fixture(scope="module")
@@ -105,7 +109,10 @@ def test_jumping_to_the_first_goal_shows_the_ball_in_the_goal_mouth(viewer, matc
         for e in f.get("events", [])
         if e["kind"] == "goal"
     ]
-    assert goals, "the fixture match has no goal"
+    if not goals:
+        assert replay.header["seed"] == 1  # (seed 1 has none: nothing to jump to)
+        assert page.locator("#events li.kind-goal").count() == 0
+        return
     frame, goal = goals[0]
     page.locator("#events li.kind-goal").first.click()
     state = _state(page)
@@ -126,12 +133,17 @@ def test_jumping_to_the_first_goal_shows_the_ball_in_the_goal_mouth(viewer, matc
 def test_clicking_a_robot_shows_its_role_and_its_auction_price(viewer, match):
     page, _, _ = viewer
     _, replay = match
-    frame = 400
-    page.locator("#scrubber").fill(str(frame))
-    records = list(replay.decisions())[frame]
     team = replay.header["teams"][0]
-    # the robot that won the attacker's auction at this step, as the trace says
-    attacker = next(i for i in range(5) if team["roles"][records[i]["role"]] == "attacker")
+    decisions = list(replay.decisions())
+
+    def attacker_at(k):
+        roles = [team["roles"][decisions[k][i]["role"]] for i in range(5)]
+        return roles.index("attacker") if roles.count("attacker") == 1 else None
+
+    # from 20 s, the first step at which one robot won the attacker's auction, as the trace says
+    frame = next(k for k in range(400, len(decisions)) if attacker_at(k) is not None)
+    page.locator("#scrubber").fill(str(frame))
+    records, attacker = decisions[frame], attacker_at(frame)
     x, y, _ = replay.frames[frame]["robots"][attacker]
     cx, cy = page.evaluate(f"window.teamplayViewer.canvasPoint({x}, {y})")
     box = page.locator("#field").bounding_box()
