@@ -80,7 +80,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return COMMANDS[args.command].run(args)
     except TeamplayError as exc:
-        print(f"teamplay: error: {exc}", file=sys.stderr)
+        for problem in getattr(exc, "problems", None) or [exc]:  # (a file with several)
+            print(f"teamplay: error: {problem}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("teamplay: interrupted", file=sys.stderr)

@@ -49,6 +49,7 @@ class Rules:
     message_loss: float = 0.0
     free_ball_time: float = 2.0
     free_ball_distance: float = 0.05
+    free_ball_clearance: float = 0.25
     shot_clock: float = 60.0
     first_kickoff: str = "west"
     kickoff_positions: tuple[tuple[float, float], ...] = KICKOFF_POSITIONS
@@ -128,17 +129,31 @@ class MatchSetup:
 
 
 _RULE_FIELDS = {f.name: f for f in dataclasses.fields(Rules)}
-_NON_NEGATIVE = {"noise", "message_loss", "kick_noise", "ball_braking", "shot_clock", "goal_depth"}
+_NON_NEGATIVE = {
+    "noise",
+    "message_loss",
+    "kick_noise",
+    "ball_braking",
+    "shot_clock",
+    "goal_depth",
+    "free_ball_clearance",
+}
 _PROBABILITIES = {"message_loss"}
 FAULT_KINDS = ("stop", "mute")
 
 
-def validate_rules(rules: Rules, where: dict[str, Place] | None = None) -> None:
-    """Refuse rule values that cannot make a match; `where` gives the place of each value."""
+def validate_rules(
+    rules: Rules, where: dict[str, Place] | None = None, problems: list | None = None
+) -> None:
+    """Refuse rule values that cannot make a match; `where` gives the place of each value.
+    With `problems`, every one is added to it instead of raising the first."""
     where = where or {}
 
     def fail(name: str, message: str) -> None:
-        raise MatchFileError(f"rule `{name}`: {message}", where.get(name))
+        error = MatchFileError(f"rule `{name}`: {message}", where.get(name))
+        if problems is None:
+            raise error
+        problems.append(error)
 
     for name in _RULE_FIELDS:
         value = getattr(rules, name)
@@ -179,24 +194,33 @@ def load_match_file(path: str | Path) -> MatchSetup:
     changes: dict[str, Any] = {}
     where: dict[str, Place] = {}
     faults: list[tuple[Fault, Place]] = []
+    problems: list[MatchFileError] = []  # every one, in the file's order
     for key, value in data.items():
-        if key == "faults":
-            faults = _faults(value, data.value_place(key))
-            continue
-        if key not in _RULE_FIELDS:
-            close = did_you_mean(str(key), [*_RULE_FIELDS, "faults"])
-            hint = f"; {close}" if close else ""
-            raise MatchFileError(f"unknown rule `{key}`{hint}", data.key_place(key))
-        changes[key] = _coerce(key, value, data.value_place(key))
-        where[key] = data.value_place(key)
+        try:
+            if key == "faults":
+                faults = _faults(value, data.value_place(key), problems)
+                continue
+            if key not in _RULE_FIELDS:
+                close = did_you_mean(str(key), [*_RULE_FIELDS, "faults"])
+                hint = f"; {close}" if close else ""
+                raise MatchFileError(f"unknown rule `{key}`{hint}", data.key_place(key))
+            changes[key] = _coerce(key, value, data.value_place(key))
+            where[key] = data.value_place(key)
+        except MatchFileError as exc:
+            problems.append(exc)
     rules = Rules().replace(**changes)
-    validate_rules(rules, where)
+    validate_rules(rules, where, problems)
     for fault, player_place in faults:
         if not 0 <= fault.player < rules.team_size:
-            raise MatchFileError(
-                f"fault names player {fault.player}; players are 0 to {rules.team_size - 1}",
-                player_place,
+            problems.append(
+                MatchFileError(
+                    f"fault names player {fault.player}; players are 0 to {rules.team_size - 1}",
+                    player_place,
+                )
             )
+    if problems:
+        problems.sort(key=lambda e: (e.place.line, e.place.column) if e.place else (0, 0))
+        raise MatchFileError.of(problems)
     return MatchSetup(rules=rules, faults=tuple(fault for fault, _ in faults))
 
 
@@ -224,39 +248,44 @@ def _point(name: str, value: Any, place: Place) -> tuple[float, float]:
     raise MatchFileError(f"rule `{name}` takes [x, y] points, got {value!r}", place)
 
 
-def _faults(value: Any, place: Place) -> list[tuple[Fault, Place]]:
+def _faults(value: Any, place: Place, problems: list) -> list[tuple[Fault, Place]]:
+    """The faults, each one that has a problem added to `problems` instead."""
     if not isinstance(value, YamlList):
         raise MatchFileError("`faults` takes a list of {team, player, at, kind}", place)
     out = []
     for index, item in enumerate(value):
-        item_place = value.item_place(index)
-        if not isinstance(item, YamlMap):
-            raise MatchFileError("each fault is a mapping {team, player, at, kind}", item_place)
-        unknown = set(item) - {"team", "player", "at", "kind"}
-        if unknown:
-            key = sorted(unknown, key=str)[0]
-            raise MatchFileError(
-                f"unknown fault field `{key}`; a fault has team, player, at, kind",
-                item.key_place(key),
-            )
-        team = item.get("team")
-        if team not in ("home", "away"):
-            raise MatchFileError("fault `team` must be `home` or `away`", item.value_place("team"))
-        player = item.get("player")
-        if isinstance(player, bool) or not isinstance(player, int):
-            raise MatchFileError(
-                "fault `player` must be a player number", item.value_place("player")
-            )
-        at = item.get("at", 0.0)
-        if isinstance(at, bool) or not isinstance(at, int | float) or at < 0:
-            raise MatchFileError(
-                "fault `at` must be a time in seconds, 0 or more", item.value_place("at")
-            )
-        kind = item.get("kind", "stop")
-        if kind not in FAULT_KINDS:
-            raise MatchFileError(
-                f"fault `kind` must be one of {', '.join(FAULT_KINDS)}", item.value_place("kind")
-            )
-        fault = Fault(team=team, player=player, at=float(at), kind=kind)
-        out.append((fault, item.value_place("player")))
+        try:
+            out.append(_fault(item, value.item_place(index)))
+        except MatchFileError as exc:
+            problems.append(exc)
     return out
+
+
+def _fault(item: Any, item_place: Place) -> tuple[Fault, Place]:
+    if not isinstance(item, YamlMap):
+        raise MatchFileError("each fault is a mapping {team, player, at, kind}", item_place)
+    unknown = set(item) - {"team", "player", "at", "kind"}
+    if unknown:
+        key = sorted(unknown, key=str)[0]
+        raise MatchFileError(
+            f"unknown fault field `{key}`; a fault has team, player, at, kind",
+            item.key_place(key),
+        )
+    team = item.get("team")
+    if team not in ("home", "away"):
+        raise MatchFileError("fault `team` must be `home` or `away`", item.value_place("team"))
+    player = item.get("player")
+    if isinstance(player, bool) or not isinstance(player, int):
+        raise MatchFileError("fault `player` must be a player number", item.value_place("player"))
+    at = item.get("at", 0.0)
+    if isinstance(at, bool) or not isinstance(at, int | float) or at < 0:
+        raise MatchFileError(
+            "fault `at` must be a time in seconds, 0 or more", item.value_place("at")
+        )
+    kind = item.get("kind", "stop")
+    if kind not in FAULT_KINDS:
+        raise MatchFileError(
+            f"fault `kind` must be one of {', '.join(FAULT_KINDS)}", item.value_place("kind")
+        )
+    fault = Fault(team=team, player=player, at=float(at), kind=kind)
+    return fault, item.value_place("player")

@@ -38,11 +38,31 @@ class TeamplayError(Exception):
 
 
 class SourceError(TeamplayError):
-    """Raised when a YAML file cannot be read or is not well-formed (encoding, syntax, limits)."""
+    """Raised when a YAML file cannot be read or is not well-formed (encoding, syntax, limits);
+    `hint` says what to do about it, when there is something to say."""
+
+    def __init__(self, message: str, place: Place | None = None, hint: str | None = None):
+        super().__init__(message, place)
+        self.hint = hint
+
+    def __str__(self) -> str:
+        text = super().__str__()
+        return text if self.hint is None else f"{text} ({self.hint})"
 
 
 class MatchFileError(TeamplayError):
-    """Raised when a match file names an unknown rule or gives a rule a value it cannot take."""
+    """Raised when a match file names an unknown rule or gives a rule a value it cannot take;
+    `problems` holds every one the file has (the command line prints a line each)."""
+
+    def __init__(self, message: str, place: Place | None = None):
+        super().__init__(message, place)
+        self.problems: list[TeamplayError] = [self]
+
+    @classmethod
+    def of(cls, problems: list[MatchFileError]) -> MatchFileError:
+        error = problems[0]
+        error.problems = list(problems)
+        return error
 
 
 class ReplayError(TeamplayError):

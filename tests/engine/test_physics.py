@@ -29,7 +29,12 @@ def busy_match():
 
 
 def _reset_steps(log):
-    return {f["step"] for f in log.frames if any(e.kind == "kickoff" for e in f["events"])}
+    """Steps at which the referee moves robots: a goal's formation, a free ball's clearing."""
+    return {
+        f["step"]
+        for f in log.frames
+        if any(e.kind == "kickoff" or "cleared" in e.data for e in f["events"])
+    }
 
 
 def test_robots_never_exceed_top_speed_or_turn_rate(busy_match):
@@ -39,7 +44,7 @@ def test_robots_never_exceed_top_speed_or_turn_rate(busy_match):
     fastest = turn = 0.0
     for before, after in zip(frames, frames[1:]):
         if after["step"] in resets:
-            continue  # formation teleport after a goal
+            continue  # the referee moved them
         for i in range(10):
             moved = math.hypot(after["x"][i] - before["x"][i], after["y"][i] - before["y"][i])
             fastest = max(fastest, moved / dt)

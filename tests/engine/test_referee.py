@@ -147,3 +147,52 @@ def test_a_stopped_robot_stays_stopped():
             log.frames[k - 1]["x"][i],
             log.frames[k - 1]["y"][i],
         )
+
+
+def test_a_free_ball_clears_robots_from_around_its_spot():
+    """Robots jammed beside the quarter centre (where a free ball goes) are moved out to the
+    clearance, so the next touch is a race to the ball, not the same jam again."""
+    spot = (-0.685, -0.38125)
+
+    def scenario(world):
+        world.place_ball(-0.9, -0.45)
+        world.place_robot("west", 1, spot[0] + 0.05, spot[1], 0.0)
+        world.place_robot("east", 2, spot[0] - 0.1, spot[1] + 0.05, math.pi)
+        world.place_robot("east", 3, spot[0], spot[1] - 0.13, math.pi)
+
+    log = FrameLog()
+    rules = QUIET.replace(duration=2.5)
+    result = Match(still("w"), still("e"), rules=rules, recorder=log, scenario=scenario).run()
+    free = next(e for e in result.events if e.kind == "free_ball")
+    assert free.data["to"] == pytest.approx(list(spot))
+    assert free.data["cleared"] == [["west", 1], ["east", 2], ["east", 3]]
+    frame = next(f for f in log.frames if any(e.kind == "free_ball" for e in f["events"]))
+    places = list(zip(frame["x"], frame["y"]))
+    for place in places:
+        assert math.dist(place, spot) >= rules.free_ball_clearance - 1e-9
+    for i in range(10):  # and no two robots overlap after it
+        for j in range(i):
+            assert math.dist(places[i], places[j]) >= 2 * rules.robot_radius
+
+
+def test_a_free_ball_nobody_touched_is_followed_by_one_at_the_centre_and_the_clock_runs():
+    """Two still teams: the stopped ball goes to its quarter centre, then (still untouched) to
+    the centre spot; free balls no longer hold the shot clock back, so it fires at 60 s."""
+    rules = QUIET.replace(duration=65)
+    result = Match(still("w"), still("e"), rules=rules, scenario=_roll(-0.9, -0.45, 0, 0)).run()
+    free = [e for e in result.events if e.kind == "free_ball"]
+    assert free[0].data["to"] == pytest.approx([-0.685, -0.38125])
+    assert all(e.data["to"] == [0.0, 0.0] for e in free[1:])
+    clock = [e for e in result.events if e.kind == "shot_clock"]
+    assert [round(e.time) for e in clock] == [60]
+
+
+def test_the_free_ball_loop_of_the_issue_is_gone():
+    """go-to-ball v market, seed 5: robots of both teams stood jammed beside the quarter centre
+    and the ball went back there every 2 s (284 free balls and one goal in ten minutes)."""
+    from teamplay.dsl.pipeline import compile_file
+
+    home, away = compile_file("go-to-ball"), compile_file("market")
+    result = Match(home, away, seed=5).run()
+    free = [e for e in result.events if e.kind == "free_ball"]
+    assert len(free) < 60 and result.count("goal") >= 5

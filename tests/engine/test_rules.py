@@ -37,7 +37,7 @@ def test_match_file_overrides_rules_and_adds_faults(tmp_path):
         ("faults:\n  - {team: us, player: 1}\n", "`home` or `away`", 2, 12),
         ("step: 0.05\nstep: 0.1\n", "duplicate key 'step'", 2, 1),
         ("- 1\n- 2\n", "must be a mapping", 0, 0),
-        ("duration: [1\n", "YAML syntax", 2, 1),
+        ("duration: [1\n", "YAML syntax: a [...] is not closed", 1, 11),
     ],
 )
 def test_bad_match_files_name_the_place(tmp_path, text, message, line, column):
@@ -54,3 +54,23 @@ def test_bad_match_files_name_the_place(tmp_path, text, message, line, column):
 def test_missing_match_file():
     with pytest.raises(SourceError, match="no such file"):
         load_match_file("/nonexistent/m.yaml")
+
+
+def test_a_match_file_reports_every_problem_it_has(tmp_path, capsys):
+    from teamplay.cli.main import main
+
+    path = tmp_path / "m.yaml"
+    path.write_text(
+        "kikc_speed: 1\nnoise: -1\nfaults:\n  - {team: home, player: 9}\n"
+        "  - {team: nobody, player: 1}\nstep: 2\n"
+    )
+    assert main(["match", "riy", "riy", "--rules", str(path)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert [line.split(": ")[2] for line in lines] == [
+        f"{path}:1:1",
+        f"{path}:2:8",
+        f"{path}:4:26",
+        f"{path}:5:12",
+        f"{path}:6:7",
+    ]
+    assert "did you mean `kick_speed`?" in lines[0] and "at most 1 s" in lines[4]
