@@ -2,16 +2,21 @@
 
 A role is meant for one robot when every assign step that can give it gives it to one: a
 `closest` or `lowest` step with `count` 1, or an `optimal` step. Read from a traced replay
-(the decision trace's roles, as each robot gave itself them).
+(`doubled`), or watched while a match is played (`RoleProbe`, for tournaments and benchmarks):
+the decision trace's roles, as each robot gave itself them.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from teamplay.engine.replay import Replay
+from teamplay.engine.rules import Rules
 
-SINGLE = ("closest", "lowest", "optimal")
+SINGLE = ("closest", "lowest", "optimal", "match")
+SIDES = ("west", "east")
 
 
 @dataclass(frozen=True)
@@ -41,37 +46,107 @@ def single_roles(team: dict) -> set[str]:
     return {role for role, kinds in given.items() if kinds == {True}}
 
 
-def doubled(replay: Replay) -> list[Doubled]:
-    """Every stretch in which a role meant for one robot was held by more than one."""
-    teams = replay.header.get("teams") or []
-    robots = replay.robots
-    sides = [("west", 0), ("east", 1)]
-    open_: dict[tuple[str, str], tuple[int, tuple[int, ...]]] = {}
-    out: list[Doubled] = []
-    for index, records in enumerate(replay.decisions()):
+class Agreement:
+    """Finds the stretches frame by frame: `feed` each frame's records, then `close`."""
+
+    def __init__(self, teams: Sequence[dict | None], robots: Sequence[dict[str, Any]]):
+        self.robots = robots
+        self.names = [None if team is None else team["roles"] for team in teams]
+        self.single = [set() if team is None else single_roles(team) for team in teams]
+        self.open: dict[tuple[str, str], tuple[int, tuple[int, ...]]] = {}
+        self.found: list[Doubled] = []
+        self.frames = 0
+
+    def feed(self, index: int, records: Iterable[dict | None]) -> None:
+        """Frame `index`: each robot's decision record (None: none), in roster order."""
+        self.frames = index + 1
         now: dict[tuple[str, str], list[int]] = {}
-        for side, t in sides:
-            team = teams[t] if t < len(teams) else None
-            if not team:
+        for info, record in zip(self.robots, records):
+            t = SIDES.index(info["side"])
+            names = self.names[t]
+            if names is None or not record or "role" not in record:
                 continue
-            single = single_roles(team)
-            for i, info in enumerate(robots):
-                record = records[i]
-                if info["side"] != side or not record or "role" not in record:
-                    continue
-                role = team["roles"][record["role"]]
-                if role in single:
-                    now.setdefault((side, role), []).append(info["player"])
+            role = names[record["role"]]
+            if role in self.single[t]:
+                now.setdefault((info["side"], role), []).append(info["player"])
         held = {key: tuple(players) for key, players in now.items() if len(players) > 1}
-        for key, (start, players) in list(open_.items()):
+        for key, (start, players) in list(self.open.items()):
             if held.get(key) != players:
-                out.append(Doubled(key[0], key[1], start, index - 1, players))
-                del open_[key]
+                self.found.append(Doubled(key[0], key[1], start, index - 1, players))
+                del self.open[key]
         for key, players in held.items():
-            if key not in open_:
-                open_[key] = (index, players)
-    end = len(replay.frames) - 1
-    out += [
-        Doubled(side, role, start, end, players) for (side, role), (start, players) in open_.items()
-    ]
-    return sorted(out, key=lambda d: (d.start, d.side, d.role))
+            if key not in self.open:
+                self.open[key] = (index, players)
+
+    def close(self) -> list[Doubled]:
+        """Every stretch, the open ones ending with the last frame fed."""
+        end = self.frames - 1
+        out = self.found + [
+            Doubled(side, role, start, end, players)
+            for (side, role), (start, players) in self.open.items()
+        ]
+        self.open.clear()
+        self.found = out
+        return sorted(out, key=lambda d: (d.start, d.side, d.role))
+
+
+def doubled(replay: Replay) -> list[Doubled]:
+    """Every stretch of a traced replay in which a role meant for one robot was held by more
+    than one."""
+    agreement = Agreement(replay.header.get("teams") or [None, None], replay.robots)
+    for index, records in enumerate(replay.decisions()):
+        agreement.feed(index, records)
+    return agreement.close()
+
+
+@dataclass(frozen=True)
+class Held:
+    """What a probed match showed of one side: steps it played with a decision trace, steps
+    in which some single role was held by two or more robots, the longest such stretch."""
+
+    steps: int
+    doubled_steps: int
+    longest_steps: int
+
+
+class _Watcher:
+    """A recorder that asks for the trace and feeds each step's roles to an Agreement."""
+
+    wants_notes = True
+
+    def __init__(self) -> None:
+        self.agreement: Agreement | None = None
+        self.index = 0
+
+    def start(self, header: dict[str, Any], world) -> None:
+        self.agreement = Agreement(header.get("teams") or [None, None], header["robots"])
+
+    def frame(self, world, step, time, score, events, notes) -> None:
+        assert self.agreement is not None
+        records = [None if n is None or n[0] is None else {"role": n[0][0]} for n in notes]
+        self.agreement.feed(self.index, records)
+        self.index += 1
+
+    def finish(self, result) -> None:
+        pass
+
+
+class RoleProbe:
+    """A tournament probe (`apps/tournament.Fixture.probe`): how well each side's robots
+    agreed on who holds which single role."""
+
+    def recorder(self, rules: Rules) -> _Watcher:
+        return _Watcher()
+
+    def summary(self, recorder: Any) -> dict[str, Held]:
+        assert isinstance(recorder, _Watcher) and recorder.agreement is not None
+        stretches = recorder.agreement.close()
+        out = {}
+        for side in SIDES:
+            mine = [d for d in stretches if d.side == side]
+            frames: set[int] = set()
+            for d in mine:
+                frames.update(range(d.start, d.end + 1))
+            longest = max((d.end - d.start + 1 for d in mine), default=0)
+            out[side] = Held(recorder.index, len(frames), longest)
+        return out

@@ -20,6 +20,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Protocol
 
+from teamplay.dsl.pipeline import Overrides
 from teamplay.dsl.teams import resolve_team
 from teamplay.engine.match import Match, Recorder
 from teamplay.engine.rules import Fault, Rules
@@ -50,6 +51,8 @@ class Fixture:
     rules: Rules = field(default_factory=Rules)
     faults: tuple[Fault, ...] = ()
     probe: Probe | None = None
+    home_set: Overrides = ()  # params the home team plays with set to other values (`--set`)
+    away_set: Overrides = ()
 
 
 @dataclass(frozen=True)
@@ -67,15 +70,15 @@ class FixtureResult:
 
 
 @lru_cache(maxsize=32)
-def compiled(spec: str):
-    """A strategy file (`PATH` or `PATH=MODEL.npz`) compiled once per process (forked workers
-    inherit the parent's)."""
-    return resolve_team(spec)
+def compiled(spec: str, overrides: Overrides = ()):
+    """A strategy file (`PATH` or `PATH=MODEL.npz`, some params set to other values) compiled
+    once per process (forked workers inherit the parent's)."""
+    return resolve_team(spec, overrides)
 
 
 def play_fixture(fixture: Fixture) -> FixtureResult:
     """Play one fixture (in whatever process runs it)."""
-    home, away = compiled(fixture.home), compiled(fixture.away)
+    home, away = compiled(fixture.home, fixture.home_set), compiled(fixture.away, fixture.away_set)
     recorder = None if fixture.probe is None else fixture.probe.recorder(fixture.rules)
     result = Match(
         home,
@@ -125,15 +128,26 @@ class LocalPool:
             yield from pool.imap(play_fixture, fixtures, chunksize=1)
 
 
-def fixtures(teams: Sequence[str], seeds: int, both_sides: bool, rules: Rules) -> list[Fixture]:
-    """Every pairing of different teams (home first as listed; and reversed with both_sides)."""
+def fixtures(
+    teams: Sequence[str],
+    seeds: int,
+    both_sides: bool,
+    rules: Rules,
+    sets: dict[str, Overrides] | None = None,
+) -> list[Fixture]:
+    """Every pairing of different teams (home first as listed; and reversed with both_sides);
+    `sets` gives a team's params set to other values."""
     pairs = list(itertools.combinations(teams, 2))
     if both_sides:
         pairs += [(b, a) for a, b in pairs]
+    sets = sets or {}
     out: list[Fixture] = []
     for home, away in pairs:
         for seed in range(1, seeds + 1):
-            out.append(Fixture(len(out), home, away, seed, rules))
+            given = (sets.get(home, ()), sets.get(away, ()))
+            out.append(
+                Fixture(len(out), home, away, seed, rules, home_set=given[0], away_set=given[1])
+            )
     return out
 
 

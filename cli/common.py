@@ -8,6 +8,7 @@ import sys
 from typing import Any, NoReturn
 
 EXIT_OK, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
+INF = float("inf")
 WORKERS = os.cpu_count() or 1
 
 
@@ -64,3 +65,60 @@ def progress_bar(**options: Any):
     from tqdm import tqdm
 
     return tqdm(file=sys.stderr, **options)
+
+
+def setting(text: str) -> tuple[str | None, str, float]:
+    """`--set [TEAM.]NAME=VALUE`: (the team it is for, or None; the param; its value)."""
+    target, _, value = text.partition("=")
+    team, _, name = target.rpartition(".")
+    try:
+        number = float(value)
+    except ValueError:
+        number = float("nan")
+    if "=" not in text or not name.isidentifier() or number != number or abs(number) == INF:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=NUMBER or TEAM.NAME=NUMBER (such as mu3=6 or home.mu3=6), got {text!r}"
+        )
+    return (team or None), name, number
+
+
+def add_set_option(parser: argparse.ArgumentParser, teams: str) -> None:
+    parser.add_argument(
+        "--set",
+        action="append",
+        type=setting,
+        default=[],
+        metavar="[TEAM.]NAME=VALUE",
+        help=f"play with a param set to another value (repeatable); TEAM is {teams}; without "
+        "it, every team that has the param",
+    )
+
+
+def overrides(
+    sets: list[tuple[str | None, str, float]], teams: dict[str, tuple[str, set[str]]]
+) -> dict[str, tuple[tuple[str, float], ...]]:
+    """The `--set` values for each team: `teams` maps a key (home, away, or a spec) to the
+    team's spec and the names that address it (home, away, its file or shipped name). A team
+    or a param that no team has is an error."""
+    from teamplay.dsl.teams import team_params
+    from teamplay.util.errors import TeamplayError
+    from teamplay.util.names import did_you_mean
+
+    out: dict[str, list[tuple[str, float]]] = {key: [] for key in teams}
+    known = sorted({name for _, names in teams.values() for name in names})
+    for team, name, value in sets:
+        if team is not None:
+            keys = [key for key, (_, names) in teams.items() if team in names]
+            if not keys:
+                hint = did_you_mean(team, known) or f"the teams are {', '.join(known)}"
+                raise TeamplayError(f"--set {team}.{name}: no team is called `{team}`; {hint}")
+            missing = [teams[k][0] for k in keys if name not in team_params(teams[k][0])]
+            if missing:
+                raise TeamplayError(f"--set {team}.{name}: {missing[0]} has no param `{name}`")
+        else:
+            keys = [key for key, (spec, _) in teams.items() if name in team_params(spec)]
+            if not keys:
+                raise TeamplayError(f"--set {name}={value:g}: no team here has a param `{name}`")
+        for key in keys:
+            out[key].append((name, value))
+    return {key: tuple(values) for key, values in out.items()}

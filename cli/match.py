@@ -7,7 +7,7 @@ import json
 import time
 from pathlib import Path
 
-from .common import EXIT_OK, count, progress_bar, seconds, seed
+from .common import EXIT_OK, add_set_option, count, overrides, progress_bar, seconds, seed
 
 
 def register(commands) -> None:
@@ -28,6 +28,7 @@ def register(commands) -> None:
     match.add_argument(
         "--view", metavar="FILE.html", help="write the match viewer (and the replay beside it)"
     )
+    add_set_option(match, "home or away (or the team's name)")
     match.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -41,8 +42,12 @@ def run(args: argparse.Namespace) -> int:
     rules = setup.rules
     if args.duration is not None:
         rules = rules.replace(duration=args.duration)
-    home = resolve_team(args.home)
-    away = resolve_team(args.away)
+    sets = overrides(
+        args.set,
+        {"home": (args.home, {"home", args.home}), "away": (args.away, {"away", args.away})},
+    )
+    home = resolve_team(args.home, sets["home"])
+    away = resolve_team(args.away, sets["away"])
     page = Path(args.view) if args.view else None
     replay = args.replay
     if page is not None and replay is None:  # the viewer reads a replay: write one beside it

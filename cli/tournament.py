@@ -9,7 +9,16 @@ from pathlib import Path
 
 from teamplay.util.errors import TeamplayError
 
-from .common import EXIT_OK, WORKERS, count, positive_int, progress_bar, seconds
+from .common import (
+    EXIT_OK,
+    WORKERS,
+    add_set_option,
+    count,
+    overrides,
+    positive_int,
+    progress_bar,
+    seconds,
+)
 
 
 def register(commands) -> None:
@@ -24,25 +33,31 @@ def register(commands) -> None:
     tour.add_argument("--rules", metavar="FILE", help="match file for every match")
     tour.add_argument("--json", action="store_true", help="print matches and standings as JSON")
     tour.add_argument("--out", metavar="DIR", help="write matches.csv, standings and match JSON")
+    add_set_option(tour, "a team's name or file name")
     tour.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def run(args: argparse.Namespace) -> int:
     from teamplay.apps import results as r
     from teamplay.apps import tournament as t
-    from teamplay.dsl.teams import canonical_spec
+    from teamplay.dsl.teams import canonical_spec, split_spec
     from teamplay.engine.rules import MatchSetup, load_match_file
 
     paths = [canonical_spec(spec) for spec in args.teams]
     if len(set(paths)) < 2:
         raise TeamplayError("a tournament needs at least two different teams")
+    labels = {
+        path: (path, {spec, Path(split_spec(path)[0]).stem})
+        for spec, path in zip(args.teams, paths)
+    }
+    sets = overrides(args.set, labels)
     # compile here, so errors show before any worker starts; forked workers reuse the cache
-    names = [t.compiled(path).name for path in paths]
+    names = [t.compiled(path, sets[path]).name for path in paths]
     if len(set(names)) != len(names):
         raise TeamplayError(f"two teams share a name: {', '.join(names)}")
     setup = load_match_file(args.rules) if args.rules else MatchSetup()
     rules = setup.rules if args.duration is None else setup.rules.replace(duration=args.duration)
-    fixture_list = t.fixtures(paths, args.seeds, args.both_sides, rules)
+    fixture_list = t.fixtures(paths, args.seeds, args.both_sides, rules, sets)
     backend = t.LocalPool(args.workers)
     started = time.perf_counter()
     if args.quiet or args.json:

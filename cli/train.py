@@ -9,7 +9,16 @@ from pathlib import Path
 
 from teamplay.util.errors import TeamplayError
 
-from .common import EXIT_OK, count, positive_int, progress_bar, seconds, seed
+from .common import (
+    EXIT_OK,
+    add_set_option,
+    count,
+    overrides,
+    positive_int,
+    progress_bar,
+    seconds,
+    seed,
+)
 
 RECENT = 50  # the progress bar shows the points of the last this many matches
 
@@ -36,6 +45,7 @@ def register(commands) -> None:
     train.add_argument(
         "--checkpoint-every", type=positive_int, default=10, metavar="N", help="matches (10)"
     )
+    add_set_option(train, "the trained team's name, or an opponent's")
     train.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -51,8 +61,11 @@ def run(args: argparse.Namespace) -> int:
             f"train takes the team alone, not {args.team!r}: --out names the model "
             "(and --resume continues it)"
         )
-    team = resolve_team(args.team)
-    opponents = [resolve_team(spec) for spec in args.against]
+    teams = {"team": (args.team, {args.team})}
+    teams |= {f"against{i}": (spec, {spec}) for i, spec in enumerate(args.against)}
+    sets = overrides(args.set, teams)
+    team = resolve_team(args.team, sets["team"])
+    opponents = [resolve_team(spec, sets[f"against{i}"]) for i, spec in enumerate(args.against)]
     out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
     rules = Rules() if args.duration is None else Rules(duration=args.duration)
     trainer = Trainer(

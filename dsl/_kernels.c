@@ -19,9 +19,9 @@
 #include <errno.h>
 #include <math.h>
 
-enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, KERNELS };
+enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, CLAIMS, KERNELS };
 static const char *const kernel_names[KERNELS] = {
-    "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign",
+    "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign", "claims",
 };
 static PyObject *fallbacks[KERNELS];
 static int strict = 0;
@@ -259,7 +259,7 @@ k_avoid(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 /* ------------------------------------------------------------------ the auction's hot path */
 
 static PyObject *str_heard, *str_step, *str_memory_steps, *str_players, *str_keys, *str_rest,
-    *str_optimal;
+    *str_optimal, *str_match, *str_current, *str_claim;
 
 /* a small non-negative int (a player number, a step count) */
 static inline int
@@ -492,7 +492,8 @@ sensed_keys(PyObject *point, PyObject *robots, Py_ssize_t team, double *keys, Py
     return 1;
 }
 
-/* last step's winners of step `index`, as a bit set; 1, or -1 (not the interface), -2 (error) */
+/* the claimers of step `index` (runtime/auction._claims), as a bit set; 1, or -1 (not the
+   interface), -2 (error) */
 static int
 remembered(PyObject *memory, Py_ssize_t index, unsigned long long *previous)
 {
@@ -632,8 +633,6 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
             return decline(ASSIGN, args, nargs);
         free |= 1ULL << players[i];
     }
-    long written[MAX_STEPS]; /* the winner each keys step writes to memory, -1 for none */
-    int writes[MAX_STEPS] = {0};
     struct decision decided[MAX_STEPS];
     int explained[MAX_STEPS] = {0};
     PyObject *mine = NULL, *last = NULL;
@@ -695,6 +694,9 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
                 ok = remembered(memory, index, &previous);
                 if (ok <= 0)
                     HAND_OVER(ok);
+                /* the holder: the lowest-numbered free claimer (runtime/auction._holders) */
+                previous &= free;
+                previous &= ~previous + 1;
             }
             /* the free robot with the lowest key below `below`, last step's winners getting
                `margin` off, ties to the lower number; whether a free teammate's key is known;
@@ -733,12 +735,8 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
                 return fall_back(ASSIGN, args, nargs); /* decided by what I sense */
             if (best_q >= 0)
                 winners = 1ULL << best_q;
-            if (memory != Py_None) {
-                writes[index] = 1;
-                written[index] = best_q;
-            }
         }
-        else if (same_word(kind, str_optimal)) {
+        else if (same_word(kind, str_optimal) || same_word(kind, str_match)) {
             return fall_back(ASSIGN, args, nargs);
         }
         else {
@@ -749,20 +747,6 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
             mine = role;
         free &= ~winners;
     }
-    for (Py_ssize_t index = 0; index < count; index++) {
-        if (!writes[index])
-            continue;
-        PyObject *key = PyLong_FromSsize_t(index);
-        PyObject *winners = written[index] < 0 ? PyTuple_New(0)
-                                               : Py_BuildValue("(l)", written[index]);
-        if (key == NULL || winners == NULL || PyDict_SetItem(memory, key, winners) < 0) {
-            Py_XDECREF(key);
-            Py_XDECREF(winners);
-            return NULL;
-        }
-        Py_DECREF(key);
-        Py_DECREF(winners);
-    }
     if (why != Py_None && explain(why, decided, explained, count) < 0)
         return NULL;
     if (mine != NULL)
@@ -770,6 +754,109 @@ assign(PyObject *const *args, Py_ssize_t nargs, struct heard_state *h)
     if (last != NULL)
         return Py_NewRef(last);
     return PyLong_FromLong(0);
+}
+
+/* claims(state, me, mates, steps): runtime.auction._claims, for "keys" steps (each step a
+   (index, role, kind) tuple); a step of another kind, or a claim that is not an int, goes to
+   the reference */
+static PyObject *
+k_claims(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 4)
+        return decline(CLAIMS, args, nargs);
+    PyObject *state = args[0], *mates = args[2], *steps = args[3];
+    long me;
+    if (!get_index(args[1], &me, MAX_PLAYERS) || !is_sequence(mates) ||
+        !PyTuple_CheckExact(steps))
+        return decline(CLAIMS, args, nargs);
+    Py_ssize_t count = PyTuple_GET_SIZE(steps);
+    for (Py_ssize_t i = 0; i < count; i++) {
+        PyObject *step = PyTuple_GET_ITEM(steps, i);
+        if (!PyTuple_CheckExact(step) || PyTuple_GET_SIZE(step) != 3 ||
+            !PyUnicode_CheckExact(PyTuple_GET_ITEM(step, 2)))
+            return decline(CLAIMS, args, nargs);
+        if (!same_word(PyTuple_GET_ITEM(step, 2), str_keys))
+            return fall_back(CLAIMS, args, nargs);
+    }
+    long claim[MAX_PLAYERS];
+    int has[MAX_PLAYERS] = {0};
+    PyObject *current = PyObject_GetAttr(state, str_current);
+    if (current == NULL)
+        return NULL;
+    int ok = get_index(current, &claim[me], LONG_MAX);
+    Py_DECREF(current);
+    if (!ok)
+        return fall_back(CLAIMS, args, nargs);
+    has[me] = 1;
+    PyObject *heard = NULL;
+    long now, memory_steps;
+    ok = get_state(state, &heard, &now, &memory_steps);
+    if (ok <= 0) {
+        Py_XDECREF(heard);
+        return ok < 0 ? NULL : decline(CLAIMS, args, nargs);
+    }
+    Py_ssize_t team = PySequence_Fast_GET_SIZE(mates);
+    PyObject **items = PySequence_Fast_ITEMS(mates);
+    for (Py_ssize_t i = 0; i < team; i++) {
+        long q;
+        PyObject *message;
+        if (!get_index(items[i], &q, MAX_PLAYERS)) {
+            Py_DECREF(heard);
+            return decline(CLAIMS, args, nargs);
+        }
+        ok = fresh_message(heard, items[i], now, memory_steps, &message);
+        if (ok < 0) {
+            Py_DECREF(heard);
+            return PyErr_Occurred() ? NULL : decline(CLAIMS, args, nargs);
+        }
+        if (message == NULL)
+            continue;
+        PyObject *role = PyDict_GetItemWithError(message, str_claim);
+        if (role == NULL) {
+            if (PyErr_Occurred()) {
+                Py_DECREF(heard);
+                return NULL;
+            }
+            continue;
+        }
+        if (role == Py_None)
+            continue;
+        if (!get_index(role, &claim[q], LONG_MAX)) {
+            Py_DECREF(heard);
+            return fall_back(CLAIMS, args, nargs);
+        }
+        has[q] = 1;
+    }
+    Py_DECREF(heard);
+    PyObject *out = PyDict_New();
+    if (out == NULL)
+        return NULL;
+    for (Py_ssize_t i = 0; i < count; i++) {
+        PyObject *step = PyTuple_GET_ITEM(steps, i);
+        long role;
+        if (!get_index(PyTuple_GET_ITEM(step, 1), &role, LONG_MAX)) {
+            Py_DECREF(out);
+            return fall_back(CLAIMS, args, nargs);
+        }
+        PyObject *holders = PyList_New(0);
+        for (long q = 0; holders != NULL && q < MAX_PLAYERS; q++) {
+            if (!has[q] || claim[q] != role)
+                continue;
+            PyObject *number = PyLong_FromLong(q);
+            if (number == NULL || PyList_Append(holders, number) < 0)
+                Py_CLEAR(holders);
+            Py_XDECREF(number);
+        }
+        PyObject *tuple = holders == NULL ? NULL : PyList_AsTuple(holders);
+        Py_XDECREF(holders);
+        if (tuple == NULL || PyDict_SetItem(out, PyTuple_GET_ITEM(step, 0), tuple) < 0) {
+            Py_XDECREF(tuple);
+            Py_DECREF(out);
+            return NULL;
+        }
+        Py_DECREF(tuple);
+    }
+    return out;
 }
 
 /* set_strict(flag): whether an input without a kernel's interface is an error */
@@ -818,6 +905,8 @@ static PyMethodDef methods[] = {
     {"assign", (PyCFunction)(void (*)(void))k_assign, METH_FASTCALL,
      "assign(me, mates, plan, values, memory, state, robots): runtime.auction._assign, "
      "natively."},
+    {"claims", (PyCFunction)(void (*)(void))k_claims, METH_FASTCALL,
+     "claims(state, me, mates, steps): runtime.auction._claims, natively."},
     {"set_strict", (PyCFunction)k_set_strict, METH_O,
      "set_strict(flag): whether an input without a kernel's interface is an error."},
     {"register", (PyCFunction)(void (*)(void))k_register, METH_FASTCALL,
@@ -841,8 +930,11 @@ PyInit__kernels(void)
     str_players = PyUnicode_InternFromString("players");
     str_keys = PyUnicode_InternFromString("keys");
     str_rest = PyUnicode_InternFromString("rest");
+    str_match = PyUnicode_InternFromString("match");
+    str_current = PyUnicode_InternFromString("current");
+    str_claim = PyUnicode_InternFromString("@role");
     if (!str_heard || !str_optimal || !str_step || !str_memory_steps || !str_players || !str_keys ||
-        !str_rest)
+        !str_rest || !str_match || !str_current || !str_claim)
         return NULL;
     return PyModule_Create(&module);
 }

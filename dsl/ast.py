@@ -102,6 +102,24 @@ class IfElse(Node):
     otherwise: Node
 
 
+@dataclass(frozen=True, slots=True)
+class Where(Node):
+    """`robots where condition`: the robots of a set for which the condition holds (`it`)."""
+
+    robots: Node
+    condition: Node
+
+
+@dataclass(frozen=True, slots=True)
+class Bound(Node):
+    """`body` with `name` standing for `value`, computed once: a let-function call, expanded
+    by the checker (never written by hand; `name` is not a name a file can spell)."""
+
+    name: str
+    value: Node
+    body: Node
+
+
 _PRECEDENCE = {
     "or": 1,
     "and": 2,
@@ -151,6 +169,11 @@ def _unparse(node: Node, outer: int) -> str:
             f"else {_unparse(node.otherwise, 0)}"
         )
         return f"({text})" if outer else text
+    if isinstance(node, Where):
+        text = f"{_unparse(node.robots, 1)} where {_unparse(node.condition, 0)}"
+        return f"({text})" if outer else text
+    if isinstance(node, Bound):
+        raise ValueError("an expanded call has no source of its own")
     if isinstance(node, Unary):
         level = _PRECEDENCE["not" if node.op == "not" else "neg"]
         sep = " " if node.op == "not" else ""
@@ -169,25 +192,29 @@ def _unparse(node: Node, outer: int) -> str:
     raise TypeError(f"not an expression node: {node!r}")  # pragma: no cover
 
 
+def children(node: Node) -> tuple[Node, ...]:
+    """The nodes directly under `node`, in source order."""
+    if isinstance(node, Attribute):
+        return (node.target,)
+    if isinstance(node, Call):
+        return (*node.args, *(k.value for k in node.keywords))
+    if isinstance(node, Vector):
+        return (node.x, node.y)
+    if isinstance(node, Unary):
+        return (node.operand,)
+    if isinstance(node, Binary):
+        return (node.left, node.right)
+    if isinstance(node, IfElse):
+        return (node.condition, node.then, node.otherwise)
+    if isinstance(node, Where):
+        return (node.robots, node.condition)
+    if isinstance(node, Bound):
+        return (node.value, node.body)
+    return ()
+
+
 def walk(node: Node):
     """Every node under `node`, itself first."""
     yield node
-    if isinstance(node, Attribute):
-        yield from walk(node.target)
-    elif isinstance(node, Call):
-        for a in node.args:
-            yield from walk(a)
-        for k in node.keywords:
-            yield from walk(k.value)
-    elif isinstance(node, Vector):
-        yield from walk(node.x)
-        yield from walk(node.y)
-    elif isinstance(node, Unary):
-        yield from walk(node.operand)
-    elif isinstance(node, Binary):
-        yield from walk(node.left)
-        yield from walk(node.right)
-    elif isinstance(node, IfElse):
-        yield from walk(node.condition)
-        yield from walk(node.then)
-        yield from walk(node.otherwise)
+    for child in children(node):
+        yield from walk(child)

@@ -267,6 +267,62 @@ _rule(
 )
 
 
+_rule(
+    "TP118",
+    "use-cycle",
+    ERROR,
+    "Behaviours run each other in a cycle through `use`, `select` cases or `table` actions.",
+    "A robot in such a behaviour would never reach a motor schema to give a command.",
+    _HEAD + "behaviours:\n  clear:\n    use: attack_ball\n  attack_ball:\n    select:\n"
+    "      - when: dist(ball) < 0.2\n        move: toward(ball)\n      - use: clear\n"
+    "roles:\n  chase: {use: clear}\nassign:\n  - chase: {rest: true}\n",
+)
+_rule(
+    "TP119",
+    "dead-step",
+    WARNING,
+    "An assign step can never give its role: an earlier step (`rest`, or `players` naming the "
+    "whole team) has already given every robot one.",
+    "Steps run top to bottom over the robots still without a role; after a `rest` step there "
+    "are none.",
+    _HEAD + "roles:\n  keeper: {move: toward(own_goal)}\n  chase: {move: toward(ball)}\n"
+    "assign:\n  - keeper: {rest: true}\n  - chase: {closest: ball}\n",
+)
+_rule(
+    "TP120",
+    "model-mismatch",
+    ERROR,
+    "The trained model a `learn` step names does not fit the step: other actions, another "
+    "state, other learner settings, or a file numpy cannot read.",
+    "A match would refuse to play it; the linter says so first, with what differs.",
+    _HEAD + "roles:\n  chase: {move: toward(ball)}\n  guard: {move: toward(own_goal)}\n"
+    "assign:\n  - learn:\n      actions: [chase, guard]\n      state:\n"
+    "        near: {value: dist(ball) < 0.5, range: [0, 2], tiles: 2}\n"
+    "      model: other-team.npz\n",
+)
+_rule(
+    "TP121",
+    "bad-remove",
+    ERROR,
+    "`remove` (or an `assign` mapping that edits inherited steps) names something that no "
+    "file this one extends defines or assigns.",
+    "A removal that removes nothing is usually a misspelt name, and the part stays.",
+    "extends: base.yaml\nteam: Example\nremove: [suport]\n",
+)
+_rule(
+    "TP122",
+    "bad-memory",
+    ERROR,
+    "`prev`, `held_for` or `since` is given a formula that changes within a step: one that "
+    "reads `it` (the robot an aggregate looks at) or a parameter of a let-function or a "
+    "behaviour.",
+    "A memory formula keeps one value per robot from step to step; a value that depends on "
+    "which robot an aggregate is looking at, or on the caller's argument, has no single "
+    "last value.",
+    _uses("stuck", "held_for(count(opponents, prev(dist(it)) < 0.1) > 0)"),
+)
+
+
 def diagnostic(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:
     return Diagnostic(code, RULES[code].severity, message, span, hint)
 

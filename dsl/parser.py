@@ -58,6 +58,7 @@ _TERMINAL_WORDS = {
     "OR": "`or`",
     "NOT": "`not`",
     "TRUE": "`true`",
+    "WHERE": "`where`",
     "FALSE": "`false`",
     "$END": "the end of the formula",
 }
@@ -175,6 +176,9 @@ class _ToAst(Transformer):
     def if_expr(self, meta, children):
         return ast.IfElse(self._s(meta), children[0], children[1], children[2])
 
+    def where(self, meta, children):
+        return ast.Where(self._s(meta), children[0], children[1])
+
 
 def parse_formula(text: str, origin: Origin) -> ast.Node:
     """Parse `text`; raise `FormulaSyntaxError` with a message in the language's terms."""
@@ -216,7 +220,18 @@ def _check_nesting(text: str, origin: Origin) -> None:
             depth -= 1
 
 
-_OPERATORS = {"ADD_OP", "MUL_OP", "CIRCUMFLEX", "COMPARE", "AND", "OR", "DOT", "LPAR", "EQUAL"}
+_OPERATORS = {
+    "ADD_OP",
+    "MUL_OP",
+    "CIRCUMFLEX",
+    "COMPARE",
+    "AND",
+    "OR",
+    "DOT",
+    "LPAR",
+    "EQUAL",
+    "WHERE",
+}
 
 
 def _words(names) -> str:

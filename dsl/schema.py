@@ -20,9 +20,14 @@ from .load.fields import (
     TOP_LEVEL,
     UNITS,
 )
+from .load.reader import SIGNED_PATTERN
 
 _FORMULA = {"type": ["string", "number", "boolean"], "description": "a formula"}
 _NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
+# a name, or a name with parameters: `in_our_half(r)`, `hold(zone)`
+_SIGNED = {"type": "string", "pattern": SIGNED_PATTERN}
+# a behaviour to run: a name, or a call with arguments: `hold(north_zone)`
+_USE = {"type": "string", "minLength": 1}
 
 _BEHAVIOUR: dict[str, Any] = {
     "oneOf": [
@@ -36,7 +41,7 @@ _BEHAVIOUR: dict[str, Any] = {
                 "heading": {**_FORMULA, "description": BEHAVIOUR_KEYS["heading"]},
                 "speed": {**_FORMULA, "description": BEHAVIOUR_KEYS["speed"]},
                 "kick": {**_FORMULA, "description": BEHAVIOUR_KEYS["kick"]},
-                "use": {**_NAME, "description": BEHAVIOUR_KEYS["use"]},
+                "use": {**_USE, "description": BEHAVIOUR_KEYS["use"]},
                 "when": {**_FORMULA, "description": "in a `select` case: when it runs"},
                 "select": {
                     "type": "array",
@@ -50,7 +55,7 @@ _BEHAVIOUR: dict[str, Any] = {
                     "required": ["state", "actions"],
                     "properties": {
                         "state": _FORMULA,
-                        "actions": {"type": "array", "minItems": 1, "items": _NAME},
+                        "actions": {"type": "array", "minItems": 1, "items": _USE},
                     },
                     "description": BEHAVIOUR_KEYS["table"],
                 },
@@ -65,8 +70,17 @@ _STEP_MODES: dict[str, Any] = {
     "closest": {**_FORMULA, "description": "the robot(s) closest to this point (by sensing)"},
     "lowest": {**_NAME, "description": "the robot(s) with the lowest broadcast value"},
     "rest": {"const": True, "description": "every robot not yet assigned"},
+    "match": {
+        **_FORMULA,
+        "description": "a robot set: each winner matched to a distinct one, least total distance",
+    },
+    "at": {**_FORMULA, "description": "`match`: the point of each target `it` (default: it)"},
     "count": {"type": "integer", "minimum": 1, "description": "how many robots win"},
-    "hysteresis": {**_FORMULA, "description": "bonus on the cost of last step's winner"},
+    "hysteresis": {
+        **_FORMULA,
+        "minimum": 0,
+        "description": "a margin the holder keeps: off the cost of the robot that claimed the role",
+    },
     "fallback": {**_FORMULA, "description": "`lowest`: when a cost is unheard, closest to this"},
     "below": {**_FORMULA, "description": "only robots whose value is below this"},
 }
@@ -185,7 +199,7 @@ SCHEMA: dict[str, Any] = {
         "let": {
             "type": "object",
             "description": TOP_LEVEL["let"],
-            "propertyNames": _NAME,
+            "propertyNames": _SIGNED,
             "additionalProperties": _FORMULA,
         },
         "broadcast": {"type": "array", "items": _NAME, "description": TOP_LEVEL["broadcast"]},
@@ -193,7 +207,7 @@ SCHEMA: dict[str, Any] = {
         "behaviours": {
             "type": "object",
             "description": TOP_LEVEL["behaviours"],
-            "propertyNames": _NAME,
+            "propertyNames": _SIGNED,
             "additionalProperties": {"$ref": "#/$defs/behaviour"},
         },
         "roles": {
@@ -203,30 +217,41 @@ SCHEMA: dict[str, Any] = {
             "additionalProperties": {"$ref": "#/$defs/behaviour"},
         },
         "assign": {
-            "type": "array",
             "description": TOP_LEVEL["assign"],
-            "items": {
-                "type": "object",
-                "minProperties": 1,
-                "maxProperties": 1,
-                "properties": {
-                    "optimal": {
-                        "type": "object",
-                        "description": "roles to broadcast cost lets: least total cost wins",
-                        "propertyNames": _NAME,
-                        "additionalProperties": _NAME,
-                    },
-                    "learn": _LEARN,
-                },
-                "additionalProperties": {
+            "oneOf": [
+                {"type": "array", "items": {"$ref": "#/$defs/step"}},
+                {
                     "type": "object",
-                    "additionalProperties": False,
-                    "properties": _STEP_MODES,
+                    "description": "extending: inherited steps replaced by role, or `remove`",
+                    "propertyNames": _NAME,
+                    "additionalProperties": {
+                        "oneOf": [{"const": "remove"}, {"$ref": "#/$defs/how"}]
+                    },
                 },
+            ],
+        },
+        "remove": {"type": "array", "items": _NAME, "description": TOP_LEVEL["remove"]},
+    },
+    "$defs": {
+        "behaviour": _BEHAVIOUR,
+        "how": {"type": "object", "additionalProperties": False, "properties": _STEP_MODES},
+        "step": {
+            "type": "object",
+            "minProperties": 1,
+            "maxProperties": 1,
+            "properties": {
+                "optimal": {
+                    "type": "object",
+                    "description": "roles to broadcast cost lets: least total cost wins",
+                    "propertyNames": _NAME,
+                    "properties": {"hysteresis": _FORMULA},
+                    "additionalProperties": _NAME,
+                },
+                "learn": _LEARN,
             },
+            "additionalProperties": {"$ref": "#/$defs/how"},
         },
     },
-    "$defs": {"behaviour": _BEHAVIOUR},
 }
 assert set(SCHEMA["properties"]) == set(TOP_LEVEL)
 assert set(_BEHAVIOUR["oneOf"][1]["properties"]) == {*BEHAVIOUR_KEYS, "when"}

@@ -53,6 +53,17 @@ class Let:
     span: Span
 
 
+@dataclass(frozen=True, slots=True)
+class LetFunction:
+    """`name(a, b): formula`: a formula written once, with parameters, called like a built-in
+    (`in_our_half(it)`); each call is the formula with its arguments in place of the names."""
+
+    name: str
+    params: tuple[str, ...]
+    formula: Formula
+    span: Span
+
+
 # ------------------------------------------------------------------ behaviours
 
 
@@ -72,9 +83,10 @@ class Steer:
 
 @dataclass(frozen=True, slots=True)
 class Use:
-    """Run another behaviour (or role) by name."""
+    """Run another behaviour (or role) by name, with arguments for its parameters."""
 
     target: Ref
+    args: tuple[Formula, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,7 +107,7 @@ class Table:
     """Run the action at index `state` (rounded down, clamped to the list)."""
 
     state: Formula
-    actions: tuple[Ref, ...]
+    actions: tuple[Use, ...]
 
 
 @dataclass(frozen=True, slots=True)
@@ -117,6 +129,7 @@ class Behaviour:
     speed: Formula | None = None
     kick: Formula | None = None
     doc: str = ""
+    params: tuple[str, ...] = ()  # `hold(zone)`: names its formulas read, given by each `use`
 
     @property
     def is_motor(self) -> bool:
@@ -128,8 +141,12 @@ class Behaviour:
             yield action.vector
         elif isinstance(action, Steer):
             yield action.heading
+        elif isinstance(action, Use):
+            yield from action.args
         elif isinstance(action, Table):
             yield action.state
+            for use in action.actions:
+                yield from use.args
         elif isinstance(action, Select):
             for case in action.cases:
                 if case.when is not None:
@@ -139,16 +156,21 @@ class Behaviour:
             if f is not None:
                 yield f
 
-    def references(self) -> Iterator[Ref]:
-        """The behaviours this one runs by name (`use`, table actions), in its cases too."""
+    def uses(self) -> Iterator[Use]:
+        """The behaviours this one runs (`use`, table actions), in its cases too."""
         action = self.action
         if isinstance(action, Use):
-            yield action.target
+            yield action
         elif isinstance(action, Table):
             yield from action.actions
         elif isinstance(action, Select):
             for case in action.cases:
-                yield from case.behaviour.references()
+                yield from case.behaviour.uses()
+
+    def references(self) -> Iterator[Ref]:
+        """The names of the behaviours this one runs."""
+        for use in self.uses():
+            yield use.target
 
 
 # ------------------------------------------------------------------ assignment steps
@@ -203,6 +225,21 @@ class OptimalStep:
 
     roles: tuple[tuple[Ref, Ref], ...]  # (role, its broadcast cost let)
     span: Span
+    hysteresis: Formula | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class MatchStep:
+    """`role: {match: robots, at: point}`: up to `count` robots take the role, each matched to
+    a distinct robot of the set, for the least total distance to the points `at` gives (a
+    formula of `it`, the target; default the target itself)."""
+
+    role: Ref
+    targets: Formula
+    span: Span
+    at: Formula | None = None
+    count: int | None = None
+    hysteresis: Formula | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -250,7 +287,8 @@ class LearnStep:
         return {s.key: s.value for s in self.learner}
 
 
-AssignStep = PlayerStep | ClosestStep | LowestStep | RestStep | OptimalStep | LearnStep
+AssignStep = PlayerStep | ClosestStep | LowestStep | RestStep | OptimalStep | MatchStep | LearnStep
+RANKED = (ClosestStep, LowestStep, OptimalStep, MatchStep)  # steps a hysteresis applies to
 
 
 def step_roles(step: AssignStep) -> tuple[Ref, ...]:
@@ -273,6 +311,7 @@ _KINDS: dict[type, str] = {
     LowestStep: "lowest",
     RestStep: "rest",
     OptimalStep: "optimal",
+    MatchStep: "match",
     LearnStep: "learn",
 }
 
@@ -289,14 +328,19 @@ class Strategy:
     description: str = ""
     params: Mapping[str, Param] = field(default_factory=dict)
     lets: Mapping[str, Let] = field(default_factory=dict)  # in definition order
+    functions: Mapping[str, LetFunction] = field(default_factory=dict)
     broadcast: tuple[Ref, ...] = ()
     memory: float = 0.5
     behaviours: Mapping[str, Behaviour] = field(default_factory=dict)
     roles: Mapping[str, Behaviour] = field(default_factory=dict)
     assign: tuple[AssignStep, ...] = ()
+    assign_span: Span | None = None  # the `assign` key of the file that gave the steps
     sources: Mapping[str, str] = field(default_factory=dict)  # file -> its text
     files: tuple[str, ...] = ()  # every file read, bases first
     is_base: bool = False  # a file without `team:`: parts for other files to extend
+    # a section that seems misspelt (`rolse:` for `roles`) -> the names written under it: the
+    # checker does not report them missing again (one mistake, one diagnostic)
+    misspelt: Mapping[str, frozenset[str]] = field(default_factory=dict)
 
     @property
     def learn_step(self) -> LearnStep | None:
@@ -307,6 +351,8 @@ class Strategy:
     def formulas(self) -> Iterator[Formula]:
         for let in self.lets.values():
             yield let.formula
+        for function in self.functions.values():
+            yield function.formula
         for b in [*self.behaviours.values(), *self.roles.values()]:
             yield from b.formulas()
         for step in self.assign:
@@ -316,6 +362,10 @@ class Strategy:
                 yield from (f for f in (step.below, step.hysteresis) if f is not None)
             if isinstance(step, LowestStep) and step.fallback is not None:
                 yield step.fallback
+            if isinstance(step, OptimalStep | MatchStep) and step.hysteresis is not None:
+                yield step.hysteresis
+            if isinstance(step, MatchStep):
+                yield from (f for f in (step.targets, step.at) if f is not None)
             if isinstance(step, LearnStep):
                 yield from (f.formula for f in step.state)
                 if step.reward.shaping is not None:

@@ -8,7 +8,7 @@ from pathlib import Path
 from teamplay.util.errors import Place, TeamplayError
 from teamplay.util.files import find_file, shipped_files
 
-from .pipeline import compile_file
+from .pipeline import Overrides, compile_file
 from .runtime.team import CompiledTeam
 
 
@@ -49,7 +49,16 @@ def canonical_spec(spec: str) -> str:
     return str(path) if model is None else f"{path}={model}"
 
 
-def resolve_team(spec: str) -> CompiledTeam:
-    """A path or a shipped name, optionally `=MODEL.npz` for a learning team's model."""
+def resolve_team(spec: str, overrides: Overrides = ()) -> CompiledTeam:
+    """A path or a shipped name, optionally `=MODEL.npz` for a learning team's model, with
+    some params set to other values (`--set`)."""
     path, model = _resolve_spec(spec)
-    return compile_file(path, model=model)
+    return compile_file(path, model=model, overrides=overrides)
+
+
+def team_params(spec: str) -> set[str]:
+    """The params a team file (with what it extends) defines."""
+    from .load import load_strategy
+
+    path, _ = _resolve_spec(spec)
+    return set(load_strategy(path)[0].params)

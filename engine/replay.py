@@ -116,10 +116,16 @@ class _Output:
 
 
 def _sent(message: Any) -> Any:
-    """A broadcast as the trace holds it: numbers in thousandths, booleans as they are."""
+    """A broadcast as the trace holds it: numbers in thousandths, booleans as they are; what
+    the assignment sends of its own (keys starting with `@`: the claimed role, sensed
+    distances) is left out, the record's role says the claim."""
     if not isinstance(message, dict):
         return _plain(message)
-    return {str(k): milli(v) if type(v) is float else _plain(v) for k, v in message.items()}
+    return {
+        str(k): milli(v) if type(v) is float else _plain(v)
+        for k, v in message.items()
+        if not (isinstance(k, str) and k.startswith("@"))
+    }
 
 
 class ReplayWriter:

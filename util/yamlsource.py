@@ -105,7 +105,7 @@ def load_yaml(text: str, path: str) -> Any:
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as exc:
-        raise _yaml_error(exc, path) from None
+        raise _yaml_error(exc, path, text) from None
     except yaml.YAMLError as exc:  # pragma: no cover - every PyYAML error we know is marked
         raise SourceError(f"not valid YAML: {exc}", Place(path)) from None
     if node is None:
@@ -146,17 +146,49 @@ def _check_shape(text: str, path: str) -> None:
             elif isinstance(event, yaml.CollectionEndEvent):
                 depth -= 1
     except yaml.MarkedYAMLError as exc:
-        raise _yaml_error(exc, path) from None
+        raise _yaml_error(exc, path, text) from None
 
 
-def _yaml_error(exc: yaml.MarkedYAMLError, path: str) -> SourceError:
+def _yaml_error(exc: yaml.MarkedYAMLError, path: str, text: str = "") -> SourceError:
+    """PyYAML's complaint in the file's terms, with what to do about it."""
     mark = exc.problem_mark or exc.context_mark
     problem = exc.problem or exc.context or "not valid YAML"
+    context = exc.context or ""
+    place = place_of(path, mark)
+    lines = text.splitlines()
+    line = lines[mark.line] if mark is not None and 0 <= mark.line < len(lines) else ""
+    before = line[: mark.column] if mark is not None else ""
+    hint = None
     if "'\\t'" in problem or "\\t" in problem:
         problem = "a tab character cannot indent YAML; use spaces"
     elif problem.startswith("found character"):
         problem = problem.replace("found character", "unexpected character")
-    return SourceError(f"YAML syntax: {problem}", place_of(path, mark))
+    elif problem == "mapping values are not allowed here":
+        if ": " in before.strip() or before.rstrip().endswith(":"):
+            problem = "a `: ` inside an unquoted value"
+            hint = 'quote the text, as in description: "a team: it chases"'
+        else:
+            problem = "this line is indented further than the key above it allows"
+            hint = "line its key up with the keys beside it, or end the line above with `:`"
+    elif problem.startswith("expected <block end>"):
+        problem = "the indentation here matches no key above it"
+        hint = "indent this line exactly as far as the keys of the mapping it belongs to"
+    elif problem == "could not find expected ':'":
+        problem = "a line without `key: value` inside a mapping"
+        hint = "add the `:` after the key, or quote the line if it continues a text"
+    elif "quoted scalar" in context:
+        place = place_of(path, exc.context_mark or mark)  # where it opened
+        problem = "a quoted text is not closed"
+        hint = "end it with the same quote it began with"
+    elif "flow mapping" in context or "flow sequence" in context:
+        if problem.endswith("'<stream end>'"):
+            place = place_of(path, exc.context_mark or mark)  # where it opened
+        bracket = "}" if "mapping" in context else "]"
+        problem = (
+            f"a {'{...}' if bracket == '}' else '[...]'} is not closed, or has a stray character"
+        )
+        hint = f"check the commas and the closing `{bracket}`; quote a formula that has commas"
+    return SourceError(f"YAML syntax: {problem}", place, hint)
 
 
 class _Builder:

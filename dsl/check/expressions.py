@@ -15,33 +15,10 @@ from .. import ast
 from ..ast import Span
 from ..diagnostics import ERROR, Diagnostic, diagnostic
 from ..strategy import Formula, Strategy
-from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
-
-ANY = "error"  # the type of an expression that already has a diagnostic: no cascades
-WEIGHTED = "?"  # the unit of a param with no declared unit, and of anything it multiplies
-
-Typed = tuple[str, str | None]  # (type, unit)
-
-
-def real_unit(unit: str | None) -> bool:
-    return unit is not None and unit != WEIGHTED
-
-
-def product_unit(ua: str | None, ub: str | None) -> str | None:
-    """The unit of a product: a plain number keeps the other's unit; anything else is unknown."""
-    if ua is None:
-        return ub
-    if ub is None:
-        return ua
-    return WEIGHTED
-
-
-def vectorish(t: str) -> bool:
-    return t in (VECTOR, ROBOT)
-
-
-def signature(fn: Function) -> str:
-    return ", ".join(p.name if p.required else f"{p.name}={p.default}" for p in fn.params)
+from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, ROLE, VALUES, VECTOR
+from .calls import CallChecker
+from .kinds import ANY, Env, Typed, vectorish
+from .units import WEIGHTED, product_unit, real_unit
 
 
 @dataclass
@@ -54,18 +31,17 @@ class Checked:
     sets: dict[int, str] = field(default_factory=dict)  # id(node) -> "teammates" | "opponents"
     let_order: list[str] = field(default_factory=list)
     let_types: dict[str, str] = field(default_factory=dict)
+    # id(call of a let-function) -> its expansion: the function's formula, arguments bound
+    expanded: dict[int, ast.Node] = field(default_factory=dict)
+    # a behaviour's parameters: name -> (type, unit), as its uses give them
+    behaviour_params: dict[str, dict[str, Typed]] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
         return not any(d.severity == ERROR for d in self.diagnostics)
 
 
-@dataclass(frozen=True)
-class Env:
-    it: str | None = None  # the robot set `it` ranges over, inside an aggregate
-
-
-class ExpressionChecker:
+class ExpressionChecker(CallChecker):
     """Types formulas against the vocabulary and the strategy's own params and lets."""
 
     def __init__(self, strategy: Strategy):
@@ -75,15 +51,19 @@ class ExpressionChecker:
         self.used: set[str] = set()
         self.let_types: dict[str, Typed] = {}
         self.broadcast = {b.name for b in strategy.broadcast}
+        self.expanding: list[str] = []  # let-functions being expanded, outermost first
+        self.calls = 0  # expansions so far: each binds names of its own
 
     def report(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
         self.out.append(diagnostic(code, message, span, hint))
 
-    def formula(self, f: Formula | None, want: str | None, what: str = "") -> Typed:
+    def formula(
+        self, f: Formula | None, want: str | None, what: str = "", env: Env | None = None
+    ) -> Typed:
         """The type of a formula; TP105 when it is not `want`."""
         if f is None:
             return ANY, None
-        t, unit = self.expr(f.node, Env())
+        t, unit = self.expr(f.node, env or Env())
         if want is not None and t != ANY and not (want == VECTOR and vectorish(t)) and t != want:
             self.report("TP105", f"{what} must be a {want}, but this is a {t}", f.node.span)
         return t, unit
@@ -114,7 +94,40 @@ class ExpressionChecker:
             return self._if(node, env)
         if isinstance(node, ast.Call):
             return self._call(node, env)
+        if isinstance(node, ast.Where):
+            return self._where(node, env)
+        if isinstance(node, ast.Bound):
+            return self._bound(node, env)
         raise TypeError(node)  # pragma: no cover
+
+    def _where(self, node: ast.Where, env: Env) -> Typed:
+        """`robots where condition`: a robot set, `it` each robot in the condition."""
+        t, unit = self.expr(node.robots, env)
+        if t == ANY:
+            self.expr(node.condition, env.inside("unknown"))
+            return ANY, None
+        if t != ROBOTS:
+            self.report(
+                "TP105",
+                f"`where` filters a robot set (teammates, opponents, others), not a {t}",
+                node.robots.span,
+            )
+            return ANY, None
+        kind = self.checked.sets.get(id(node.robots), "unknown")
+        tc, _ = self.expr(node.condition, env.inside(kind))
+        if tc not in (BOOLEAN, ANY):
+            self.report(
+                "TP105",
+                f"the condition after `where` must be a boolean, not a {tc}",
+                node.condition.span,
+            )
+        self.checked.sets[id(node)] = kind
+        return ROBOTS, unit
+
+    def _bound(self, node: ast.Bound, env: Env) -> Typed:
+        typed = self.expr(node.value, env)
+        kind = self.checked.sets.get(id(node.value))
+        return self.expr(node.body, env.binding(node.name, typed, kind))
 
     def _vector(self, node: ast.Vector, env: Env) -> Typed:
         tx, ux = self.expr(node.x, env)
@@ -166,6 +179,12 @@ class ExpressionChecker:
 
     def _name(self, node: ast.Name, env: Env) -> Typed:
         name = node.name
+        bound = env.lookup(name)
+        if bound is not None:
+            typed, kind = bound
+            if kind is not None:
+                self.checked.sets[id(node)] = kind
+            return typed
         if name == "it":
             if env.it is None:
                 self.report(
@@ -187,10 +206,15 @@ class ExpressionChecker:
             if value.type == ROBOTS:
                 self.checked.sets[id(node)] = name
             return value.type, value.unit
-        if name in FUNCTIONS:
+        if name in self.s.roles:
+            return ROLE, None
+        if name in FUNCTIONS or name in self.s.functions:
             self.report("TP101", f"`{name}` is a function: call it, as in {name}(...)", node.span)
             return ANY, None
-        pool = [*self.s.params, *self.s.lets, *VALUES] + (["it"] if env.it else [])
+        if any(name in self.s.misspelt.get(k, ()) for k in ("let", "params")):
+            return ANY, None  # (written under a misspelt section: reported there)
+        pool = [*self.s.params, *self.s.lets, *VALUES, *self.s.roles]
+        pool += [b[0] for b in env.bound if not b[0].startswith("$")] + (["it"] if env.it else [])
         self.report("TP101", f"unknown name `{name}`", node.span, did_you_mean(name, pool))
         return ANY, None
 
@@ -202,6 +226,15 @@ class ExpressionChecker:
             return NUMBER, unit
         if t == ROBOT and node.name == "player":
             return NUMBER, None
+        if t == ROBOT and node.name == "role":
+            if env.it in ("opponents", "others"):
+                self.report(
+                    "TP105",
+                    f"only teammates claim roles: `.role` is not known of {env.it}",
+                    node.span,
+                )
+                return ANY, None
+            return ROLE, None
         if t == ROBOT:
             return self._broadcast_value(node, env)
         self.report(
@@ -265,9 +298,11 @@ class ExpressionChecker:
             self._same_units(node, ua, ub)
             return BOOLEAN, None
         if op in ("==", "!="):
-            if ta != tb or ta not in (NUMBER, BOOLEAN):
+            if ta != tb or ta not in (NUMBER, BOOLEAN, ROLE):
                 return self._bad(
-                    node, f"`{op}` compares two numbers or two booleans, not a {ta} and a {tb}"
+                    node,
+                    f"`{op}` compares two numbers, two booleans or two roles, "
+                    f"not a {ta} and a {tb}",
                 )
             self._same_units(node, ua, ub)
             return BOOLEAN, None
@@ -284,7 +319,7 @@ class ExpressionChecker:
             return self._bad(node, f"cannot multiply a {ta} by a {tb}{dot}")
         if op == "/":
             if tb == NUMBER and ta in (NUMBER, VECTOR):
-                return ta, ua if ub is None else WEIGHTED
+                return ta, product_unit(ua, ub, divide=True)
             return self._bad(node, f"cannot divide a {ta} by a {tb}")
         if ta != NUMBER or tb != NUMBER:  # % and ^
             return self._bad(node, f"`{op}` needs numbers, not a {ta} and a {tb}")
@@ -308,152 +343,3 @@ class ExpressionChecker:
                 "weight one side to make the units agree",
             )
         return ua or ub
-
-    # ------------------------------------------------------------------ calls
-
-    def _call(self, node: ast.Call, env: Env) -> Typed:
-        fn = FUNCTIONS.get(node.function)
-        if fn is None:
-            return self._unknown_call(node, env)
-        if fn.variadic:
-            return self._variadic(fn, node, env)
-        bound = self._bind(fn, node, env)
-        if bound is None:
-            return ANY, None
-        return self._arguments(fn, bound, env)
-
-    def _unknown_call(self, node: ast.Call, env: Env) -> Typed:
-        s = self.s
-        if node.function in VALUES or node.function in s.lets or node.function in s.params:
-            self.report(
-                "TP102", f"`{node.function}` is a value, not a function", node.function_span
-            )
-        else:
-            self.report(
-                "TP102",
-                f"unknown function `{node.function}`",
-                node.function_span,
-                did_you_mean(node.function, FUNCTIONS),
-            )
-        quiet = Env(it=env.it or "unknown")  # `it` may belong to the unknown aggregate
-        for a in [*node.args, *(k.value for k in node.keywords)]:
-            self.expr(a, quiet)
-        return ANY, None
-
-    def _variadic(self, fn: Function, node: ast.Call, env: Env) -> Typed:
-        if node.keywords:
-            self.report("TP104", f"{fn.name}() takes no keyword arguments", node.keywords[0].span)
-        if len(node.args) < 2:
-            self.report(
-                "TP103", f"{fn.name}() takes two or more numbers, got {len(node.args)}", node.span
-            )
-            return ANY, None
-        units = set()
-        for a in node.args:
-            t, u = self.expr(a, env)
-            if t not in (NUMBER, ANY):
-                self.report("TP105", f"{fn.name}() takes numbers, not a {t}", a.span)
-                return ANY, None
-            units.add(u)
-        known = {u for u in units if u is not None and u != WEIGHTED}
-        if len(known) > 1:
-            self.report("TP106", f"{fn.name}() of {' and '.join(sorted(known))}", node.span)
-        return NUMBER, known.pop() if len(known) == 1 else None
-
-    def _bind(self, fn: Function, node: ast.Call, env: Env) -> dict[str, ast.Node] | None:
-        """The arguments by parameter name; None (reported) when they do not fit."""
-        ok = True
-        if len(node.args) > len(fn.params):
-            plural = "s" if len(fn.params) != 1 else ""
-            self.report(
-                "TP103",
-                f"{fn.name}() takes at most {len(fn.params)} argument{plural}, "
-                f"got {len(node.args)}",
-                node.args[len(fn.params)].span,
-                f"{fn.name}({signature(fn)})",
-            )
-            ok = False
-        bound: dict[str, ast.Node] = dict(zip((p.name for p in fn.params), node.args))
-        names = [p.name for p in fn.params]
-        for kw in node.keywords:
-            if kw.name not in names:
-                self.report(
-                    "TP104",
-                    f"{fn.name}() has no argument `{kw.name}`",
-                    kw.span,
-                    did_you_mean(kw.name, names) or f"{fn.name}({signature(fn)})",
-                )
-                ok = False
-                self.expr(kw.value, env)
-            elif kw.name in bound:
-                self.report("TP104", f"{fn.name}() got `{kw.name}` twice", kw.span)
-                ok = False
-            else:
-                bound[kw.name] = kw.value
-        missing = [p.name for p in fn.params if p.required and p.name not in bound]
-        if missing:
-            self.report(
-                "TP103",
-                f"{fn.name}() is missing {', '.join(f'`{m}`' for m in missing)}",
-                node.span,
-                f"{fn.name}({signature(fn)})",
-            )
-            ok = False
-        return bound if ok else None
-
-    def _arguments(self, fn: Function, bound: dict[str, ast.Node], env: Env) -> Typed:
-        """Each argument against its parameter's type; the call's type and unit."""
-        ok = True
-        robot_set = None
-        result_type, result_unit, first_unit = fn.returns, fn.unit, None
-        for param in fn.params:
-            arg = bound.get(param.name)
-            if arg is None:
-                continue
-            inner = env
-            if param.per_robot:
-                if robot_set is None:
-                    self.expr(arg, env)
-                    continue
-                inner = Env(it=robot_set)
-            t, unit = self.expr(arg, inner)
-            if param is fn.params[0]:
-                first_unit = unit
-            if t == ANY:
-                ok = False
-                continue
-            if param.type == ROBOTS:
-                if t != ROBOTS:
-                    self.report(
-                        "TP105",
-                        f"{fn.name}() needs a robot set (teammates or "
-                        f"opponents) for `{param.name}`, not a {t}",
-                        arg.span,
-                    )
-                    ok = False
-                    continue
-                robot_set = self.checked.sets.get(id(arg))
-                continue
-            allowed = param.type.split("|")
-            if t == ROBOT and VECTOR in allowed:
-                t = VECTOR
-            if t not in allowed:
-                self.report(
-                    "TP105",
-                    f"{fn.name}() needs a {' or a '.join(allowed)} for `{param.name}`, not a {t}",
-                    arg.span,
-                )
-                ok = False
-                continue
-            if param.per_robot:
-                if result_type == "same":
-                    result_type = t
-                if result_unit == "per_robot":
-                    result_unit = unit
-        if not ok:
-            return ANY, None
-        if result_unit == "same":
-            result_unit = first_unit
-        if result_unit == "per_robot":
-            result_unit = None
-        return result_type, result_unit

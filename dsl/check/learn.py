@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from teamplay.learn.qlambda import Settings
+from teamplay.learn.tiles import Feature
 from teamplay.util.names import did_you_mean
 
 from ..strategy import LearnStep
@@ -49,6 +50,65 @@ def check_learn(checker: TeamChecker, step: LearnStep, last: bool) -> None:
                 step.model_span,
                 f"train one: teamplay train {checker.s.path} --against TEAM --out {path}",
             )
+        elif not checker.out or all(d.severity != "error" for d in checker.out):
+            _model(checker, step, path)
+
+
+def _model(checker: TeamChecker, step: LearnStep, path: Path) -> None:
+    """TP120 when the model file does not fit the step (what a match would refuse)."""
+    from teamplay.learn.qlambda import QLambda
+    from teamplay.util.errors import ModelError
+
+    problem: str | None
+    try:
+        learner = QLambda.load(path)
+    except ModelError as exc:
+        problem = exc.message
+    else:
+        problem = model_misfit(step, learner, checker.team_size)
+    if problem is not None:
+        checker.report(
+            "TP120",
+            f"the model `{step.model}` does not fit this `learn` step: {problem}",
+            step.model_span or step.span,
+            f"train one for it: teamplay train {checker.s.path} --against TEAM --out {path}",
+        )
+
+
+def state_features(step: LearnStep, team_size: int) -> list[Feature]:
+    """The state vector's features, `each` entries expanded for this team size."""
+    sizes = {"teammates": team_size - 1, "opponents": team_size, "others": 2 * team_size - 1}
+    out = []
+    for feature in step.state:
+        low, high = feature.range or (0.0, 1.0)
+        copies = 1 if feature.each is None else sizes[feature.each.name]
+        out += [Feature(low, high, feature.tiles)] * copies
+    return out
+
+
+_STRUCTURE = ("approximator", "coding", "tilings", "table_size")  # what shapes a model
+
+
+def model_misfit(step: LearnStep, learner, team_size: int) -> str | None:
+    """Why a learner does not fit a `learn` step (None if it does): its actions, its state
+    (features and their tiles) and the settings that shape its table."""
+    actions = len(step.actions)
+    features = tuple(state_features(step, team_size))
+    if learner.actions != actions or learner.features != features:
+        return (
+            f"it was trained for another state or action set ({learner.actions} actions and "
+            f"{len(learner.features)} state values, where the step has {actions} and "
+            f"{len(features)})"
+        )
+    given = {s.key: s.value for s in step.learner if s.key in _STRUCTURE}
+    wanted = Settings(**given)  # type: ignore[arg-type]
+    for key in _STRUCTURE:
+        if getattr(learner.settings, key) != getattr(wanted, key):
+            return (
+                f"its `{key}` is {getattr(learner.settings, key)!r} where the step has "
+                f"{getattr(wanted, key)!r}"
+            )
+    return None
 
 
 def _settings(checker: TeamChecker, step: LearnStep) -> dict[str, object]:

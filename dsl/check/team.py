@@ -3,6 +3,8 @@ they `use`, broadcasts, the assignment steps, and what is never used."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from teamplay.util.names import did_you_mean
 
 from .. import ast
@@ -14,17 +16,19 @@ from ..strategy import (
     ClosestStep,
     LearnStep,
     LowestStep,
+    MatchStep,
     Move,
     OptimalStep,
     PlayerStep,
     Ref,
+    RestStep,
     Select,
     Steer,
     Table,
     Use,
 )
-from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, VALUES, VECTOR
-from .expressions import ANY, Checked, ExpressionChecker, real_unit
+from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR
+from .expressions import ANY, Checked, Env, ExpressionChecker, real_unit
 from .learn import check_learn
 
 
@@ -41,9 +45,17 @@ class TeamChecker(ExpressionChecker):
             self._shadow(name, let.span, "let")
             if name in s.params:
                 self.report("TP002", f"`{name}` is both a param and a let", let.span)
+        for name, function in s.functions.items():
+            self._shadow(name, function.span, "let-function")
+            if name in s.params:
+                self.report("TP002", f"`{name}` is both a param and a let-function", function.span)
+            for given in function.params:
+                self._shadow(given, function.span, f"parameter of `{name}`")
+        for name, b in s.behaviours.items():
+            for given in b.params:
+                self._shadow(given, b.span, f"parameter of `{name}`")
         self._lets()
-        for b in [*s.behaviours.values(), *s.roles.values()]:
-            self._behaviour(b)
+        self._behaviours()
         self._uses()
         self._broadcasts()
         if not s.is_base:  # a base file is a fragment: whole-team checks wait for a team
@@ -69,16 +81,43 @@ class TeamChecker(ExpressionChecker):
         for name, let in s.lets.items():
             if name not in self.used and let.span.path == s.path:
                 self.report("TP112", f"let `{name}` is never used", let.span)
+        for name, function in s.functions.items():
+            if name not in self.used and function.span.path == s.path:
+                self.report("TP112", f"let-function `{name}` is never used", function.span)
 
     # ------------------------------------------------------------------ lets
 
+    def _function_lets(self) -> dict[str, set[str]]:
+        """The lets each let-function reads, through the let-functions it calls too."""
+        functions = self.s.functions
+        direct = {}
+        for name, fn in functions.items():
+            nodes = list(_walk_now(fn.formula.node))
+            names = {n.name for n in nodes if isinstance(n, ast.Name)} - set(fn.params)
+            calls = {n.function for n in nodes if isinstance(n, ast.Call)} & set(functions)
+            direct[name] = (names & set(self.s.lets), calls)
+        out: dict[str, set[str]] = {}
+        for name in functions:
+            seen, todo, found = {name}, [name], set()
+            while todo:
+                lets, calls = direct[todo.pop()]
+                found |= lets
+                for call in calls - seen:
+                    seen.add(call)
+                    todo.append(call)
+            out[name] = found
+        return out
+
     def _lets(self) -> None:
         lets = self.s.lets
-        deps = {
-            name: [n.name for n in ast.walk(let.formula.node) if isinstance(n, ast.Name)]
-            for name, let in lets.items()
-        }
-        deps = {name: [d for d in names if d in lets] for name, names in deps.items()}
+        through = self._function_lets()
+        deps = {}
+        for name, let in lets.items():
+            nodes = list(_walk_now(let.formula.node))
+            names = {n.name for n in nodes if isinstance(n, ast.Name)}
+            for call in (n.function for n in nodes if isinstance(n, ast.Call)):
+                names |= through.get(call, set())
+            deps[name] = sorted(d for d in names if d in lets)
         order: list[str] = []
         state: dict[str, int] = {}  # 1 visiting, 2 done
 
@@ -112,51 +151,134 @@ class TeamChecker(ExpressionChecker):
 
     # ------------------------------------------------------------------ behaviours
 
-    def _behaviour(self, b: Behaviour) -> None:
+    def _behaviours(self) -> None:
+        """Every behaviour and role; one with parameters once its uses have typed them (each
+        parameter the type its first use gives; a later use must agree)."""
+        s = self.s
+        for b in [*s.behaviours.values(), *s.roles.values()]:
+            if not b.params:
+                self._behaviour(b, Env())
+        done: set[str] = set()
+        while True:
+            ready = [
+                n
+                for n, b in s.behaviours.items()
+                if b.params and n not in done and n in self.checked.behaviour_params
+            ]
+            if not ready:
+                break
+            for name in ready:
+                done.add(name)
+                self._behaviour(s.behaviours[name], self._params_env(name))
+        for name, b in s.behaviours.items():  # never used: its parameters have no type
+            if b.params and name not in done:
+                self._behaviour(b, self._params_env(name))
+
+    def _params_env(self, name: str) -> Env:
+        env = Env()
+        typed = self.checked.behaviour_params.get(name, {})
+        for param in self.s.behaviours[name].params:
+            env = env.binding(param, typed.get(param, (ANY, None)))
+        return env
+
+    def _behaviour(self, b: Behaviour, env: Env) -> None:
         action = b.action
         if isinstance(action, Move):
-            self.formula(action.vector, VECTOR, "`move`")
+            self.formula(action.vector, VECTOR, "`move`", env)
         elif isinstance(action, Steer):
-            _, unit = self.formula(action.heading, NUMBER, "`heading`")
+            _, unit = self.formula(action.heading, NUMBER, "`heading`", env)
             if real_unit(unit) and unit != "rad":
                 self.report(
                     "TP106",
                     f"`heading` is an angle (rad) but this is in {unit}",
                     action.heading.node.span,
                 )
+        elif isinstance(action, Use):
+            self._use(action, env)
         elif isinstance(action, Table):
-            self.formula(action.state, NUMBER, "`state`")
+            self.formula(action.state, NUMBER, "`state`", env)
+            for use in action.actions:
+                self._use(use, env)
         elif isinstance(action, Select):
             for case in action.cases:
-                self.formula(case.when, BOOLEAN, "`when`")
-                self._behaviour(case.behaviour)
-        self.formula(b.speed, NUMBER, "`speed`")
-        self.formula(b.kick, BOOLEAN, "`kick`")
+                self.formula(case.when, BOOLEAN, "`when`", env)
+                self._behaviour(case.behaviour, env)
+        self.formula(b.speed, NUMBER, "`speed`", env)
+        self.formula(b.kick, BOOLEAN, "`kick`", env)
+
+    def _use(self, use: Use, env: Env) -> None:
+        """A `use` (or table action) with its arguments: as many as the behaviour's
+        parameters, each of the type its first use gave."""
+        target = self.s.behaviours.get(use.target.name) or self.s.roles.get(use.target.name)
+        typed = [self.formula(arg, None, "", env) for arg in use.args]
+        if target is None:
+            return  # (TP108, from _uses)
+        if len(use.args) != len(target.params):
+            wanted = f"({', '.join(target.params)})" if target.params else "no arguments"
+            self.report(
+                "TP103",
+                f"`{target.name}` takes {wanted}, but this `use` gives {len(use.args)}",
+                use.target.span,
+            )
+            return
+        known = self.checked.behaviour_params.setdefault(target.name, {})
+        for param, arg, (t, unit) in zip(target.params, use.args, typed):
+            if t == ANY:
+                continue
+            t = VECTOR if t == ROBOT else t
+            if param not in known:
+                known[param] = (t, unit)
+            elif known[param][0] not in (t, ANY):
+                self.report(
+                    "TP105",
+                    f"`{param}` of `{target.name}` is a {known[param][0]} where it is used "
+                    f"first, but this gives a {t}",
+                    arg.node.span,
+                )
 
     def _uses(self) -> None:
         known = {**self.s.behaviours, **self.s.roles}
+        misspelt = {*self.s.misspelt.get("behaviours", ()), *self.s.misspelt.get("roles", ())}
         for b in known.values():
             for ref in b.references():
-                if ref.name not in known:
+                if ref.name not in known and ref.name not in misspelt:
                     self.report(
                         "TP108",
                         f"no behaviour or role named `{ref.name}`",
                         ref.span,
                         did_you_mean(ref.name, known),
                     )
-        for start in known:  # `use` chains must end
-            seen, current = [start], known[start]
-            while isinstance(current.action, Use) and current.action.target.name in known:
-                target = current.action.target
-                if target.name in seen:
-                    self.report(
-                        "TP108",
-                        "`use` loops back: " + " -> ".join([*seen, target.name]),
-                        target.span,
-                    )
-                    break
-                seen.append(target.name)
-                current = known[target.name]
+        self._cycles(known)
+
+    def _cycles(self, known: dict[str, Behaviour]) -> None:
+        """TP118 for each cycle of behaviours running each other (`use`, select cases, table
+        actions): the compiler writes each use out in place, so a cycle has no end."""
+        state: dict[str, int] = {}  # 1 on the path, 2 done
+        reported: set[frozenset[str]] = set()
+
+        def visit(name: str, path: list[tuple[str, Ref | None]]) -> None:
+            state[name] = 1
+            for ref in known[name].references():
+                if ref.name not in known:
+                    continue
+                if state.get(ref.name) == 1:
+                    names = [n for n, _ in path] + [name]
+                    cycle = names[names.index(ref.name) :] + [ref.name]
+                    if frozenset(cycle) not in reported:
+                        reported.add(frozenset(cycle))
+                        self.report(
+                            "TP118",
+                            "behaviours run each other in a cycle: " + " -> ".join(cycle),
+                            ref.span,
+                            "end the chain with a case that moves, such as `- move: toward(ball)`",
+                        )
+                elif state.get(ref.name) is None:
+                    visit(ref.name, [*path, (name, ref)])
+            state[name] = 2
+
+        for name in known:
+            if state.get(name) is None:
+                visit(name, [])
 
     # ------------------------------------------------------------------ broadcasts
 
@@ -202,8 +324,9 @@ class TeamChecker(ExpressionChecker):
     # ------------------------------------------------------------------ assignment
 
     def role(self, ref: Ref) -> None:
-        """TP108 when an assignment step names a role that is not defined."""
-        if ref.name not in self.s.roles:
+        """TP108 when an assignment step names a role that is not defined (and not written
+        under a misspelt `roles`)."""
+        if ref.name not in self.s.roles and ref.name not in self.s.misspelt.get("roles", ()):
             self.report(
                 "TP108",
                 f"no role named `{ref.name}`",
@@ -213,18 +336,33 @@ class TeamChecker(ExpressionChecker):
 
     def _assign(self) -> None:
         s = self.s
-        if not s.roles:
+        if not s.roles and "roles" not in s.misspelt:
             self.report(
                 "TP002", "no `roles`: a team needs at least one role", Span(s.path, 1, 1, 1, 2)
             )
-        if not s.assign:
+        if not s.assign and "assign" not in s.misspelt:
             self.report(
                 "TP002",
                 "no `assign` steps: say which robot takes which role, e.g. `- chase: {rest: true}`",
                 Span(s.path, 1, 1, 1, 2),
             )
         assigned: set[str] = set()
+        everyone_given: PlayerStep | RestStep | None = None
+        players: set[int] = set()
         for index, step in enumerate(s.assign):
+            if everyone_given is not None:
+                self.report(
+                    "TP119",
+                    f"this step never gives a role: the step at line {everyone_given.span.line} "
+                    "has already given every robot one",
+                    step.span,
+                )
+            if isinstance(step, RestStep):
+                everyone_given = everyone_given or step
+            if isinstance(step, PlayerStep):
+                players |= set(step.players)
+                if players >= set(range(self.team_size)):
+                    everyone_given = everyone_given or step
             if isinstance(step, LearnStep):
                 check_learn(self, step, index == len(s.assign) - 1)
                 assigned.update(a.name for a in step.actions)
@@ -234,6 +372,7 @@ class TeamChecker(ExpressionChecker):
                     self.role(role)
                     assigned.add(role.name)
                     self.broadcast_let(cost, "optimal")
+                self._hysteresis(step.hysteresis)
                 continue
             self.role(step.role)
             assigned.add(step.role.name)
@@ -246,10 +385,64 @@ class TeamChecker(ExpressionChecker):
                 self.formula(step.fallback, VECTOR, "`fallback`")
             if isinstance(step, ClosestStep | LowestStep):
                 self.formula(step.below, NUMBER, "`below`")
-                self.formula(step.hysteresis, NUMBER, "`hysteresis`")
+            if isinstance(step, MatchStep):
+                self._match(step)
+            if isinstance(step, ClosestStep | LowestStep | MatchStep):
+                self._hysteresis(step.hysteresis)
+        self._never_assigned(assigned)
+
+    def _never_assigned(self, assigned: set[str]) -> None:
+        """TP109, at the role, or (a role from a base file that this file's `assign` no longer
+        gives) at this file's `assign`, naming the base."""
+        s = self.s
+        if "assign" in s.misspelt:
+            return
         for name, behaviour in s.roles.items():
-            if name not in assigned:
+            if name in assigned:
+                continue
+            here = s.assign_span
+            if here is not None and behaviour.span.path != here.path:
+                self.report(
+                    "TP109",
+                    f"role `{name}` (from {Path(behaviour.span.path).name}) is never assigned: "
+                    "this `assign` does not give it",
+                    here,
+                    f"assign it, or take it out with `remove: [{name}]`",
+                )
+            else:
                 self.report("TP109", f"role `{name}` is never assigned", behaviour.span)
+
+    def _hysteresis(self, f) -> None:
+        """A margin: a number, and never a negative constant."""
+        if f is None:
+            return
+        self.formula(f, NUMBER, "`hysteresis`")
+        value = constant_value(f.node, self.s.params)
+        if value is not None and not value >= 0:
+            self.report(
+                "TP113",
+                f"`hysteresis` must be 0 or more (a margin the holder keeps), not {value:g}",
+                f.node.span,
+            )
+
+    def _match(self, step: MatchStep) -> None:
+        t, _ = self.formula(step.targets, None)
+        if t not in (ROBOTS, ANY):
+            self.report(
+                "TP105",
+                f"`match` takes a robot set to match to (opponents, ... where ...), not a {t}",
+                step.targets.node.span,
+            )
+            return
+        kind = self.checked.sets.get(id(step.targets.node), "unknown")
+        if step.at is not None:
+            self.formula(step.at, VECTOR, "`at`", Env(it=kind))
+        if kind != "opponents" and kind != "unknown":
+            self.report(
+                "TP105",
+                "`match` matches robots to opponents (filtered with `where` as needed)",
+                step.targets.node.span,
+            )
 
     def _players(self, step: PlayerStep) -> None:
         place = step.players_span
@@ -266,3 +459,26 @@ class TeamChecker(ExpressionChecker):
                         place.column + len(str(number)),
                     ),
                 )
+
+
+def constant_value(node: ast.Node, params) -> float | None:
+    """A formula's value when it is a number written out (or a param, or minus one)."""
+    if isinstance(node, ast.Number):
+        return node.value
+    if isinstance(node, ast.Name) and node.name in params:
+        return params[node.name].value
+    if isinstance(node, ast.Unary) and node.op == "-":
+        inner = constant_value(node.operand, params)
+        return None if inner is None else -inner
+    return None
+
+
+def _walk_now(node: ast.Node):
+    """The nodes a formula needs this step: all but the inside of `prev(...)`, which was
+    worked out at the last step (so `v: 0.8 * prev(v) + 0.2 * dist(ball)` is no cycle)."""
+    if isinstance(node, ast.Call) and node.function == "prev":
+        yield node
+        return
+    yield node
+    for child in ast.children(node):
+        yield from _walk_now(child)

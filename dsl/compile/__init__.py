@@ -21,7 +21,7 @@ from teamplay.engine.rules import Rules
 
 from ..check import Checked
 from ..runtime import auction
-from ..runtime.helpers import clamp_index
+from ..runtime.helpers import clamp_index, held_for, keep, marked, recall, since
 from ..vocabulary import FUNCTIONS, HELPERS, OPERATORS
 from .behaviours import Branch
 from .function import Generator
@@ -41,7 +41,13 @@ def namespace() -> dict[str, Any]:
         "_heard": auction.heard,
         "_listen": auction.listen,
         "_assign": auction.assign,
+        "_claims": auction.claims,
         "_clamp_index": clamp_index,
+        "_recall": recall,
+        "_keep": keep,
+        "_held_for": held_for,
+        "_since": since,
+        "_marked": marked,
         "__builtins__": {name: getattr(builtins, name) for name in _BUILTINS},
     }
 
@@ -55,6 +61,7 @@ class Compiled:
     plan: auction.Plan
     static: bool  # the assignment depends on player numbers alone
     branches: tuple[Branch, ...] = ()  # traced: where each command can come from
+    slots: int = 0  # memory formulas: the robot keeps one value each from step to step
 
 
 def compile_step(
@@ -74,6 +81,7 @@ def compile_step(
         names["PLAN"],
         generator.is_static(),
         tuple(generator.branches),
+        len(generator.memory),
     )
 
 

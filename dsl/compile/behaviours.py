@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 from ..ast import Span
 from ..strategy import Behaviour, Case, Idle, Move, Select, Steer, Table, Use
+from ..vocabulary import ROBOTS
 from . import pyast as a
 from .expressions import ExpressionCompiler
 
@@ -32,8 +33,8 @@ class BehaviourCompiler(ExpressionCompiler):
         self.branches: list[Branch] = []
         self._path: list[str] = []
 
-    def behaviour(self, b: Behaviour) -> list[py.stmt]:
-        self._path.append(b.name)
+    def behaviour(self, b: Behaviour, label: str | None = None) -> list[py.stmt]:
+        self._path.append(label or b.name)  # (its arguments, if any, are bound by `run`)
         try:
             return self._behaviour(b)
         finally:
@@ -65,21 +66,53 @@ class BehaviourCompiler(ExpressionCompiler):
     def _composite(self, b: Behaviour) -> list[py.stmt]:
         action = b.action
         if isinstance(action, Use):
-            return self.behaviour(self.known(action.target.name))
+            return self.run(action)
         if isinstance(action, Select):
             return self._select(list(action.cases))
         assert isinstance(action, Table)
         return self._table(action)
+
+    def run(self, use: Use) -> list[py.stmt]:
+        """The behaviour a `use` names, written out here: each argument computed once into a
+        local that the behaviour's parameter stands for (a robot set: its locals)."""
+        target = self.known(use.target.name)
+        if not target.params:
+            return self.behaviour(target)
+        out: list[py.stmt] = []
+        scope: dict[str, str] = {}
+        for param, arg in zip(target.params, use.args):
+            if self.checked.types.get(id(arg.node)) == ROBOTS:
+                pre, holder = self.capture_set(arg.node)
+                out += pre
+            else:
+                holder = self.temp("_u")
+                out += self.assign_to(holder, arg.node)
+            scope[param] = holder
+        saved = self.bound
+        self.bound = [{}, scope]  # a behaviour sees its parameters, not the caller's
+        label = f"{target.name}({', '.join(arg.text for arg in use.args)})"
+        try:
+            return out + self.behaviour(target, label)
+        finally:
+            self.bound = saved
+
+    def capture_set(self, node) -> tuple[list[py.stmt], str]:
+        saved, self.pending = self.pending, []
+        try:
+            holder = self.robot_set(node)
+            return self.pending, holder
+        finally:
+            self.pending = saved
 
     def _table(self, table: Table) -> list[py.stmt]:
         index_name = f"IDX{self.tables}"
         self.tables += 1
         pre, state = self.capture(table.state.node)
         index = a.call("_clamp_index", state, a.const(len(table.actions) - 1))
-        chain: list[py.stmt] = self.behaviour(self.known(table.actions[-1].name))
+        chain: list[py.stmt] = self.run(table.actions[-1])
         for i in range(len(table.actions) - 2, -1, -1):
             test = a.compare(a.name(index_name), py.Eq(), a.const(i))
-            body = self.behaviour(self.known(table.actions[i].name))
+            body = self.run(table.actions[i])
             chain = [py.If(test=test, body=body, orelse=chain)]
         return [*pre, a.assign(index_name, index, self.line(table.state.span)), *chain]
 

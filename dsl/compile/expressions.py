@@ -16,6 +16,7 @@ from teamplay.engine.rules import Rules
 from .. import ast as tp
 from ..ast import Span
 from ..check import Checked
+from ..runtime.auction import CLAIM
 from ..vocabulary import FUNCTIONS, INF, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
 from . import pyast as a
 from .optimise import fold, is_one, nonzero_constant
@@ -36,6 +37,15 @@ class ExpressionCompiler:
         self.loops = 0
         self.inlined = 0  # small functions written out in place, each with its own temporaries
         self.listens = False  # whether the code reads teammates' broadcasts
+        # names bound where they are compiled: a let-function's arguments and a behaviour's
+        # parameters -> the local that holds the value (a robot set: the suffix of T_/P_)
+        self.bound: list[dict[str, str]] = [{}]
+        self.temps = 0
+        self.sets = 0  # filtered robot sets (`where`) so far
+        # memory formulas (prev, held_for, since): (slot, kind, statements, value, prev's
+        # first value), inner ones first
+        self.memory: list[tuple[int, str, list[py.stmt], py.expr, py.expr]] = []
+        self.roles = list(self.s.roles)
         # generated line numbers index this table of (file, line) of the formula, so a failure
         # at run time names the file the formula came from, base files included
         self.lines: list[tuple[str, int]] = [("", 0)]
@@ -97,16 +107,108 @@ class ExpressionCompiler:
             )
         if isinstance(node, tp.Call):
             return self._call(node)
+        if isinstance(node, tp.Bound):
+            return self._bound(node)
+        if isinstance(node, tp.Where):  # a set used where a value is (only inside calls)
+            raise TypeError(node)  # pragma: no cover - aggregates take sets by robot_set
         raise TypeError(node)  # pragma: no cover - the checker let nothing else through
+
+    def temp(self, prefix: str = "_t") -> str:
+        self.temps += 1
+        return f"{prefix}{self.temps}"
+
+    def lookup(self, name: str) -> str | None:
+        for scope in reversed(self.bound):
+            if name in scope:
+                return scope[name]
+        return None
+
+    def _bound(self, node: tp.Bound) -> py.expr:
+        """A let-function's argument, computed once into a local, then its body."""
+        if self.checked.types.get(id(node.value)) == ROBOTS:
+            holder = self.robot_set(node.value)
+        else:
+            holder = self.temp()
+            self.pending.append(a.assign(holder, self.expr(node.value), self.line(node.span)))
+        self.bound.append({node.name: holder})
+        try:
+            return self.expr(node.body)
+        finally:
+            self.bound.pop()
+
+    def robot_set(self, node: tp.Node) -> str:
+        """The suffix of the `T_`/`P_` locals holding a robot set: a built-in set, a bound
+        one, a let-function giving one, or `set where condition` filtered into new locals."""
+        if isinstance(node, tp.Name):
+            held = self.lookup(node.name)
+            if held is not None:
+                return held
+            self.used_sets.add(node.name)
+            return node.name
+        if isinstance(node, tp.Call):  # a let-function that gives a set
+            expanded = self.checked.expanded[id(node)]
+            return self.robot_set(expanded)
+        if isinstance(node, tp.Bound):
+            holder = (
+                self.robot_set(node.value)
+                if self.checked.types.get(id(node.value)) == ROBOTS
+                else None
+            )
+            if holder is None:
+                holder = self.temp()
+                self.pending.append(a.assign(holder, self.expr(node.value), self.line(node.span)))
+            self.bound.append({node.name: holder})
+            try:
+                return self.robot_set(node.body)
+            finally:
+                self.bound.pop()
+        assert isinstance(node, tp.Where)
+        base = self.robot_set(node.robots)
+        self.sets += 1
+        suffix = f"w{self.sets}"
+        depth = self.loop_depth
+        pre, test = self.per_robot(node.condition)
+        keep = [
+            py.Expr(
+                value=py.Call(
+                    func=a.part(a.name(f"T_{suffix}"), "append"),
+                    args=[a.name(f"it{depth}")],
+                    keywords=[],
+                )
+            ),
+            py.Expr(
+                value=py.Call(
+                    func=a.part(a.name(f"P_{suffix}"), "append"),
+                    args=[a.name(f"it_pl{depth}")],
+                    keywords=[],
+                )
+            ),
+        ]
+        body: list[py.stmt] = [*pre, py.If(test=test, body=list(keep), orelse=[])]
+        line = self.line(node.span)
+        empty = py.List(elts=[], ctx=py.Load())
+        self.pending.extend(
+            [
+                a.assign(f"T_{suffix}", empty, line),
+                a.assign(f"P_{suffix}", py.List(elts=[], ctx=py.Load()), line),
+                a.robot_loop(base, depth, body, numbered=True),
+            ]
+        )
+        return suffix
 
     def _name(self, node: tp.Name) -> py.expr:
         name = node.name
+        held = self.lookup(name)
+        if held is not None:
+            return a.name(held)
         if name == "it":
             return a.name(f"it{self.loop_depth - 1}")
         if name in self.s.params:
             return a.const(self.s.params[name].value)
         if name in self.s.lets:
             return a.name(f"L_{name}")
+        if name not in VALUES and name in self.s.roles:
+            return a.const(self.roles.index(name))
         return self.value(name)
 
     def value(self, name: str) -> py.expr:
@@ -121,8 +223,24 @@ class ExpressionCompiler:
         if source.kind == "set":
             self.used_sets.add(name)
             return a.name(f"T_{name}")
+        if source.kind == "state":
+            return self._state_value(source.detail)
         self.used_values.add(name)
         return a.name(f"V_{name}")
+
+    def _state_value(self, detail: str) -> py.expr:
+        """A value from the robot's memory (`dsl/runtime/state.py`)."""
+        state = a.name("S")
+        if detail == "current":
+            return a.part(state, "current")
+        if detail == "role_time":
+            held = a.binop(a.part(a.name("p"), "step"), py.Sub(), a.part(state, "since"))
+            return a.binop(a.call("float", held), py.Mult(), a.const(float(self.rules.step)))
+        self.used_sets.add("opponents")
+        if detail == "marked":
+            return a.call("_marked", state, a.name("T_opponents"))
+        assert detail == "marked_player"
+        return a.call("float", a.part(state, "marked"))
 
     def _attribute(self, node: tp.Attribute) -> py.expr:
         target = self.expr(node.target)
@@ -134,7 +252,8 @@ class ExpressionCompiler:
         if node.name == "player":
             return a.call("float", player)
         self.listens = True
-        return a.call("_heard", a.name("S"), player, a.const(node.name))
+        key = CLAIM if node.name == "role" else node.name
+        return a.call("_heard", a.name("S"), player, a.const(key))
 
     def _binary(self, node: tp.Binary) -> py.expr:
         left, right = self.expr(node.left), self.expr(node.right)
@@ -164,7 +283,12 @@ class ExpressionCompiler:
     # -------------------------------------------------------------- calls
 
     def _call(self, node: tp.Call) -> py.expr:
+        expanded = self.checked.expanded.get(id(node))
+        if expanded is not None:  # a let-function: its formula, arguments bound
+            return self.expr(expanded)
         fn = FUNCTIONS[node.function]
+        if fn.memory is not None:
+            return self._memory(fn, node)
         if fn.variadic:
             return a.call(f"F_{fn.name}", *[self.expr(arg) for arg in node.args])
         bound: dict[str, tp.Node] = dict(zip((p.name for p in fn.params), node.args))
@@ -205,6 +329,50 @@ class ExpressionCompiler:
             result = a.binop(result, py.Sub(), self.value("position"))
         return result
 
+    def _memory(self, fn: Function, node: tp.Call) -> py.expr:
+        """prev / held_for / since: a slot of the robot's memory. `held_for` and `since` are
+        worked out at the top of every step (`memory_reads`); `prev` reads its slot there and
+        the step's value is kept at the end (`memory_writes`), whatever branch ran."""
+        saved_pending, saved_depth = self.pending, self.loop_depth
+        self.pending, self.loop_depth = [], 0
+        try:
+            value = self.expr(node.args[0])
+            pre = self.pending
+        finally:
+            self.pending, self.loop_depth = saved_pending, saved_depth
+        slot = len(self.memory)
+        self.memory.append((slot, fn.memory or "", pre, value, self._zero(node.args[0])))
+        return a.name(f"M{slot}")
+
+    def _zero(self, node: tp.Node) -> py.expr:
+        """What `prev` gives at the first step: 0, the zero vector, or false."""
+        kind = self.checked.types.get(id(node))
+        if kind == "boolean":
+            return a.const(False)
+        return a.const(0j if kind in (VECTOR, ROBOT) else 0.0)
+
+    def memory_reads(self) -> list[py.stmt]:
+        """The top of the step: each memory formula's value (`M<k>`), inner ones first."""
+        out: list[py.stmt] = []
+        step, dt = a.part(a.name("p"), "step"), a.const(float(self.rules.step))
+        for slot, kind, pre, value, zero in self.memory:
+            if kind == "prev":
+                read = a.call("_recall", a.name("S"), a.const(slot), zero)
+                out.append(a.assign(f"M{slot}", read, 1))
+            else:
+                call = a.call(f"_{kind}", a.name("S"), a.const(slot), value, step, dt)
+                out += [*pre, a.assign(f"M{slot}", call, 1)]
+        return out
+
+    def memory_writes(self) -> list[py.stmt]:
+        """The end of the step: what each `prev` keeps for the next."""
+        out: list[py.stmt] = []
+        for slot, kind, pre, value, _ in self.memory:
+            if kind == "prev":
+                keep = a.call("_keep", a.name("S"), a.const(slot), value)
+                out += [*pre, py.Expr(value=keep)]
+        return out
+
     def _default(self, default: object) -> py.expr:
         if default == "me":
             return a.const(0j)
@@ -225,8 +393,7 @@ class ExpressionCompiler:
         left to right. Aggregates are pure, so computing one that a short-circuit would have
         skipped changes only the time taken.
         """
-        set_name = self.checked.sets[id(bound["robots"])]
-        self.used_sets.add(set_name)
+        set_name = self.robot_set(bound["robots"])
         per_robot = next(p for p in fn.params if p.per_robot)
         depth = self.loop_depth
         if per_robot.name in bound:

@@ -12,6 +12,7 @@ import ast as py
 import sys
 from typing import Any
 
+from ..runtime.auction import CLAIM
 from ..vocabulary import VALUES
 from . import pyast as a
 from .assignment import AssignmentCompiler
@@ -32,8 +33,8 @@ class Generator(AssignmentCompiler):
             values = py.Dict(
                 keys=[a.const(n) for n in order], values=[a.name(f"L_{n}") for n in order]
             )
-            body = [statement for statements in lets for statement in statements]
-            body.append(py.Return(value=values))
+            steps = [*self.memory_reads(), *self.memory_writes(), py.Return(value=values)]
+            body = place_lets(steps, dict(zip(order, lets)), set())
             return self._module(prune(self._prologue(), body), body)
         assign = self.assignment()
         roles = list(s.roles.values())
@@ -41,20 +42,49 @@ class Generator(AssignmentCompiler):
         for i in range(len(roles) - 2, -1, -1):
             test = a.compare(a.name("ROLE"), py.Eq(), a.const(i))
             dispatch = [py.If(test=test, body=self.behaviour(roles[i]), orelse=dispatch)]
-        message: py.expr = a.const(None)
-        if s.broadcast:
-            message = py.Dict(
-                keys=[a.const(b.name) for b in s.broadcast],
-                values=[a.name(f"L_{b.name}") for b in s.broadcast],
-            )
-        record = py.Assign(
-            targets=[py.Attribute(value=a.name("S"), attr="current", ctx=py.Store())],
-            value=a.name("ROLE") if len(roles) > 1 else a.const(0),
-        )
-        ret = py.Return(value=a.tuple_of([a.name("H"), a.name("SP"), a.name("K"), message]))
+        record = self._record(len(roles) > 1)
+        ret = py.Return(value=a.tuple_of([a.name("H"), a.name("SP"), a.name("K"), a.name("MSG")]))
         placed = dict(zip(order, lets))
-        body = place_lets([*self.goals(), *assign, *dispatch, record, ret], placed, set())
+        reads, writes = self.memory_reads(), self.memory_writes()  # (formulas known by now)
+        steps = [*reads, *self.goals(), *assign, *dispatch, *record, *writes, ret]
+        body = place_lets(steps, placed, set())
         return self._module(prune(self._prologue(), body), body)
+
+    def _record(self, several_roles: bool) -> list[py.stmt]:
+        """What the robot remembers of this step, and its broadcast (`MSG`): the broadcast
+        lets, and with a moving assignment its claim (`@role`, and what the assign steps
+        broadcast of their own: distances for `closest` and `match` steps)."""
+        s = self.s
+        state = a.name("S")
+        out: list[py.stmt] = []
+        role: py.expr = a.name("ROLE") if several_roles else a.const(0)
+        if several_roles and not self.is_static():
+            changed = a.compare(role, py.NotEq(), a.part(state, "current"))
+            since = py.Attribute(value=state, attr="since", ctx=py.Store())
+            step = a.part(a.name("p"), "step")
+            out.append(
+                py.If(test=changed, body=[py.Assign(targets=[since], value=step)], orelse=[])
+            )
+        out.append(
+            py.Assign(
+                targets=[py.Attribute(value=state, attr="current", ctx=py.Store())], value=role
+            )
+        )
+        keys: list[py.expr | None] = [a.const(b.name) for b in s.broadcast]
+        values: list[py.expr] = [a.name(f"L_{b.name}") for b in s.broadcast]
+        if several_roles and not self.is_static():
+            keys.append(a.const(CLAIM))
+            values.append(role)
+            for key, value in self.sent.items():
+                keys.append(a.const(key))
+                values.append(value)
+        if not keys:
+            out.append(a.assign("MSG", a.const(None), 1))
+            return out
+        out.append(a.assign("MSG", py.Dict(keys=keys, values=values), 1))
+        sent = py.Attribute(value=state, attr="sent", ctx=py.Store())
+        out.append(py.Assign(targets=[sent], value=a.name("MSG")))
+        return out
 
     def _prologue(self) -> list[py.stmt]:
         """Fetch from the percept what the generated body uses (known once it is built)."""

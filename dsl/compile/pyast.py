@@ -36,12 +36,13 @@ def tuple_of(elements: list[py.expr]) -> py.Tuple:
     return py.Tuple(elts=elements, ctx=py.Load())
 
 
-def robot_loop(set_name: str, depth: int, body: list[py.stmt]) -> py.For:
+def robot_loop(set_name: str, depth: int, body: list[py.stmt], numbered: bool = False) -> py.For:
     """`for it<depth>, it_pl<depth> in zip(T_<set>, P_<set>): body`: each robot of a set, with
     its player number (what `it` and `it.<let>` read at that depth); `for it<depth> in T_<set>`
-    when the body never reads the number."""
+    when the body never reads the number (and `numbered` is not asked for)."""
     number = f"it_pl{depth}"
-    if not any(isinstance(n, py.Name) and n.id == number for b in body for n in py.walk(b)):
+    reads = any(isinstance(n, py.Name) and n.id == number for b in body for n in py.walk(b))
+    if not numbered and not reads:
         return py.For(target=store(f"it{depth}"), iter=name(f"T_{set_name}"), body=body, orelse=[])
     return py.For(
         target=py.Tuple(elts=[store(f"it{depth}"), store(number)], ctx=py.Store()),

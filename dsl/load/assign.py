@@ -14,10 +14,12 @@ from ..strategy import (
     ClosestStep,
     Formula,
     LowestStep,
+    MatchStep,
     OptimalStep,
     PlayerStep,
     Ref,
     RestStep,
+    step_roles,
 )
 from .fields import ASSIGN_KEYS, ASSIGN_MODES
 from .learn import read_learn
@@ -40,19 +42,48 @@ def read_assign(read: Reader, data: YamlMap) -> list[AssignStep]:
             read.report("TP002", "each assign step is one `role: {how}` pair", place)
             continue
         ((role, how),) = item.items()
-        role_ref = read.ref(str(role), item.key_place(role))
-        span = Span.at(place, len(str(role)))
-        value_place = item.value_place(role)
-        step: AssignStep | None
-        if role == "optimal":
-            step = _optimal(read, how, span, value_place)
-        elif role == "learn":
-            step = read_learn(read, how, span, value_place)
-        else:
-            step = _greedy(read, role_ref, how, span, value_place)
+        step = read_step(read, str(role), how, item.key_place(role), item.value_place(role))
         if step is not None:
             out.append(step)
     return out
+
+
+def read_step(read: Reader, role: str, how: Any, place: Place, value_place: Place):
+    """One step, `role: {how}` (or `optimal: {...}`, `learn: {...}`)."""
+    span = Span.at(place, len(role))
+    if role == "optimal":
+        return _optimal(read, how, span, value_place)
+    if role == "learn":
+        return read_learn(read, how, span, value_place)
+    return _greedy(read, read.ref(role, place), how, span, value_place)
+
+
+def edit_assign(read: Reader, data: YamlMap, inherited: tuple[AssignStep, ...]):
+    """`assign` as a mapping, in a file that extends another: each inherited step that gives
+    the role named is replaced by the step given, or taken out (`role: remove`)."""
+    edits = data["assign"]
+    assert isinstance(edits, YamlMap)
+    steps = list(inherited)
+    for role, how in edits.items():
+        place = edits.key_place(role)
+        found = [i for i, s in enumerate(steps) if role in [r.name for r in step_roles(s)]]
+        if not found:
+            read.report(
+                "TP121",
+                f"no inherited assign step gives `{role}`: there is nothing to replace",
+                place,
+                len(str(role)),
+                "write the whole `assign` list instead, or name a role a base file assigns",
+            )
+            continue
+        if how == "remove":
+            steps = [s for i, s in enumerate(steps) if i not in found]
+            continue
+        step = read_step(read, str(role), how, place, edits.value_place(role))
+        if step is not None:
+            steps[found[0]] = step
+            steps = [s for i, s in enumerate(steps) if i not in found[1:]]
+    return tuple(steps)
 
 
 def _greedy(read: Reader, role: Ref, how: Any, span: Span, value_place: Place) -> AssignStep | None:
@@ -60,7 +91,8 @@ def _greedy(read: Reader, role: Ref, how: Any, span: Span, value_place: Place) -
     if not isinstance(how, YamlMap):
         read.report(
             "TP002",
-            f"assign step for `{role.name}` needs {{player|players|closest|lowest|rest: ...}}",
+            f"assign step for `{role.name}` needs "
+            "{player|players|closest|lowest|match|rest: ...}",
             value_place,
         )
         return None
@@ -91,6 +123,12 @@ def _greedy(read: Reader, role: Ref, how: Any, span: Span, value_place: Place) -
             read.report("TP002", "write `rest: true`", how.value_place("rest"))
             return None
         step = RestStep(role, span)
+    elif mode == "match":
+        targets = read.formula(how, "match", "`match`")
+        if targets is None:
+            return None
+        at = read.formula(how, "at", "`at`") if "at" in how else None
+        step = MatchStep(role, targets, span, at)
     elif mode == "lowest":
         if not (isinstance(how["lowest"], str) and how["lowest"].isidentifier()):
             read.report(
@@ -112,10 +150,11 @@ def _options(read: Reader, how: YamlMap, mode: str, step: AssignStep) -> None:
     """Report the options a step of this kind cannot take."""
     ranked = ("closest", "lowest")
     for key, kinds in (
-        ("count", ranked),
+        ("count", (*ranked, "match")),
         ("below", ranked),
-        ("hysteresis", ranked),
+        ("hysteresis", (*ranked, "match")),
         ("fallback", ("lowest",)),
+        ("at", ("match",)),
     ):
         if key in how and mode not in kinds:
             read.report(
@@ -127,7 +166,7 @@ def _options(read: Reader, how: YamlMap, mode: str, step: AssignStep) -> None:
 
 
 def _with_options(read: Reader, how: YamlMap, mode: str, step: AssignStep) -> AssignStep:
-    if not isinstance(step, ClosestStep | LowestStep):
+    if not isinstance(step, ClosestStep | LowestStep | MatchStep):
         return step
     count = None
     if "count" in how:
@@ -141,6 +180,8 @@ def _with_options(read: Reader, how: YamlMap, mode: str, step: AssignStep) -> As
     hysteresis: Formula | None = None
     if "hysteresis" in how:
         hysteresis = read.formula(how, "hysteresis", "`hysteresis`")
+    if isinstance(step, MatchStep):
+        return MatchStep(step.role, step.targets, step.span, step.at, count, hysteresis)
     if isinstance(step, ClosestStep):
         return ClosestStep(step.role, step.point, step.span, count, below, hysteresis)
     fallback = read.formula(how, "fallback", "`fallback`") if "fallback" in how else None
@@ -158,7 +199,10 @@ def _optimal(read: Reader, how: Any, span: Span, value_place: Place) -> OptimalS
         )
         return None
     pairs = []
+    hysteresis = read.formula(how, "hysteresis", "`hysteresis`") if "hysteresis" in how else None
     for role, cost in how.items():
+        if role == "hysteresis":
+            continue
         if not isinstance(cost, str) or not cost.isidentifier():
             read.report(
                 "TP002",
@@ -169,4 +213,4 @@ def _optimal(read: Reader, how: Any, span: Span, value_place: Place) -> OptimalS
         pairs.append(
             (read.ref(str(role), how.key_place(role)), read.ref(cost, how.value_place(role)))
         )
-    return OptimalStep(tuple(pairs), span)
+    return OptimalStep(tuple(pairs), span, hysteresis)

@@ -3,22 +3,31 @@ move/heading, use, select or table, with speed, kick and doc."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from teamplay.util.errors import Place
 from teamplay.util.yamlsource import YamlList, YamlMap
 
+from .. import ast
 from ..ast import Span
-from ..strategy import Action, Behaviour, Case, Formula, Idle, Move, Select, Steer, Table, Use
+from ..strategy import Action, Behaviour, Case, Formula, Idle, Move, Ref, Select, Steer, Table, Use
 from .fields import BEHAVIOUR_KEYS
 from .reader import Reader, place_in
 
 
 def read_behaviours(read: Reader, data: YamlMap, section: str) -> dict[str, Behaviour]:
+    """A section of behaviours (or of roles); a behaviour may take parameters, `hold(zone)`,
+    that each `use` gives (`use: hold(north_zone)`); a role may not."""
     out = {}
-    for name, value, place, _ in read.entries(data, section):
-        behaviour = read_behaviour(read, name, value, place, data[section], name)
+    container = data[section]
+    for name, params, key, value, place, _ in read.signed_entries(
+        data, section, section != "roles"
+    ):
+        behaviour = read_behaviour(read, name, value, place, container, key)
         if behaviour is not None:
+            if params:
+                behaviour = replace(behaviour, params=params)
             out[name] = behaviour
     return out
 
@@ -82,8 +91,35 @@ def _use(read: Reader, value: YamlMap) -> Use | None:
     if "use" not in value:
         return None
     if isinstance(value["use"], str):
-        return Use(read.ref(value["use"], value.value_place("use")))
-    read.report("TP002", "`use` takes a behaviour name", value.value_place("use"))
+        return _used(read, value, "use")
+    read.report(
+        "TP002",
+        "`use` takes a behaviour name, or a call such as hold(zone)",
+        value.value_place("use"),
+    )
+    return None
+
+
+def _used(read: Reader, container: YamlMap | YamlList, key: Any) -> Use | None:
+    """`name` or `name(arguments)`: the behaviour to run and its arguments."""
+    text = container[key]
+    place = place_in(container, key)
+    if text.isidentifier():
+        return Use(read.ref(text, place))
+    formula = read.formula(container, key, "`use`")
+    if formula is None or isinstance(formula.node, ast.Invalid):
+        return None
+    node = formula.node
+    if isinstance(node, ast.Name):
+        return Use(Ref(node.name, node.span))
+    if isinstance(node, ast.Call) and not node.keywords:
+        args = tuple(Formula(ast.unparse(a), a, a.span) for a in node.args)
+        return Use(Ref(node.function, node.function_span), args)
+    read.report(
+        "TP002",
+        "`use` takes a behaviour name, or a call such as hold(zone) with positional arguments",
+        place,
+    )
     return None
 
 
@@ -135,6 +171,7 @@ def _table(read: Reader, value: YamlMap) -> Table | None:
             "TP002", "`actions` takes a list of behaviour names", table.value_place("actions")
         )
         return None
-    if state is None:
+    used = [_used(read, actions, i) for i in range(len(actions))]
+    if state is None or any(u is None for u in used):
         return None
-    return Table(state, tuple(read.ref(a, actions.item_place(i)) for i, a in enumerate(actions)))
+    return Table(state, tuple(u for u in used if u is not None))

@@ -13,7 +13,10 @@ TOP_LEVEL = {
     "memory": "seconds a teammate's broadcast is trusted after it stops arriving",
     "behaviours": "named behaviours that roles can `use`",
     "roles": "the roles; each is a behaviour",
-    "assign": "the ordered steps that give each robot a role",
+    "assign": "the ordered steps that give each robot a role (extending: a mapping of the "
+    "inherited steps to replace, by role, or to `remove`)",
+    "remove": "names this file takes away from what it extends: roles (and their assign "
+    "steps), behaviours, lets, let-functions, params",
 }
 BEHAVIOUR_KEYS = {
     "doc": "what the behaviour does",
@@ -25,8 +28,8 @@ BEHAVIOUR_KEYS = {
     "select": "a list of cases {when, ...}; the first whose `when` holds runs",
     "table": "{state: formula, actions: [behaviour, ...]}: the action at index state",
 }
-ASSIGN_MODES = ("player", "players", "closest", "lowest", "rest")
-ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below", "hysteresis", "fallback"}
+ASSIGN_MODES = ("player", "players", "closest", "lowest", "rest", "match")
+ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below", "hysteresis", "fallback", "at"}
 PARAM_KEYS = {"value", "range", "unit", "doc"}
 LEARN_KEYS = {
     "actions": "the roles the learner chooses between (its actions)",
@@ -48,4 +51,4 @@ REWARD_KEYS = {
     "goal_against": "reward when they score (default -1)",
     "shaping": "a formula added to the reward at every decision (default none)",
 }
-UNITS = ("m", "s", "rad")
+UNITS = ("m", "s", "rad", "m/s", "rad/s")

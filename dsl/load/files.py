@@ -6,10 +6,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from teamplay.util.errors import Place, SourceError
+from teamplay.util.names import closest_name, did_you_mean
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text
 
-from ..strategy import AssignStep, Behaviour, Let, Param, Ref, Strategy
-from .assign import read_assign
+from ..ast import Span
+from ..strategy import AssignStep, Behaviour, Let, LetFunction, Param, Ref, Strategy, step_roles
+from .assign import edit_assign, read_assign
 from .behaviours import read_behaviours
 from .fields import TOP_LEVEL
 from .reader import Reader
@@ -25,13 +27,16 @@ class Draft:
     description: str = ""
     params: dict[str, Param] = field(default_factory=dict)
     lets: dict[str, Let] = field(default_factory=dict)
+    functions: dict[str, LetFunction] = field(default_factory=dict)
     broadcast: tuple[Ref, ...] = ()
     memory: float = 0.5
     behaviours: dict[str, Behaviour] = field(default_factory=dict)
     roles: dict[str, Behaviour] = field(default_factory=dict)
     assign: tuple[AssignStep, ...] = ()
+    assign_span: Span | None = None  # the `assign` key of the file whose steps these are
     files: list[str] = field(default_factory=list)
     is_base: bool = False
+    misspelt: dict[str, frozenset[str]] = field(default_factory=dict)
 
     def freeze(self, sources: dict[str, str]) -> Strategy:
         return Strategy(
@@ -40,14 +45,17 @@ class Draft:
             description=self.description,
             params=self.params,
             lets=self.lets,
+            functions=self.functions,
             broadcast=self.broadcast,
             memory=self.memory,
             behaviours=self.behaviours,
             roles=self.roles,
             assign=self.assign,
+            assign_span=self.assign_span,
             sources=sources,
             files=tuple(self.files),
             is_base=self.is_base,
+            misspelt=self.misspelt,
         )
 
 
@@ -78,7 +86,8 @@ class Loader(Reader):
                     len(path.name),
                 )
             else:
-                self.report("TP001", exc.message, exc.place or Place(name))
+                hint = getattr(exc, "hint", None)
+                self.report("TP001", exc.message, exc.place or Place(name), hint=hint)
             return None
         if data is None:
             self.report("TP001", "empty file: a strategy file needs at least `team:`", Place(name))
@@ -119,6 +128,12 @@ class Loader(Reader):
         """This file's sections over what its bases gave: same names replaced; `broadcast` and
         `assign` replaced when given; a let that is replaced moves after its inputs."""
         self.unknown_keys(data, TOP_LEVEL, "unknown section `{}`", "a strategy file")
+        for key in data:
+            meant = closest_name(key, TOP_LEVEL) if key not in TOP_LEVEL else None
+            if meant is not None and meant not in data:
+                value = data[key]
+                names = value.keys() if isinstance(value, YamlMap) else ()
+                draft.misspelt[meant] = frozenset(str(n).partition("(")[0] for n in names)
         if "team" in data:
             if isinstance(data["team"], str) and data["team"].strip():
                 draft.team = data["team"].strip()
@@ -126,6 +141,8 @@ class Loader(Reader):
                 self.report("TP002", "`team` must be the team's name", data.value_place("team"))
         elif is_root and not draft.team:
             draft.is_base = True
+        if "remove" in data:
+            self.remove(data, draft)
         if isinstance(data.get("description"), str):
             draft.description = data["description"]
         if "params" in data:
@@ -133,7 +150,11 @@ class Loader(Reader):
         if "let" in data:
             for let in read_lets(self, data):
                 draft.lets.pop(let.name, None)  # an override moves to the end: after its inputs
-                draft.lets[let.name] = let
+                draft.functions.pop(let.name, None)
+                if isinstance(let, LetFunction):
+                    draft.functions[let.name] = let
+                else:
+                    draft.lets[let.name] = let
         if "broadcast" in data:
             broadcast = read_broadcast(self, data)
             if broadcast is not None:
@@ -147,4 +168,38 @@ class Loader(Reader):
         if "roles" in data:
             draft.roles.update(read_behaviours(self, data, "roles"))
         if "assign" in data:
-            draft.assign = tuple(read_assign(self, data))
+            place = data.key_place("assign")
+            if isinstance(data["assign"], YamlMap) and draft.assign:
+                draft.assign = edit_assign(self, data, draft.assign)
+            else:
+                draft.assign = tuple(read_assign(self, data))
+            draft.assign_span = Span.at(place, len("assign"))
+
+    def remove(self, data: YamlMap, draft: Draft) -> None:
+        """`remove: [name, ...]`: take inherited roles (with the assign steps that give them),
+        behaviours, lets, let-functions and params away before this file's own sections."""
+        names = data["remove"]
+        if not (isinstance(names, YamlList) and all(isinstance(n, str) for n in names)):
+            self.report("TP002", "`remove` takes a list of names", data.value_place("remove"))
+            return
+        for index, name in enumerate(names):
+            found = False
+            for section in (draft.roles, draft.behaviours, draft.lets, draft.functions):
+                if name in section:
+                    del section[name]
+                    found = True
+            if name in draft.params:
+                del draft.params[name]
+                found = True
+            given = [s for s in draft.assign if name in [r.name for r in step_roles(s)]]
+            if given:
+                draft.assign = tuple(s for s in draft.assign if s not in given)
+            if not found:
+                known = [*draft.roles, *draft.behaviours, *draft.lets, *draft.functions]
+                self.report(
+                    "TP121",
+                    f"`remove` names `{name}`, which no file this one extends defines",
+                    names.item_place(index),
+                    len(name),
+                    did_you_mean(name, [*known, *draft.params]),
+                )

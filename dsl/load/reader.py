@@ -4,6 +4,7 @@ saying what is wrong with an unknown key."""
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Collection, Iterator
 from typing import Any
 
@@ -21,6 +22,20 @@ FLOW_HINT = (
     "inside `{...}` a comma ends the value: quote text or formulas that have commas "
     '(move: "min(a, b)"), or write the mapping as an indented block'
 )
+
+
+_NAME = r"[A-Za-z_]\w*"
+_SIGNATURE = re.compile(rf"^\s*({_NAME})\s*\(\s*({_NAME}(?:\s*,\s*{_NAME})*)\s*\)\s*$")
+# a plain name or a signed one, for the JSON Schema
+SIGNED_PATTERN = rf"^\s*{_NAME}\s*(\(\s*{_NAME}(\s*,\s*{_NAME})*\s*\))?\s*$"
+
+
+def signature(key: str) -> tuple[str, tuple[str, ...]] | None:
+    """`name(a, b)` as (name, (a, b)); None for anything else."""
+    found = _SIGNATURE.match(key)
+    if found is None or found.group(1).startswith("__"):
+        return None
+    return found.group(1), tuple(p.strip() for p in found.group(2).split(","))
 
 
 def is_number(value: object) -> bool:
@@ -77,6 +92,15 @@ class Reader:
 
     def entries(self, data: YamlMap, section: str) -> Iterator[tuple[str, Any, Place, Place]]:
         """(name, value, name's place, value's place) of each entry of a named section."""
+        for name, _params, _key, item, place, vplace in self.signed_entries(data, section, False):
+            yield name, item, place, vplace
+
+    def signed_entries(
+        self, data: YamlMap, section: str, with_params: bool = True
+    ) -> Iterator[tuple[str, tuple[str, ...] | None, str, Any, Place, Place]]:
+        """(name, parameters, key as written, value, name's place, value's place) of each entry
+        of a section whose names may take parameters, `name(a, b)` (parameters None: a plain
+        name)."""
         value = data[section]
         if not isinstance(value, YamlMap):
             self.report(
@@ -85,17 +109,26 @@ class Reader:
                 data.value_place(section),
             )
             return
-        for name, item in value.items():
-            place = value.key_place(name)
-            if not isinstance(name, str) or not name.isidentifier() or name.startswith("__"):
+        for key, item in value.items():
+            place = value.key_place(key)
+            signed = signature(key) if with_params and isinstance(key, str) else None
+            if signed is not None:
+                name, params = signed
+                if len(set(params)) != len(params):
+                    self.report("TP002", f"`{name}` names a parameter twice", place)
+                    continue
+                yield name, params, key, item, place, value.value_place(key)
+                continue
+            if not isinstance(key, str) or not key.isidentifier() or key.startswith("__"):
+                shape = " or name(a, b) with parameters" if with_params else ""
                 self.report(
                     "TP002",
-                    f"{section} name {name!r} must be a plain name "
-                    "(letters, digits, _; not starting with a digit)",
+                    f"{section} name {key!r} must be a plain name "
+                    f"(letters, digits, _; not starting with a digit){shape}",
                     place,
                 )
                 continue
-            yield name, item, place, value.value_place(name)
+            yield key, None, key, item, place, value.value_place(key)
 
     def formula(self, container: YamlMap | YamlList, key: Any, what: str) -> Formula | None:
         """The formula at `key`: text, or a number or boolean written bare."""

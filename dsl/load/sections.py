@@ -8,7 +8,7 @@ from teamplay.util.errors import Place
 from teamplay.util.yamlsource import YamlList, YamlMap
 
 from ..ast import Span
-from ..strategy import Let, Param, Ref
+from ..strategy import Let, LetFunction, Param, Ref
 from .fields import PARAM_KEYS, UNITS
 from .reader import Reader, is_number
 
@@ -64,12 +64,19 @@ def _param(read: Reader, name: str, value: Any, place: Place, vplace: Place) -> 
     return Param(name, float(number), span, bounds, unit, str(value.get("doc", "")))
 
 
-def read_lets(read: Reader, data: YamlMap) -> list[Let]:
-    out = []
-    for name, _value, place, _ in read.entries(data, "let"):
-        formula = read.formula(data["let"], name, f"let `{name}`")
-        if formula is not None:
-            out.append(Let(name, formula, Span.at(place, len(name))))
+def read_lets(read: Reader, data: YamlMap) -> list[Let | LetFunction]:
+    """The lets, in order: plain ones, and let-functions `name(a, b): formula`."""
+    out: list[Let | LetFunction] = []
+    section = data["let"]
+    for name, params, key, _value, place, _ in read.signed_entries(data, "let"):
+        formula = read.formula(section, key, f"let `{name}`")
+        if formula is None:
+            continue
+        span = Span.at(place, len(name))
+        if params is None:
+            out.append(Let(name, formula, span))
+        else:
+            out.append(LetFunction(name, params, formula, span))
     return out
 
 

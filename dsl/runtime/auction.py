@@ -30,8 +30,11 @@ class PlanStep(NamedTuple):
 
     kind "players" gives `role` to the player numbers in `players`; "rest" to everyone left;
     "keys" to the `winners` free robots with the lowest keys below `below`, each key the robot's
-    value of the broadcast let `heard`, or (`heard` None) its sensed distance to the step's
-    point; "optimal" gives `roles` together, each ranked by a broadcast cost let in `costs`.
+    value of the broadcast `heard` (a let, or a `closest` step's own distance), or (`heard`
+    None) its sensed distance to the step's point; "optimal" gives `roles` together, each
+    ranked by a broadcast cost let in `costs`; "match" gives `role` to up to `winners` robots,
+    each matched to a distinct robot of a set, by the least total of the distances each robot
+    broadcast (`heard`) to each target's point.
     """
 
     kind: str
@@ -60,6 +63,43 @@ def _listen(state: RobotState, percept: Any, inbox: dict) -> None:
     heard = state.heard
     for player, message in inbox.items():
         heard[player] = (step, message)
+
+
+CLAIM = "@role"  # the key of a robot's broadcast that says which role it gave itself
+MARK = "@mark"  # and, given by a `match` step, which robot it was matched to
+
+
+def _claims(state: RobotState, me: int, mates, steps) -> dict:
+    """What the team claims, as this robot heard it: for each `(step index, role)` of `steps`,
+    the robots that gave themselves that role at their last step (my own last role, and each
+    teammate's `@role` as last heard within `memory`), in player order; for a "match" step the
+    (robot, its target) pairs. This is whom a step's hysteresis favours (`memory` of `_assign`),
+    so every robot that heard the same claims favours the same holders."""
+    claim = {me: (state.current, state.marked)}
+    now, memory_steps = state.step, state.memory_steps
+    heard = state.heard
+    for q in mates:
+        entry = heard.get(q)
+        if entry is not None and now - entry[0] <= memory_steps:
+            message = entry[1]
+            role = message.get(CLAIM) if type(message) is dict else None
+            if role is not None:
+                claim[q] = (role, message.get(MARK, -1))
+    out: dict = {}
+    for index, role, kind in steps:
+        if kind == "match":
+            out[index] = tuple(sorted((q, m) for q, (r, m) in claim.items() if r == role))
+        elif kind == "optimal":
+            out[index] = tuple(sorted((q, r) for q, (r, _) in claim.items() if r in role))
+        else:
+            out[index] = tuple(sorted(q for q, (r, _) in claim.items() if r == role))
+    return out
+
+
+def _holders(claimed, free, count: int) -> tuple:
+    """The claimers a step's hysteresis favours: the `count` lowest-numbered free ones (two
+    robots claiming one role are resolved the same way by every robot that heard both)."""
+    return tuple(q for q in claimed if q in free)[:count]
 
 
 def _keys(heard: str | None, key: Any, mates, state, robots) -> list:
@@ -145,10 +185,12 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
     Each step works over the robots not yet assigned (see `PlanStep`); a robot whose key is
     unknown (inf: unheard, perhaps failed) cannot win, and when no free teammate's key is known
     a step with a fallback ranks by sensed distance to the fallback point instead. Ties go to
-    the lower player number. `memory` keeps each keys step's winners, whose keys get the step's
-    margin off next time (hysteresis). A robot that no step assigns takes the last step's role.
-    `why`, a list, receives what each ranked step decided (`_why_keys`, and for an "optimal"
-    step [step, [[role, player], ...], my costs in thousandths]): the decision trace.
+    the lower player number. `memory` holds, per step, the robots that claimed its role last
+    step (`_claims`): the lowest-numbered free ones get the step's margin off (hysteresis). A
+    robot that no step assigns takes the last step's role. A "match" step sets `state.marked`
+    (the player matched to me, or -1). `why`, a list, receives what each ranked step decided
+    (`_why_keys`; for an "optimal" step [step, [[role, player], ...], my costs in thousandths];
+    for a "match" step [step, [[player, target], ...], my distances]): the decision trace.
     """
     everyone = (me, *mates)
     context = (me, mates, everyone, state, robots)
@@ -166,7 +208,9 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
                 _keys(name, mine_value, mates, state, robots)
                 for name, mine_value in zip(step.costs, key)
             ]
-            chosen = _optimal(step.roles, costs, everyone, free)
+            claimed = memory.get(index, ()) if memory is not None and margin else ()
+            held = _held_pairs(claimed, free)
+            chosen = _optimal(step.roles, costs, everyone, free, held, margin)
             if why is not None:
                 given = [[chosen[q], q] for q in sorted(chosen)]
                 why.append([index, given, [milli(c[0]) for c in costs]])
@@ -176,6 +220,16 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
             last = step.roles[-1]
             continue
         last = step.role
+        if step.kind == "match":
+            winners, marks = _match(step, key, margin, fallback, context, free, memory, index)
+            if why is not None:
+                why.append([index, [[q, marks[q]] for q in winners], [milli(k) for k in key]])
+            if me in winners and mine is None:
+                mine = step.role
+                if state is not None:
+                    state.marked = marks[me]
+            free.difference_update(winners)
+            continue
         if step.kind == "rest":  # everyone left
             if mine is None and me in free:
                 mine = step.role
@@ -184,7 +238,9 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
         if step.kind == "players":
             winners = tuple(filter(free.__contains__, step.players))
         else:
-            previous = memory.get(index, ()) if memory is not None and margin else ()
+            previous = ()
+            if memory is not None and margin:
+                previous = _holders(memory.get(index, ()), free, step.winners)
             winners, keys, sensed = _ranked(
                 step, key, below, margin, fallback, context, free, previous
             )
@@ -192,16 +248,25 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
                 why.append(
                     _why_keys(index, winners, keys, everyone, free, below, previous, margin, sensed)
                 )
-            if memory is not None:
-                memory[index] = winners
         if me in winners and mine is None:
             mine = step.role
         free.difference_update(winners)
     return last if mine is None else mine
 
 
-def _optimal(roles, costs, everyone, free):
-    """The injective roles-to-robots assignment of least total cost (the paper's team profit)."""
+def _held_pairs(claimed, free) -> set:
+    """The (robot, role) pairs an "optimal" step's hysteresis favours: for each role, its
+    lowest-numbered free claimer."""
+    taken: dict[int, int] = {}
+    for q, role in claimed:
+        if q in free and role not in taken:
+            taken[role] = q
+    return {(q, role) for role, q in taken.items()}
+
+
+def _optimal(roles, costs, everyone, free, held=(), margin=0.0):
+    """The injective roles-to-robots assignment of least total cost (the paper's team profit);
+    the `held` (robot, role) pairs cost `margin` less."""
     position = {q: i for i, q in enumerate(everyone)}
     robots = sorted(free)
     size = min(len(roles), len(robots))
@@ -211,10 +276,50 @@ def _optimal(roles, costs, everyone, free):
         total = 0.0
         for r, q in enumerate(chosen):
             cost = costs[r][position[q]]
-            total += cost if cost < BIG else BIG
+            cost = cost if cost < BIG else BIG
+            if (q, roles[r]) in held:
+                cost -= margin
+            total += cost
         if total < best_cost:
             best, best_cost = chosen, total
     return {q: roles[r] for r, q in enumerate(best)}
+
+
+def _match(step: PlanStep, row, margin, points, context, free, memory, index):
+    """A "match" step: up to `step.winners` free robots, each matched to a distinct target,
+    for the least total distance. `row` is my distance to each target's point (inf: not a
+    target), as I broadcast it under `step.heard`; a teammate's row is its broadcast one, or,
+    unheard, its distances to `points` as I sense them. Claimed pairs cost `margin` less.
+    Returns the winners (in player order) and each one's target (a player number)."""
+    me, mates, everyone, state, robots = context
+    rows = {me: row}
+    for q, where in zip(mates, robots):
+        heard = _heard(state, q, step.heard) if state is not None and step.heard else INF
+        if type(heard) is tuple:
+            rows[q] = heard
+        else:
+            rows[q] = tuple(INF if p is None else abs(p - where) for p in points)
+    targets = [t for t in range(len(row)) if any(rows[q][t] < INF for q in free if q in rows)]
+    claimed = set(memory.get(index, ())) if memory is not None and margin else set()
+    held = {(q, t) for q, t in claimed if q in free}
+    robots_free = sorted(q for q in free if q in rows)
+    size = min(step.winners, len(robots_free), len(targets))
+    best: tuple = ()
+    best_pairs: tuple = ()
+    best_cost = INF
+    for chosen in itertools.combinations(robots_free, size):
+        for aimed in itertools.permutations(targets, size):
+            total = 0.0
+            for q, t in zip(chosen, aimed):
+                cost = rows[q][t]
+                if cost >= INF:
+                    break
+                total += cost - margin if (q, t) in held else cost
+            else:
+                if total < best_cost:
+                    best, best_pairs, best_cost = chosen, aimed, total
+    marks = dict(zip(best, best_pairs))
+    return best, marks
 
 
 def static_values(plan: Plan) -> tuple:
@@ -222,6 +327,7 @@ def static_values(plan: Plan) -> tuple:
     return (None, INF, 0.0, None) * len(plan)
 
 
+claims = native("claims", _claims)
 heard = native("heard", _heard)
 listen = native("listen", _listen)
 assign = native("assign", _assign)

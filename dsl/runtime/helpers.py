@@ -8,3 +8,43 @@ def clamp_index(value: float, top: int) -> int:
     if value != value:
         return 0
     return 0 if value < 0 else top if value >= top else int(value)
+
+
+def recall(state, slot: int, first):
+    """`prev(value)`, read at the top of a step: the value kept at the last step (`first`, the
+    type's zero, at the first step)."""
+    kept = state.slots[slot]
+    return first if kept is None else kept[0]
+
+
+def keep(state, slot: int, value) -> None:
+    """`prev(value)`, at the end of a step: this step's value, for the next."""
+    state.slots[slot] = (value,)
+
+
+def held_for(state, slot: int, condition, step: int, dt: float) -> float:
+    """`held_for(condition)`: seconds it has held without a break (0 when false)."""
+    slots = state.slots
+    if not condition:
+        slots[slot] = None
+        return 0.0
+    start = slots[slot]
+    if start is None:
+        slots[slot] = start = step
+    return (step - start) * dt
+
+
+def since(state, slot: int, condition, step: int, dt: float) -> float:
+    """`since(condition)`: seconds since it last held (0 while it holds, inf if never)."""
+    slots = state.slots
+    if condition:
+        slots[slot] = step
+        return 0.0
+    last = slots[slot]
+    return float("inf") if last is None else (step - last) * dt
+
+
+def marked(state, opponents) -> complex:
+    """`marked`: the vector to the opponent a `match` step matched me to (0j: none)."""
+    index = state.marked
+    return opponents[index] if 0 <= index < len(opponents) else 0j

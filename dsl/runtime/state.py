@@ -15,6 +15,10 @@ class RobotState:
         "role",
         "winners",
         "current",
+        "marked",
+        "sent",
+        "since",
+        "slots",
         "learn",
         "why",
         "branch",
@@ -25,8 +29,13 @@ class RobotState:
         self.step = 0
         self.memory_steps = memory_steps
         self.role = role  # the role, when the assignment is fixed by player number
-        self.winners: dict[int, tuple[int, ...]] = {}  # each assign step's last winners
+        # each ranked assign step's claimers, as heard this step (runtime/auction._claims)
+        self.winners: dict[int, tuple] = {}
         self.current = role  # the role chosen at the last step
+        self.marked = -1  # the robot a `match` step matched me to at the last step
+        self.sent: dict = {}  # what I broadcast at the last step (the team heard it)
+        self.since = 0  # the step at which I took my current role
+        self.slots: list[Any] = []  # memory formulas' values: prev, held_for, since
         self.learn: Any = None  # a `learn` step: this robot's RobotLearner
         # traced only: what each ranked assign step decided, and where the command came from
         self.why: list[tuple] = []

@@ -22,11 +22,13 @@ from teamplay.learn.tiles import Feature
 from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntimeError
 
 from ..check import Checked
+from ..check.learn import model_misfit, state_features
 from ..compile import Compiled, compile_step, source
 from ..strategy import (
     ClosestStep,
     LearnStep,
     LowestStep,
+    MatchStep,
     OptimalStep,
     step_kind,
     step_roles,
@@ -67,6 +69,7 @@ class CompiledController:
         self._fn = compiled.step
         self._lines = compiled.lines
         self._state = RobotState(memory_steps, role)
+        self._state.slots = [None] * compiled.slots
         self._attack = attack
         self._roles = roles
         self._traced = traced
@@ -148,17 +151,7 @@ class CompiledTeam:
 
     def features(self, rules: Rules) -> list[Feature]:
         """The state vector's features, `each` entries expanded for this team size."""
-        sizes = {
-            "teammates": rules.team_size - 1,
-            "opponents": rules.team_size,
-            "others": 2 * rules.team_size - 1,
-        }
-        out = []
-        for feature in self._learn().state:
-            low, high = feature.range or (0.0, 1.0)
-            copies = 1 if feature.each is None else sizes[feature.each.name]
-            out += [Feature(low, high, feature.tiles)] * copies
-        return out
+        return state_features(self._learn(), rules.team_size)
 
     def settings(self) -> Settings:
         return Settings(**self._learn().settings())  # type: ignore[arg-type]
@@ -170,15 +163,8 @@ class CompiledTeam:
 
     def misfit(self, learner: QLambda, rules: Rules) -> str | None:
         """Why a learner does not fit this team's `learn` step under `rules` (None if it does)."""
-        actions = len(self._learn().actions)
-        features = tuple(self.features(rules))
-        if learner.actions == actions and learner.features == features:
-            return None
-        return (
-            f"this model was trained for another state or action set than the `learn` step of "
-            f"{self.path} ({learner.actions} actions and {len(learner.features)} state values, "
-            f"where the step has {actions} and {len(features)})"
-        )
+        problem = model_misfit(self._learn(), learner, rules.team_size)
+        return None if problem is None else f"this model does not fit {self.path}: {problem}"
 
     def _learner_for(self, rules: Rules) -> QLambda:
         if self.learner is None:
@@ -228,6 +214,10 @@ class CompiledTeam:
                 entry["by"] = f"dist({step.point.text})"
             elif isinstance(step, OptimalStep):
                 entry["by"] = [cost.name for _, cost in step.roles]
+            elif isinstance(step, MatchStep):
+                entry["count"] = step.count or rules.team_size
+                entry["by"] = f"dist({step.at.text if step.at else 'it'})"
+                entry["to"] = step.targets.text
             steps.append(entry)
         branches = [
             [b.path, shown(b.file), b.line] for b in self.compiled(rules, trace=True).branches
@@ -291,17 +281,20 @@ class CompiledTeam:
         return source(self.checked, rules or Rules())
 
 
-def let_function(team: CompiledTeam, rules: Rules | None = None, side: str = "west"):
-    """`values(percept, inbox=None) -> {let: value}`: every let of the team for one percept.
+def let_function(team: CompiledTeam, rules: Rules | None = None, side: str | None = None):
+    """`values(percept, inbox=None) -> {let: value}`: every let of the team for one percept,
+    from the side the percept says (`side` overrides it).
 
     For testing formulas (a user's pytest, the equivalence tests); vectors come back as complex.
     """
     rules = rules or Rules()
-    fn = compile_step(team.checked, rules, team.path, lets_only=True).step
+    compiled = compile_step(team.checked, rules, team.path, lets_only=True)
+    fn = compiled.step
     state = RobotState(round(team.checked.strategy.memory / rules.step))
-    attack = 1.0 if side == "west" else -1.0
+    state.slots = [None] * compiled.slots
 
     def values(percept, inbox=None):
+        attack = 1.0 if (side or percept.side) == "west" else -1.0
         return fn(percept, inbox or {}, state, attack)
 
     return values

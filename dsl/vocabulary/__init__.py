@@ -7,12 +7,21 @@ fields), `costs` (the paper's cost terms) and `aggregates`. At run time a vector
 `complex` (x + y·j): egocentric, in the field's global orientation, in metres.
 
 Types: `number`, `vector`, `boolean`, `robots` (a set: teammates or opponents), `robot` (one robot
-of a set, inside an aggregate; usable wherever a vector is). Units: `m`, `s`, `rad`, or none.
+of a set, inside an aggregate; usable wherever a vector is), `role` (one of the team's roles).
+Units: `m`, `s`, `rad`, their quotients (`m/s`, `rad/s`) and products, or none.
 """
 
 from __future__ import annotations
 
-from . import aggregates, costs, geometry, numbers, schemas, values  # noqa: F401  (registers)
+from . import (  # noqa: F401  (registers)
+    aggregates,
+    costs,
+    geometry,
+    memory,
+    numbers,
+    schemas,
+    values,
+)
 from .inline import HELPERS
 from .numbers import INF, OPERATORS
 from .registry import (
@@ -21,6 +30,7 @@ from .registry import (
     NUMBER,
     ROBOT,
     ROBOTS,
+    ROLE,
     TYPES,
     VALUES,
     VECTOR,
@@ -39,6 +49,7 @@ __all__ = [
     "OPERATORS",
     "ROBOT",
     "ROBOTS",
+    "ROLE",
     "SUBJECTS",
     "TYPES",
     "VALUES",
@@ -58,6 +69,7 @@ SUBJECTS = (
     "Motor schemas and fields",
     "The paper's cost terms",
     "Aggregates over robot sets",
+    "Roles and memory",
 )
 
 

@@ -72,12 +72,16 @@ def _inline_behind(t: str, point: py.expr, target: py.expr, distance: py.expr) -
 
 
 def _spot(x: float, y: float, attack: float) -> complex:
-    return complex(attack * x, y)
+    return complex(attack * x, attack * y)
 
 
 def _inline_spot(t: str, x: py.expr, y: py.expr, attack: py.expr) -> py.expr:
-    """`complex(attack * x, y)`."""
-    return call("complex", binop(attack, py.Mult(), x), y)
+    """`complex(attack * x, attack * y)`."""
+    return call("complex", binop(attack, py.Mult(), x), binop(attack, py.Mult(), y))
+
+
+def _spot_of(point: complex, attack: float) -> complex:
+    return complex(attack * point.real, attack * point.imag)
 
 
 def _field_point(point: complex) -> complex:
@@ -163,12 +167,23 @@ function(
     [p("x", N), p("y", N)],
     V,
     "m",
-    "Vector to the field point (x, y) written as if attacking east; x is mirrored for the "
-    "team attacking west, so one formula serves both sides.",
+    "Vector to the field point (x, y) written as if my team attacked east: for the team "
+    "attacking west the field is turned 180° (x and y both change sign), as for `cell` and "
+    "`spot_of`, so one file plays the same from either end.",
     _spot,
     needs=("value:attack",),
     frame="field",
     inline=_inline_spot,
+)
+function(
+    "spot_of",
+    [p("v", V, frame="field")],
+    V,
+    "m",
+    "The point v written as `spot` takes it (as if my team attacked east): "
+    "`spot_of(ball).x < 0` is the ball in our half, from either end.",
+    _spot_of,
+    needs=("value:attack",),
 )
 function(
     "at",

@@ -19,7 +19,8 @@ from typing import Any
 from ..native import native
 
 NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT = "number", "vector", "boolean", "robots", "robot"
-TYPES = (NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT)
+ROLE = "role"  # one of the team's roles: `role`, `it.role`, a role's name
+TYPES = (NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT, ROLE)
 
 # an inline template: (prefix for its temporaries, argument expressions) -> an expression that
 # does exactly the operations of the implementation
@@ -31,7 +32,7 @@ class Source:
     """Where compiled code finds a value: a percept attribute (`convert`ed), a rule, a
     constant, the controller's context (`attack`), or a robot set's vectors and numbers."""
 
-    kind: str  # "percept", "rule", "const", "context", "set"
+    kind: str  # "percept", "rule", "const", "context", "set", "state" (the robot's memory)
     detail: str
     convert: str | None = None  # "float": the percept holds an int or a bool
     players: str | None = None  # a set: the percept attribute of its player numbers, or "range"
@@ -90,6 +91,7 @@ class Function:
     aggregate: str | None = None  # how the compiler expands a per-robot aggregate
     variadic: bool = False  # takes two or more of its one parameter
     subject: str = ""  # the section of docs/vocabulary.md that lists it
+    memory: str | None = None  # "prev", "held_for", "since": kept from step to step
 
     @property
     def call(self) -> Callable[..., Any]:
@@ -132,6 +134,7 @@ def function(
     aggregate: str | None = None,
     variadic: bool = False,
     subject: str = "",
+    memory: str | None = None,
 ) -> None:
     """Register a function; `kernel` names its native twin in `dsl/_kernels.c`."""
     if name in VALUES or name in FUNCTIONS:
@@ -151,6 +154,7 @@ def function(
         aggregate,
         variadic,
         subject,
+        memory,
     )
 
 

@@ -68,29 +68,48 @@ def test_doubled_finds_each_stretch_with_its_robots(tmp_path):
     assert found[0].seconds(0.05) == pytest.approx(0.2)
 
 
-@pytest.fixture(scope="module")
-def wall_tie(tmp_path_factory):
-    """The zonal team of a new user, against riy, seed 2: a full match through `match --view`."""
-    folder = tmp_path_factory.mktemp("walltie")
+def _played(folder, extra=()):
     page = folder / "w.html"
     team = str(FIXTURES / "wall-tie.yaml")
-    assert main(["match", team, "riy", "--seed", "2", "--quiet", "--view", str(page)]) == 0
+    argv = ["match", team, "riy", "--seed", "2", "--quiet", "--view", str(page), *extra]
+    assert main(argv) == 0
     return page, read_replay(folder / "w.jsonl.gz")
 
 
-def test_the_zonal_team_holds_its_striker_twice_for_seconds(wall_tie):
-    """Each robot takes the hysteresis off its own view of last step's winner, so after a goal
-    two robots can both keep `striker` for good (the trace shows it: 12.2 s at seed 2)."""
+@pytest.fixture(scope="module")
+def wall_tie(tmp_path_factory):
+    """The zonal team of a new user, against riy, seed 2: a full match through `match --view`
+    with every message delivered."""
+    return _played(tmp_path_factory.mktemp("walltie"))
+
+
+@pytest.fixture(scope="module")
+def lossy(tmp_path_factory):
+    """The same match with 30% of the messages lost: brief disagreements, which the viewer
+    flags."""
+    folder = tmp_path_factory.mktemp("lossy")
+    rules = folder / "loss.yaml"
+    rules.write_text("message_loss: 0.3\n")
+    return _played(folder, ["--rules", str(rules), "--duration", "200"])
+
+
+def test_the_zonal_team_agrees_who_holds_each_role(wall_tie):
+    """Each robot used to take the hysteresis off its own view of last step's winner, so
+    after a goal two robots both kept `striker` for 12.2 s (seed 2). Now the hysteresis
+    favours the robot the team heard claim the role: with every message delivered, no role
+    is held twice for more than a second, and hardly ever at all."""
     _, replay = wall_tie
     stretches = [d for d in doubled(replay) if d.side == "west"]
-    longest = max(stretches, key=lambda d: d.end - d.start)
-    assert longest.role == "striker" and len(longest.robots) == 2
-    assert longest.seconds(replay.rules["step"]) > 10
+    step = replay.rules["step"]
+    assert all(d.seconds(step) <= 1.0 for d in stretches)
+    frames = {k for d in stretches for k in range(d.start, d.end + 1)}
+    assert len(frames) <= 0.005 * len(replay.frames)
 
 
-def test_the_viewer_marks_every_stretch_on_the_timeline_and_rings_the_robots(wall_tie):
-    page_path, replay = wall_tie
+def test_the_viewer_marks_every_stretch_on_the_timeline_and_rings_the_robots(lossy):
+    page_path, replay = lossy
     stretches = doubled(replay)
+    assert stretches, "no role was held twice even with 30% of the messages lost"
     longest = max(stretches, key=lambda d: d.end - d.start)
     with browser() as chromium:
         page = chromium.new_page(viewport={"width": 1400, "height": 900})
@@ -101,7 +120,7 @@ def test_the_viewer_marks_every_stretch_on_the_timeline_and_rings_the_robots(wal
         assert page.locator("#marks li.warn").count() == min(500, len(stretches))
         summary = page.inner_text("#marks-summary")
         assert f"the longest {longest.seconds(replay.rules['step']):.2f} s" in summary
-        assert "striker" in summary
+        assert longest.role in summary
         # a click on the warning jumps there, and both robots wear the warning ring
         page.locator(f"#marks li[data-frame='{longest.start}']").first.click()
         assert page.evaluate("window.teamplayViewer.frame()") == longest.start
@@ -123,12 +142,12 @@ def test_the_viewer_marks_every_stretch_on_the_timeline_and_rings_the_robots(wal
             )
             return sum(all(abs(c - r) < 40 for c, r in zip(p, RING)) for p in pixels)
 
-        west = [i for i, r in enumerate(replay.robots) if r["side"] == "west"]
-        ringed = [replay.robots[i]["player"] in longest.robots for i in west]
-        for i, marked in zip(west, ringed):
+        side = [i for i, r in enumerate(replay.robots) if r["side"] == longest.side]
+        ringed = [replay.robots[i]["player"] in longest.robots for i in side]
+        for i, marked in zip(side, ringed):
             apart = all(
                 math.dist(robots[i][:2], robots[j][:2]) > 3 * replay.rules["robot_radius"]
-                for j, other in zip(west, ringed)
+                for j, other in zip(side, ringed)
                 if other and j != i
             )
             if marked:

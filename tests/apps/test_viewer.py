@@ -111,10 +111,10 @@ def test_jumping_to_the_first_goal_shows_the_ball_in_the_goal_mouth(viewer, matc
     ]
     if not goals:
         assert replay.header["seed"] == 1  # (seed 1 has none: nothing to jump to)
-        assert page.locator("#events li.kind-goal").count() == 0
+        assert page.locator("#events li.kind-goal, #events li.kind-own_goal").count() == 0
         return
     frame, goal = goals[0]
-    page.locator("#events li.kind-goal").first.click()
+    page.locator("#events li.kind-goal, #events li.kind-own_goal").first.click()
     state = _state(page)
     assert state["frame"] == frame
     x, y = state["ball"]

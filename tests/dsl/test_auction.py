@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from teamplay.dsl.runtime.auction import PlanStep, _assign, _optimal
+from teamplay.dsl.runtime.auction import PlanStep, _assign, _claims, _optimal
+from teamplay.dsl.runtime.auction import claims as native_claims
 from teamplay.dsl.runtime.state import RobotState
 from teamplay.dsl.vocabulary import FUNCTIONS
 
@@ -38,18 +39,48 @@ def test_greedy_assignment_with_counts_thresholds_and_ties():
     assert roles == {0: 0, 1: 1, 2: 2, 3: 2, 4: 1}
 
 
-def test_hysteresis_keeps_the_last_winner_until_beaten_by_the_margin():
-    memory: dict = {}
+def test_hysteresis_favours_the_robot_that_claims_the_role():
+    """`memory` holds the claimers of each step's role (`_claims`): the holder keeps the role
+    until a rival is better by more than the margin."""
     plan = (PlanStep("keys", 0, heard="k"), PlanStep("rest", 1))
 
-    def winner(my_key, mate_key, margin):
+    def winner(my_key, mate_key, margin, holders):
         values = (my_key, math.inf, margin, None, *NOTHING)
-        return _assign(0, (1,), plan, values, memory, _heard({1: mate_key})) == 0
+        return _assign(0, (1,), plan, values, {0: holders}, _heard({1: mate_key})) == 0
 
-    assert winner(1.0, 2.0, 0.5)  # I win outright
-    assert winner(1.3, 1.0, 0.5)  # a better rival, but not by more than the margin
-    assert not winner(1.6, 1.0, 0.5)  # beaten by more than the margin: it changes hands
-    assert not winner(1.3, 1.0, 0.5)  # and now the rival has the bonus
+    assert winner(1.0, 2.0, 0.5, ())  # I win outright
+    assert winner(1.3, 1.0, 0.5, (0,))  # a better rival, but not by more than my margin
+    assert not winner(1.6, 1.0, 0.5, (0,))  # beaten by more than the margin
+    assert not winner(1.3, 1.0, 0.5, (1,))  # the rival claims it: the margin is its own
+
+
+def test_two_claimers_are_resolved_the_same_way_by_every_robot():
+    """Robots 2 and 4 both claim the role (each took the hysteresis off its own view): only the
+    lower-numbered one keeps the margin, on every robot that heard both claims, so they agree
+    on one holder at once."""
+    plan = (PlanStep("keys", 0, heard="k"), PlanStep("rest", 1))
+    keys = {2: 1.2, 4: 1.0, 1: 5.0}
+    views = {}
+    for me in (2, 4, 1):
+        mates = tuple(q for q in keys if q != me)
+        values = (keys[me], math.inf, 0.5, None, *NOTHING)
+        state = _heard({q: keys[q] for q in mates})
+        views[me] = [q for q in (me,) if _assign(me, mates, plan, values, {0: (2, 4)}, state) == 0]
+    assert views == {2: [2], 4: [], 1: []}  # 2 keeps it (1.2 - 0.5 < 1.0): everyone agrees
+
+
+def test_claims_are_what_the_team_broadcast_at_its_last_step():
+    state = RobotState(memory_steps=5)
+    state.step, state.current = 10, 1
+    state.heard = {
+        1: (10, {"@role": 1, "k": 2.0}),
+        2: (9, {"@role": 2}),
+        3: (2, {"@role": 1}),  # heard too long ago: forgotten
+        4: (10, {"k": 1.0}),  # claims nothing
+    }
+    claims = _claims(state, 0, (1, 2, 3, 4), ((0, 1, "keys"), (2, 2, "keys")))
+    assert claims == {0: (0, 1), 2: (2,)}
+    assert native_claims(state, 0, (1, 2, 3, 4), ((0, 1, "keys"), (2, 2, "keys"))) == claims
 
 
 def test_unheard_teammates_cannot_win_and_total_silence_falls_back_on_sensing():
@@ -77,7 +108,7 @@ def test_closest_step_ranks_by_sensed_distance_to_the_point():
     assert (
         _assign(0, (1, 2), plan, (point, math.inf, 0.5, None, *NOTHING), {0: (0,)}, None, robots)
         == 0
-    )  # I won it last time: a 0.5 margin keeps it
+    )  # I claim it: a 0.5 margin keeps it
 
 
 def test_optimal_assignment_maximises_team_profit_not_greedy_choice():
@@ -89,6 +120,32 @@ def test_optimal_assignment_maximises_team_profit_not_greedy_choice():
     ]  # defender
     chosen = _optimal((10, 20), costs, (0, 1, 2), {0, 1, 2})
     assert chosen == {1: 10, 0: 20}  # total 1.2 + 2.0 = 3.2 < greedy 1.0 + 2.5 = 3.5
+    # robot 2 holds the defender's role: a margin of 0.6 keeps it (2.5 - 0.6 < 2.0)
+    kept = _optimal((10, 20), costs, (0, 1, 2), {0, 1, 2}, held={(2, 20)}, margin=0.6)
+    assert kept == {0: 10, 2: 20}  # 1.0 + 1.9 = 2.9 < 3.2
+
+
+def test_a_match_step_pairs_each_winner_with_a_distinct_target():
+    """Two markers for three opponents: the pairs of least total distance, each robot's row
+    as broadcast (or sensed, for a teammate not heard)."""
+    inf = math.inf
+    plan = (PlanStep("match", 0, winners=2, heard="@m0"), PlanStep("rest", 1))
+    rows = {
+        0: (0.2, 1.0, 3.0, inf, inf),
+        1: (0.3, 0.4, 0.5, inf, inf),
+        2: (2.0, 2.0, 2.0, inf, inf),
+    }
+    marks = {}
+    for me in range(3):
+        mates = tuple(q for q in range(3) if q != me)
+        state = RobotState(memory_steps=5)
+        state.heard = {q: (0, {"@m0": rows[q]}) for q in mates}
+        points = [None] * 5
+        values = (rows[me], inf, 0.0, points, *NOTHING)
+        role = _assign(me, mates, plan, values, None, state, [0j, 0j])
+        marks[me] = (role, state.marked)
+    # 0 takes target 0 (0.2), 1 takes target 1 (0.4): 0.6; 2 is left to the rest step
+    assert marks == {0: (0, 0), 1: (0, 1), 2: (1, -1)}
 
 
 def test_free_direction_steers_around_a_robot_in_the_way():

@@ -50,6 +50,74 @@ def test_bad_file_gets_one_clear_message_and_exit_1_or_2(name, tmp_path, capsys,
     assert elapsed < 5, f"took {elapsed:.1f} s"  # generous: the point is that it does not hang
 
 
+@pytest.mark.parametrize(
+    "text, message, hint, place",
+    [
+        (
+            "team: T\ndescription: a team: it chases\n",
+            "a `: ` inside an unquoted value",
+            "quote the text",
+            (2, 20),
+        ),
+        (
+            "team: T\nroles:\n  chase:\n    move: x\n     kick: y\n",
+            "indented further than the key above it allows",
+            "line its key up",
+            (5, 10),
+        ),
+        (
+            "team: T\nroles:\n  chase:\n    move: x\n   kick: y\n",
+            "the indentation here matches no key above it",
+            "indent this line exactly as far",
+            (5, 4),
+        ),
+        ('team: "T\n', "a quoted text is not closed", "end it with the same quote", (1, 7)),
+        (
+            "team: T\nroles: {chase: {move: toward(ball)}\n",
+            "a {...} is not closed",
+            "the closing `}`",
+            (2, 8),
+        ),
+        ("team: T\nroles\n  chase: 1\n", "a line without `key: value`", "add the `:`", (3, 8)),
+    ],
+)
+def test_yaml_mistakes_are_said_in_the_files_terms(tmp_path, text, message, hint, place):
+    path = tmp_path / "t.yaml"
+    path.write_text(text)
+    (found,) = check_file(path).diagnostics
+    assert found.code == "TP001" and message in found.message
+    assert hint in found.hint and (found.span.line, found.span.column) == place
+
+
+def test_a_misspelt_section_is_one_mistake_not_six(tmp_path):
+    path = tmp_path / "t.yaml"
+    path.write_text(
+        "team: T\nrolse:\n  chase: {move: toward(ball)}\n  guard: {move: toward(own_goal)}\n"
+        "lets:\n  near: dist(ball) < 0.2\nassign:\n  - guard: {player: 0}\n"
+        "  - chase: {rest: true}\nbroadcast: [near]\n"
+    )
+    found = [(d.code, d.message, d.hint) for d in check_file(path).diagnostics]
+    assert found == [
+        ("TP002", "unknown section `rolse`", "did you mean `roles`?"),
+        ("TP002", "unknown section `lets`", "did you mean `let`?"),
+        ("TP110", "`broadcast` names `near`, which is not a let", None),
+    ]
+
+
+def test_a_use_cycle_is_found_by_lint_and_refused_by_match(capsys):
+    """The new user's file: `clear` uses `attack_ball`, whose last case uses `clear`."""
+    from pathlib import Path
+
+    cycle = str(Path(__file__).parents[1] / "fixtures" / "use-cycle.yaml")
+    assert main(["lint", cycle]) == 1
+    assert "TP118 behaviours run each other in a cycle: clear -> attack_ball -> clear" in (
+        capsys.readouterr().out
+    )
+    assert main(["match", cycle, "riy", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "TP118" in err and "Traceback" not in err and "RecursionError" not in err
+
+
 def test_missing_file_is_a_usage_error(capsys):
     assert main(["lint", "/nonexistent/team.yaml"]) == 2
     assert "no such strategy file" in capsys.readouterr().err

@@ -28,7 +28,10 @@ def _codes(tmp_path, text, name="t.yaml"):
         ("t_dist(ball) + wait", ["TP106"]),  # wait is declared in metres
         ("if time > 1 then t_dist(ball) else dist(ball)", ["TP106"]),
         ("min(t_dist(ball), dist(ball))", ["TP106"]),
-        ("dist(ball) * dist(ball) + t_dist(ball)", []),  # m·m is an unknown unit: no claim
+        ("dist(ball) * dist(ball) + t_dist(ball)", ["TP106"]),  # m^2 + s
+        ("t_dist(ball) + dist(ball) / kick_speed", []),  # s + m / (m/s): both seconds
+        ("dist(ball) / top_speed + dist(ball)", ["TP106"]),  # s + m
+        ("dist(ball) * dist(ball) / dist(ball) + dist(ball)", []),  # m^2 / m is m
     ],
 )
 def test_units(tmp_path, formula, expected):

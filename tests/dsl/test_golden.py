@@ -14,6 +14,8 @@ from teamplay.cli.main import main
 from teamplay.dsl.diagnostics import RULES
 
 GOLDEN = Path(__file__).parent / "golden"
+# files the examples read beside themselves: a base to extend, a model of another team
+COMPANIONS = {"base.yaml", "other-team.npz"}
 
 
 @pytest.mark.parametrize("code", sorted(RULES))
@@ -39,5 +41,5 @@ def test_rule_example_renders_exactly_as_recorded(code, capsys, request, monkeyp
 
 
 def test_every_golden_file_belongs_to_a_rule():
-    names = {p.stem for p in GOLDEN.iterdir()}
+    names = {p.stem for p in GOLDEN.iterdir() if p.name not in COMPANIONS}
     assert names == set(RULES), "stale golden files: " + ", ".join(sorted(names - set(RULES)))

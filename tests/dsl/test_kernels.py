@@ -188,6 +188,34 @@ def test_heard_is_its_reference(heard, player, name):
     _same("heard", auction._heard, state, player, name)
 
 
+_CLAIM = st.one_of(st.integers(0, 3), st.none(), st.floats(0, 3), st.booleans())
+_CLAIMED = st.dictionaries(
+    st.integers(0, 4),
+    st.tuples(
+        st.integers(90, 100),
+        st.dictionaries(st.sampled_from(["@role", "c"]), _CLAIM, max_size=2),
+    ),
+    max_size=4,
+)
+_CLAIM_STEPS = st.lists(
+    st.tuples(st.integers(0, 5), st.integers(0, 3), st.sampled_from(["keys", "keys", "optimal"])),
+    max_size=3,
+).map(lambda steps: tuple((i, (r,) if k == "optimal" else r, k) for i, r, k in steps))
+
+
+@settings(max_examples=400, deadline=None)
+@given(heard=_CLAIMED, me=st.integers(0, 4), current=st.integers(0, 3), steps=_CLAIM_STEPS)
+def test_claims_are_their_reference(heard, me, current, steps):
+    """Who claims each step's role, as this robot heard it: the same from the kernel (which
+    hands optimal steps and claims that are not whole numbers to the reference)."""
+    state = RobotState(memory_steps=5)
+    state.step, state.current = 100, current
+    state.heard = heard
+    mates = tuple(q for q in range(5) if q != me)
+    with native.strict():
+        _same("claims", auction._claims, state, me, mates, steps)
+
+
 @settings(max_examples=200, deadline=None)
 @given(heard=_HEARD, inbox=st.dictionaries(st.integers(0, 5), _MESSAGE, max_size=4))
 def test_listen_is_its_reference(heard, inbox):

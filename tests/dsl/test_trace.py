@@ -131,9 +131,10 @@ def _key(value):
 
 
 def test_the_prices_are_the_ones_broadcast_and_the_lowest_wins(market_v_riy):
-    """For market's `lowest` steps: the winner's price is no higher than the best rival's, my
-    own price is what I sent, and a teammate's is what it sent the step before (every message
-    arrives: no loss), less the hysteresis when it held the role."""
+    """For market's `lowest` steps: the winner's price is no higher than the best rival's, and
+    every price, mine too, is what that robot broadcast the step before (every message
+    arrives: no loss), less the hysteresis for the robot that claimed the role: every robot
+    ranks the same numbers."""
     _, _, replay = market_v_riy
     team = replay.header["teams"][0]
     decisions = list(replay.decisions())
@@ -149,12 +150,13 @@ def test_the_prices_are_the_ones_broadcast_and_the_lowest_wins(market_v_riy):
                 assert not sensed
                 assert _key(keys[0]) <= _key(rival_key)
                 cost = step["by"]
-                assert mine == now[player]["sent"][cost]
-                if rival >= 0:
-                    sent = (now if rival == player else before)[rival]["sent"][cost]
-                    heard = sent - (margin if rival in held else 0)
-                    assert abs(rival_key - heard) <= TOLERANCE
-                    checked += 1
+                assert mine == before[player]["sent"][cost]
+                for q, key in [
+                    (q, k) for q, k in ((rival, rival_key), (winners[0], keys[0])) if q >= 0
+                ]:
+                    heard = before[q]["sent"][cost] - (margin if q in held else 0)
+                    assert abs(key - heard) <= TOLERANCE
+                checked += 1
     assert checked > 1000
 
 

@@ -76,7 +76,8 @@ def test_the_templates_that_exist_are_tested():
 
 def test_every_function_can_be_called_or_expanded():
     for name, fn in FUNCTIONS.items():
-        assert (fn.impl is not None) != (fn.aggregate is not None), name
+        ways = [fn.impl is not None, fn.aggregate is not None, fn.memory is not None]
+        assert ways.count(True) == 1, name  # called, written out as a loop, or remembered
         for need in fn.needs:
             kind, _, detail = need.partition(":")
             assert kind in ("value", "rule"), need
@@ -84,7 +85,7 @@ def test_every_function_can_be_called_or_expanded():
 
 
 def test_every_value_says_where_it_comes_from():
-    sources = {"percept", "rule", "const", "context", "set"}
+    sources = {"percept", "rule", "const", "context", "set", "state"}
     for name, value in VALUES.items():
         assert value.source.kind in sources, name
         if value.source.kind == "rule":

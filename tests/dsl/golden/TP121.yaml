@@ -1,0 +1,3 @@
+extends: base.yaml
+team: Example
+remove: [suport]
