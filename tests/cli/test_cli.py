@@ -193,3 +193,36 @@ def test_version_says_whether_the_native_kernels_run():
     if native.ACTIVE:
         built = subprocess.run(command, capture_output=True, text=True)
         assert "(native kernels)" in built.stdout
+
+
+def test_set_plays_a_team_with_a_param_changed(capsys):
+    """--set changes how a team plays without editing its file; a wrong name or a value
+    outside the param's range is one line, exit 2."""
+    argv = ["match", "market", "go-to-ball", "--duration", "30", "--seed", "3", "--json"]
+    assert main(argv) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main([*argv, "--set", "mu1=5"]) == 0
+    changed = json.loads(capsys.readouterr().out)
+    assert main([*argv, "--set", "home.mu1=5"]) == 0
+    assert json.loads(capsys.readouterr().out) == changed
+    assert changed["events"] != plain["events"]
+    for bad, message in [
+        ("pass_margn=1", "no team here has a param `pass_margn`"),
+        ("away.pass_margin=1", "has no param `pass_margin`"),
+        ("mu3=99", "outside the range [0, 20]"),
+        ("nobody.mu3=1", "no team is called `nobody`"),
+        ("mu3", "expected NAME=NUMBER"),
+    ]:
+        assert main([*argv, "--set", bad]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert message in err[-1], (bad, err)
+
+
+def test_set_reaches_every_match_of_a_tournament(tmp_path, capsys):
+    base = ["tournament", "market", "go-to-ball", "--seeds", "2", "--duration", "20"]
+    base += ["--workers", "2", "--json", "--quiet"]
+    assert main(base) == 0
+    plain = json.loads(capsys.readouterr().out)["matches"]
+    assert main([*base, "--set", "market.mu1=5"]) == 0
+    changed = json.loads(capsys.readouterr().out)["matches"]
+    assert [m["events"] for m in plain] != [m["events"] for m in changed]
