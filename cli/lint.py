@@ -1,4 +1,5 @@
-"""`teamplay lint PATH...`: check strategy files and report every problem."""
+"""`teamplay lint PATH...`: check strategy files (and scenario files, `*.scenario.yaml`) and
+report every problem."""
 
 from __future__ import annotations
 
@@ -13,8 +14,12 @@ from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, count
 
 
 def register(commands) -> None:
-    lint = commands.add_parser("lint", help="check strategy files and report every problem")
-    lint.add_argument("paths", nargs="+", metavar="PATH", help="strategy files or folders")
+    lint = commands.add_parser(
+        "lint", help="check strategy and scenario files and report every problem"
+    )
+    lint.add_argument(
+        "paths", nargs="+", metavar="PATH", help="strategy or scenario files, or folders"
+    )
     lint.add_argument("--format", choices=("text", "json"), default="text")
     lint.add_argument("--no-warnings", action="store_true", help="report errors only")
 
@@ -47,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     seen: set = set()
     unreadable = False
     for path in files:
-        checked = check_file(path)
+        checked = _check(path, check_file)
         diagnostics = []
         for d in checked.diagnostics:
             if args.no_warnings and d.severity != ERROR:
@@ -75,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         for _, checked, diagnostics in results:
             for d in diagnostics:
-                print(render(d, checked.strategy.sources))
+                print(render(d, checked.sources))
         files_text = count(len(results), "file")
         if errors or warnings:
             print(f"{files_text}: {count(errors, 'error')}, {count(warnings, 'warning')}")
@@ -84,3 +89,22 @@ def run(args: argparse.Namespace) -> int:
     if unreadable and errors == sum(d.code == "TP001" for _, _, ds in results for d in ds):
         return EXIT_USAGE  # nothing but unreadable input
     return EXIT_FINDINGS if errors else EXIT_OK
+
+
+class _Checked:
+    """A checked file of either kind: its diagnostics and the sources to quote."""
+
+    def __init__(self, diagnostics, sources):
+        self.diagnostics = diagnostics
+        self.sources = sources
+
+
+def _check(path: Path, check_strategy) -> _Checked:
+    from teamplay.apps.scenarios import check_file as check_scenarios
+    from teamplay.apps.scenarios import is_scenario_file
+
+    if is_scenario_file(path):
+        checked = check_scenarios(path)
+        return _Checked(checked.diagnostics, checked.sources)
+    strategy = check_strategy(path)
+    return _Checked(strategy.diagnostics, strategy.strategy.sources)

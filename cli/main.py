@@ -13,7 +13,19 @@ from types import ModuleType
 
 from teamplay.util.errors import TeamplayError
 
-from . import lint, match, render, reproduce, schema, teams, tournament, trace, train, view
+from . import (
+    lint,
+    match,
+    render,
+    reproduce,
+    schema,
+    teams,
+    test,
+    tournament,
+    trace,
+    train,
+    view,
+)
 from .common import EXIT_USAGE, Parser, UsageError
 
 COMMANDS: dict[str, ModuleType] = {
@@ -25,6 +37,7 @@ COMMANDS: dict[str, ModuleType] = {
     "reproduce": reproduce,
     "schema": schema,
     "teams": teams,
+    "test": test,
     "trace": trace,
     "view": view,
 }

@@ -149,14 +149,19 @@ def _unparse(node: Node, outer: int) -> str:
     if isinstance(node, Invalid):
         raise ValueError("an invalid formula has no source")
     if isinstance(node, Number):
-        text = repr(node.value)
-        return text if node.value >= 0 else f"({text})"
+        value = node.value
+        whole = value == value and abs(value) < 1e15 and value == int(value)
+        text = str(int(value)) if whole else repr(value)
+        return text if value >= 0 else f"({text})"
     if isinstance(node, Boolean):
         return "true" if node.value else "false"
     if isinstance(node, Name):
         return node.name
     if isinstance(node, Attribute):
-        return f"{_unparse(node.target, 9)}.{node.name}"
+        target = _unparse(node.target, 9)
+        if isinstance(node.target, Number):  # `0.x` would read as the number `0.`
+            target = f"({target})"
+        return f"{target}.{node.name}"
     if isinstance(node, Call):
         parts = [_unparse(a, 0) for a in node.args]
         parts += [f"{k.name}={_unparse(k.value, 0)}" for k in node.keywords]

@@ -323,6 +323,31 @@ _rule(
 )
 
 
+_rule(
+    "TP123",
+    "bad-setup",
+    ERROR,
+    "A scenario's set-up cannot be played: a robot placed off the field or on another robot "
+    "(the robots it does not place keep their kick-off spots), the ball off the field or inside "
+    "a robot, a player number the team does not have.",
+    "The engine would have to move things before the first step, and the scenario would test "
+    "something else than it says.",
+    "scenarios:\n  - name: a crowded spot\n    team: chaser.yaml\n    setup:\n"
+    "      home: {1: [-0.5, 0.0], 2: [-0.45, 0.0]}\n    expect:\n"
+    "      - eventually: dist(robot(1) - ball) < 0.1\n",
+)
+_rule(
+    "TP124",
+    "bad-team",
+    ERROR,
+    "A scenario names a team (or opponent) that is neither a strategy file nor a shipped team, "
+    "or one that has errors, or sets a param it does not have.",
+    "The scenario cannot be played without its teams.",
+    "scenarios:\n  - name: the chaser chases\n    team: chaser.yml\n    expect:\n"
+    "      - eventually: dist(robot(1) - ball) < 0.1\n",
+)
+
+
 def diagnostic(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:
     return Diagnostic(code, RULES[code].severity, message, span, hint)
 

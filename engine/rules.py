@@ -191,6 +191,12 @@ def load_match_file(path: str | Path) -> MatchSetup:
         return MatchSetup()
     if not isinstance(data, YamlMap):
         raise MatchFileError("a match file must be a mapping of rule names to values", Place(name))
+    return match_setup(data)
+
+
+def match_setup(data: YamlMap) -> MatchSetup:
+    """Rule overrides and `faults` from a mapping (a match file's, or a scenario's); every
+    problem is raised at once (`MatchFileError.problems`)."""
     changes: dict[str, Any] = {}
     where: dict[str, Place] = {}
     faults: list[tuple[Fault, Place]] = []

@@ -24,7 +24,8 @@ MAY_IMPORT = {
     "dsl": {"util", "engine", "learn", "strategies"},
     "apps": {"util", "engine", "learn", "dsl", "experiments"},
     "cli": {"util", "engine", "learn", "dsl", "apps"},
-    "facade": {"util", "engine", "dsl", "cli"},  # the names a user imports; `python -m teamplay`
+    # the names a user imports, `python -m teamplay`, teamplay.testing and the pytest plugin
+    "facade": {"util", "engine", "dsl", "apps", "cli"},
     "strategies": set(),
     "experiments": set(),
 }
@@ -60,9 +61,12 @@ def _imports(module: str, path: Path):
                 yield name, node.lineno
 
 
+FACADE = {p.stem for p in (ROOT / PACKAGE_DIRS["teamplay"]).glob("*.py")}  # teamplay.testing
+
+
 def _layer(name: str) -> str:
     parts = name.split(".")
-    return "facade" if len(parts) == 1 else parts[1]
+    return "facade" if len(parts) == 1 or parts[1] in FACADE else parts[1]
 
 
 MODULES = list(_modules())

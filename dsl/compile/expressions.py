@@ -124,17 +124,36 @@ class ExpressionCompiler:
         return None
 
     def _bound(self, node: tp.Bound) -> py.expr:
-        """A let-function's argument, computed once into a local, then its body."""
+        """A let-function's argument, computed once into a local, then its body. A robot (`it`,
+        or a parameter holding one) is bound with its player number, which `.player`, `.role`
+        and its broadcasts read."""
+        scope: dict[str, str] = {}
         if self.checked.types.get(id(node.value)) == ROBOTS:
             holder = self.robot_set(node.value)
+        elif self._robot(node.value) is not None:
+            holder, player = self._robot(node.value)  # type: ignore[misc]
+            scope[f"{node.name}#player"] = player
         else:
             holder = self.temp()
             self.pending.append(a.assign(holder, self.expr(node.value), self.line(node.span)))
-        self.bound.append({node.name: holder})
+        scope[node.name] = holder
+        self.bound.append(scope)
         try:
             return self.expr(node.body)
         finally:
             self.bound.pop()
+
+    def _robot(self, node: tp.Node) -> tuple[str, str] | None:
+        """(vector, player number) locals of a robot: the `it` of the innermost loop, or a
+        parameter bound to one."""
+        if not isinstance(node, tp.Name):
+            return None
+        if node.name == "it":
+            depth = self.loop_depth - 1
+            return f"it{depth}", f"it_pl{depth}"
+        player = self.lookup(f"{node.name}#player")
+        holder = self.lookup(node.name)
+        return None if player is None or holder is None else (holder, player)
 
     def robot_set(self, node: tp.Node) -> str:
         """The suffix of the `T_`/`P_` locals holding a robot set: a built-in set, a bound
@@ -248,7 +267,8 @@ class ExpressionCompiler:
             return a.part(target, "real")
         if node.name == "y":
             return a.part(target, "imag")
-        player = a.name(f"it_pl{self.loop_depth - 1}")
+        robot = self._robot(node.target)
+        player = a.name(robot[1] if robot is not None else f"it_pl{self.loop_depth - 1}")
         if node.name == "player":
             return a.call("float", player)
         self.listens = True

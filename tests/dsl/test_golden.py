@@ -15,12 +15,13 @@ from teamplay.dsl.diagnostics import RULES
 
 GOLDEN = Path(__file__).parent / "golden"
 # files the examples read beside themselves: a base to extend, a model of another team
-COMPANIONS = {"base.yaml", "other-team.npz"}
+COMPANIONS = {"base.yaml", "other-team.npz", "chaser.yaml"}
 
 
 @pytest.mark.parametrize("code", sorted(RULES))
 def test_rule_example_renders_exactly_as_recorded(code, capsys, request, monkeypatch):
-    source = GOLDEN / f"{code}.yaml"
+    scenario = RULES[code].example.startswith("scenarios:")
+    source = GOLDEN / f"{code}{'.scenario' if scenario else ''}.yaml"
     expected = GOLDEN / f"{code}.txt"
     if request.config.getoption("--update-golden"):
         source.write_text(RULES[code].example, encoding="utf-8")
@@ -41,5 +42,5 @@ def test_rule_example_renders_exactly_as_recorded(code, capsys, request, monkeyp
 
 
 def test_every_golden_file_belongs_to_a_rule():
-    names = {p.stem for p in GOLDEN.iterdir() if p.name not in COMPANIONS}
+    names = {p.name.split(".")[0] for p in GOLDEN.iterdir() if p.name not in COMPANIONS}
     assert names == set(RULES), "stale golden files: " + ", ".join(sorted(names - set(RULES)))

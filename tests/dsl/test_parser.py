@@ -81,14 +81,15 @@ def test_any_text_parses_or_gives_a_syntax_error(text):
 @pytest.mark.parametrize(
     "text, expected",
     [
-        ("1 + 2 * 3", "1.0 + 2.0 * 3.0"),
-        ("(1 + 2) * 3", "(1.0 + 2.0) * 3.0"),
-        ("-x ^ 2", "-x ^ 2.0"),
-        ("2 ^ 3 ^ 2", "2.0 ^ 3.0 ^ 2.0"),
+        ("1 + 2 * 3", "1 + 2 * 3"),
+        ("(1 + 2) * 3", "(1 + 2) * 3"),
+        ("-x ^ 2", "-x ^ 2"),
+        ("2 ^ 3 ^ 2", "2 ^ 3 ^ 2"),
         ("not a and b", "not a and b"),
         ("a or b and c", "a or b and c"),
         ("a - (b - c)", "a - (b - c)"),
-        ("if a then b else c + 1", "if a then b else c + 1.0"),
+        ("if a then b else c + 1.5", "if a then b else c + 1.5"),
+        ("count(opponents where x < 1e20)", "count(opponents where x < 1e+20)"),
     ],
 )
 def test_precedence(text, expected):

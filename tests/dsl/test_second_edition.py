@@ -433,3 +433,34 @@ def test_one_convention_from_either_end(tmp_path):
         ball = complex(*east.position) + complex(*east.ball)
         assert e["back"] == pytest.approx(-ball)
         assert 0 <= w["c"] <= 11 and 0 <= e["c"] <= 11
+
+
+def test_a_robot_passed_to_a_let_function_keeps_its_player_number(tmp_path):
+    """`better(r)` reads r's broadcast inside an aggregate of its own: r is still the robot it
+    was called with, not the inner loop's."""
+    text = """team: T
+let:
+  c: dist(ball)
+  better(r): count(teammates, it.c < r.c)
+  rank_of_first: sum_of(teammates where it.player == 1, better(it))
+  me_first: count(teammates, it.player + 0 * better(it) == 1)
+broadcast: [c]
+roles:
+  r: {move: toward(ball), speed: 0 * (rank_of_first + me_first)}
+  s: {move: toward(own_goal)}
+assign:
+  - r: {lowest: c}
+  - s: {rest: true}
+"""
+    team = compile_file(_team(tmp_path, text))
+    values = let_function(team, RULES)
+    rng = random.Random(6)
+    for _ in range(50):
+        p = random_percept(rng, "west")
+        costs = {q: rng.uniform(0, 3) for q in p.teammate_players}
+        inbox = {q: {"c": costs[q]} for q in p.teammate_players}
+        got = values(p, inbox)
+        # (the inbox is heard at this step: the costs are known)
+        first = costs.get(1)
+        if first is not None:
+            assert got["rank_of_first"] == sum(1.0 for q, c in costs.items() if c < first)

@@ -1,0 +1,106 @@
+"""The pytest plugin (registered by entry point, so no conftest is needed): every
+`*.scenario.yaml` file is collected, one test per scenario (per seed with `each_seed: true`);
+a failure says the scenario's file:line, the expectation, the seed, when it failed or the rate
+it reached, the values involved, and where the replay (and viewer page) of the failing run is.
+The `play` fixture is `teamplay.testing.play`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+
+def pytest_addoption(parser: Any) -> None:
+    group = parser.getgroup("teamplay")
+    group.addoption(
+        "--teamplay-failures",
+        default="teamplay-failures",
+        help="folder for replays of failing scenario runs (default: teamplay-failures/)",
+    )
+    group.addoption(
+        "--teamplay-workers", type=int, default=1, help="processes per scenario's seeds"
+    )
+
+
+def pytest_collect_file(file_path: Path, parent: Any) -> Any:
+    if file_path.name.endswith(".scenario.yaml"):
+        return ScenarioFile.from_parent(parent, path=file_path)
+    return None
+
+
+class ScenarioFailure(Exception):
+    """A scenario did not hold; its message is the report."""
+
+
+class ScenarioFile(pytest.File):
+    def collect(self):
+        from teamplay.apps.scenarios import check_file
+        from teamplay.dsl.diagnostics import render
+
+        checked = check_file(self.path)
+        if not checked.ok:
+            text = "\n".join(render(d, checked.sources) for d in checked.diagnostics)
+            yield BadFile.from_parent(self, name="(the file does not check)", text=text)
+            return
+        for scenario in checked.scenarios:
+            if scenario.each_seed:
+                for seed in scenario.seeds:
+                    name = f"{scenario.name} [seed {seed}]"
+                    yield ScenarioItem.from_parent(
+                        self, name=name, scenario=scenario, seeds=(seed,)
+                    )
+            else:
+                yield ScenarioItem.from_parent(
+                    self, name=scenario.name, scenario=scenario, seeds=None
+                )
+
+
+class BadFile(pytest.Item):
+    def __init__(self, *, text: str, **kwargs: Any):
+        super().__init__(**kwargs)
+        self.text = text
+
+    def runtest(self) -> None:
+        raise ScenarioFailure(self.text)
+
+    def repr_failure(self, excinfo: Any, style: Any = None) -> Any:
+        return str(excinfo.value)
+
+    def reportinfo(self) -> tuple[Any, int, str]:
+        return self.path, 0, "scenario file"
+
+
+class ScenarioItem(pytest.Item):
+    def __init__(self, *, scenario: Any, seeds: Any, **kwargs: Any):
+        super().__init__(**kwargs)
+        self.scenario = scenario
+        self.seeds = seeds
+
+    def runtest(self) -> None:
+        from teamplay.apps.scenarios import report
+        from teamplay.apps.scenarios.runner import run_many
+
+        options = self.config.option
+        folder = Path(options.teamplay_failures)
+        seeds = None if self.seeds is None else {self.scenario.name: self.seeds}
+        outcome = run_many([self.scenario], options.teamplay_workers, folder, seeds)[0]
+        if not outcome.passed:
+            raise ScenarioFailure(report(outcome))
+
+    def repr_failure(self, excinfo: Any, style: Any = None) -> Any:
+        if isinstance(excinfo.value, ScenarioFailure):
+            return str(excinfo.value)
+        return super().repr_failure(excinfo)
+
+    def reportinfo(self) -> tuple[Any, int, str]:
+        return self.path, self.scenario.line - 1, f"scenario: {self.scenario.name}"
+
+
+@pytest.fixture
+def play() -> Any:
+    """`teamplay.testing.play`: play a situation and read what happened."""
+    from teamplay.testing import play as play_situation
+
+    return play_situation

@@ -1,0 +1,134 @@
+"""Checking a scenario file as the linter checks a strategy: its structure (`load.py`), its
+teams (they exist and lint clean), its set-up (on the field, robots apart) and its formulas
+(`formulas.py`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from teamplay.dsl.ast import Span
+from teamplay.dsl.diagnostics import ERROR, Diagnostic, diagnostic
+from teamplay.dsl.vocabulary import BOOLEAN
+from teamplay.engine.rules import SIDES
+from teamplay.util.errors import TeamplayError
+from teamplay.util.names import did_you_mean
+
+from .formulas import ScenarioChecker
+from .load import read_scenarios
+from .model import Scenario
+
+SUFFIX = ".scenario.yaml"
+
+
+def is_scenario_file(path: str | Path) -> bool:
+    return str(path).endswith(SUFFIX)
+
+
+@dataclass
+class CheckedScenarios:
+    path: str
+    scenarios: list[Scenario]
+    diagnostics: list[Diagnostic]
+    sources: dict[str, str]
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.severity == ERROR for d in self.diagnostics)
+
+
+def check_file(path: str | Path) -> CheckedScenarios:
+    """Read and check a scenario file; every diagnostic, sorted by place."""
+    scenarios, diagnostics, text = read_scenarios(path)
+    out = []
+    for scenario in scenarios:
+        scenario, found = _check(scenario)
+        diagnostics += found
+        out.append(scenario)
+    diagnostics.sort(key=Diagnostic.sort_key)
+    return CheckedScenarios(str(path), out, diagnostics, {str(path): text})
+
+
+def _check(scenario: Scenario) -> tuple[Scenario, list[Diagnostic]]:
+    found: list[Diagnostic] = []
+    roles: tuple[str, ...] = ()
+    for key, spec, sets in (
+        ("team", scenario.team, scenario.team_set),
+        ("opponent", scenario.opponent, scenario.opponent_set),
+    ):
+        if not spec:
+            continue
+        try:
+            from teamplay.dsl.teams import resolve_team
+
+            compiled = resolve_team(spec, sets)
+        except TeamplayError as exc:
+            message = exc.message.splitlines()[0].partition(" (shipped:")[0]
+            at = dict(scenario.places).get(key, scenario.span)
+            folder = Path(scenario.path).parent
+            nearby = [p.name for p in folder.glob("*.y*ml") if not is_scenario_file(p)]
+            hint = did_you_mean(Path(spec).name, nearby) if "/" not in message else None
+            found.append(diagnostic("TP124", f"`{key}` {spec}: {message}", at, hint))
+            continue
+        if key == "team":
+            roles = tuple(compiled.checked.strategy.roles)
+    scenario = replace(scenario, roles=roles)
+    checker = ScenarioChecker(scenario.path, roles)
+    for expectation in scenario.expect:
+        checker.formula(expectation.formula, BOOLEAN, "an expectation")
+    found += checker.out
+    found += _setup(scenario)
+    return scenario, found
+
+
+def _setup(scenario: Scenario) -> list[Diagnostic]:
+    """TP123 for a robot off the field or on another, and a ball inside a robot."""
+    rules = scenario.rules
+    side = scenario.side
+    other = SIDES[1 - SIDES.index(side)]
+    r, rb = rules.robot_radius, rules.ball_radius
+    spots: dict[tuple[str, int], tuple[float, float, Span | None]] = {}
+    for team_side in SIDES:  # the kick-off formation, as the team under test sees it
+        kicking = team_side == rules.first_kickoff
+        for player, (x, y) in enumerate(rules.formation(team_side, kicking)):
+            if side == "east":
+                x, y = -x, -y
+            spots[(team_side, player)] = (x, y, None)
+    for team_side, placed in ((side, scenario.home), (other, scenario.away)):
+        for player, spot in placed:
+            spots[(team_side, player)] = (spot.x, spot.y, spot.span)
+    out = []
+    hx, hy = rules.half_length - r, rules.half_width - r
+    for x, y, span in spots.values():
+        if span is not None and (abs(x) > hx or abs(y) > hy):
+            message = f"({x:g}, {y:g}) puts the robot off the field (|x| <= {hx:g}, |y| <= {hy:g})"
+            out.append(diagnostic("TP123", message, span))
+    items = list(spots.items())
+    for i, (_, (xa, ya, span_a)) in enumerate(items):
+        for (side_b, b), (xb, yb, span_b) in items[:i]:
+            gap = math.hypot(xa - xb, ya - yb)
+            at = span_a or span_b
+            if gap < 2 * r and at is not None:
+                who = f"{'home' if side_b == side else 'away'} player {b}"
+                out.append(
+                    diagnostic(
+                        "TP123",
+                        f"this robot stands on {who} (their centres {gap:.3f} m apart)",
+                        at,
+                        "move one, or place the other too (the rest keep their kick-off spots)",
+                    )
+                )
+    ball = scenario.ball
+    if ball is not None:
+        bx, by = ball.x, ball.y
+        if abs(bx) > rules.half_length - rb or abs(by) > rules.half_width - rb:
+            out.append(
+                diagnostic("TP123", f"({bx:g}, {by:g}) puts the ball off the field", ball.span)
+            )
+        for (team_side, player), (x, y, _) in spots.items():
+            if math.hypot(x - bx, y - by) < r + rb:
+                whose = "home" if team_side == side else "away"
+                message = f"the ball is inside {whose} player {player}"
+                out.append(diagnostic("TP123", message, ball.span))
+    return out

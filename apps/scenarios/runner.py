@@ -1,0 +1,74 @@
+"""Running scenarios: every seed of a scenario (on worker processes, in seed order whatever
+the count), and a replay with a viewer page of each failing seed."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from pathlib import Path
+
+from ..pool import worker_pool
+from .model import Scenario
+from .run import Outcome, SeedOutcome, play_seed
+
+__all__ = ["Outcome", "run", "run_many"]
+
+
+def _job(job: tuple[Scenario, int]) -> SeedOutcome:
+    scenario, seed = job
+    return play_seed(scenario, seed)
+
+
+def run_many(
+    scenarios: Sequence[Scenario],
+    workers: int = 1,
+    failures: Path | None = None,
+    seeds: dict[str, Sequence[int]] | None = None,
+) -> list[Outcome]:
+    """Every scenario over its seeds (or `seeds[name]`); with `failures`, each failing seed
+    is played again into a replay and a viewer page there."""
+    jobs = [
+        (scenario, seed)
+        for scenario in scenarios
+        for seed in (seeds or {}).get(scenario.name, scenario.seeds)
+    ]
+    if workers > 1 and len(jobs) > 1:
+        with worker_pool(min(workers, len(jobs))) as pool:
+            played = list(pool.imap(_job, jobs, chunksize=1))
+    else:
+        played = [_job(job) for job in jobs]
+    out: dict[int, Outcome] = {}
+    for (scenario, _), seed_outcome in zip(jobs, played):
+        outcome = out.setdefault(id(scenario), Outcome(scenario, []))
+        outcome.seeds.append(seed_outcome)
+    results = [out[id(s)] for s in scenarios if id(s) in out]
+    if failures is not None:
+        for outcome in results:
+            for seed in outcome.seeds:
+                if not seed.passed:
+                    _record(outcome.scenario, seed, failures)
+    return results
+
+
+def run(scenario: Scenario, workers: int = 1, failures: Path | None = None) -> Outcome:
+    return run_many([scenario], workers, failures)[0]
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_-]+", "-", text).strip("-")[:60] or "scenario"
+
+
+def _record(scenario: Scenario, seed: SeedOutcome, folder: Path) -> None:
+    """The failing seed once more, to the end, into a replay and its viewer page."""
+    from ..viewer import write_viewer
+
+    folder.mkdir(parents=True, exist_ok=True)
+    stem = (
+        f"{_slug(Path(scenario.path).name.removesuffix('.scenario.yaml'))}-{_slug(scenario.name)}"
+    )
+    replay = folder / f"{stem}-seed{seed.seed}.jsonl.gz"
+    play_seed(scenario, seed.seed, replay)
+    seed.replay = str(replay)
+    page = replay.with_name(replay.name.removesuffix(".jsonl.gz") + ".html")
+    write_viewer(replay, page)
+    seed.page = str(page)
