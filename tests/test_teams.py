@@ -4,41 +4,19 @@ from __future__ import annotations
 
 import pytest
 
-from teamplay.dsl.pipeline import compile_file
-from teamplay.dsl.teams import shipped_teams
-from teamplay.engine.match import Match
 from teamplay.engine.rules import Fault, Rules
+from teamplay.testing import play
 
 FAULT_AT = 20.0
 STEP = Rules().step
 
 
-class RoleLog:
-    """Records the role each home robot gave itself at every step."""
-
-    def __init__(self):
-        self.match = None
-        self.roles: list[list[str]] = []
-
-    def start(self, header, world):
-        pass
-
-    def frame(self, world, step, time, score, events, notes):
-        self.roles.append([c.role for c in self.match.controllers[:5]])
-
-    def finish(self, result):
-        pass
-
-
 def _play(name, faults=(), duration=FAULT_AT + 10, loss=0.0, seed=4):
-    team = compile_file(shipped_teams()[name])
-    opponent = compile_file(shipped_teams()["schema-demo"])
-    log = RoleLog()
+    """Each step's roles of the team's five robots (through teamplay.testing, which reads the
+    decision trace)."""
     rules = Rules(duration=duration, message_loss=loss)
-    match = Match(team, opponent, rules=rules, seed=seed, faults=faults, recorder=log)
-    log.match = match
-    match.run()
-    return log.roles
+    run = play(name, "schema-demo", rules=rules, seed=seed, faults=faults)
+    return [[state.role(p) for p in range(5)] for state in run.states]
 
 
 def _attacker_at(roles, step):
