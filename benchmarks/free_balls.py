@@ -76,7 +76,7 @@ def main() -> None:
     parser.add_argument("--teams", nargs="*", help="only these teams (default: all)")
     args = parser.parse_args()
     teams = {name: str(path) for name, path in shipped_teams().items()}
-    teams |= {p.stem: str(p) for p in sorted(FIXTURES.glob("wall*.yaml"))}
+    teams |= {name: str(FIXTURES / f"{name}.yaml") for name in ("wall", "wall-tie")}
     if args.teams:
         teams = {n: p for n, p in teams.items() if n in args.teams}
     names = {path: name for name, path in teams.items()}

@@ -38,8 +38,8 @@ def dynamic_teams() -> dict[str, str]:
         describe = compile_file(path).describe(rules)
         if any(s["kind"] not in ("player", "rest") for s in describe["steps"]):
             out[name] = str(path)
-    for path in sorted(FIXTURES.glob("wall*.yaml")):
-        out[path.stem] = str(path)
+    for name in ("wall", "wall-tie"):  # (their -v2 versions play the same)
+        out[name] = str(FIXTURES / f"{name}.yaml")
     return out
 
 

@@ -216,6 +216,12 @@ class Match:
             self._inboxes = self.radio.inboxes()
         return self._percepts
 
+    @property
+    def inboxes(self) -> list:
+        """What each robot receives at the step `sense` prepared (teammates' last messages)."""
+        self.sense()
+        return self._inboxes
+
     def step(self, commands: Mapping[int, Command] | None = None) -> list[Event]:
         """Play one step; `commands` gives robot index -> command for robots driven from outside
         (their controllers are not asked). Returns the step's events."""

@@ -53,8 +53,8 @@ class Referee:
             self._goal(world, scored, k, t, events)
         else:
             ax, ay, since = self.anchor
-            if (bx - ax) ** 2 + (by - ay) ** 2 > self.free_distance2:
-                self.anchor = (bx, by, k)
+            if (bx - ax) ** 2 + (by - ay) ** 2 > self.free_distance2 or self.untouched:
+                self.anchor = (bx, by, k)  # (a free ball nobody has touched yet waits for one)
             elif k - since >= self.free_steps:
                 self._free_ball(world, k, t, events)
         if self.clock_steps and k - self.clock_start >= self.clock_steps:
@@ -63,13 +63,14 @@ class Referee:
             events.append(Event(k, t, "shot_clock", data=data))
             self.anchor, self.clock_start = (0.0, 0.0, k), k
             self.last_kicker = -1
+            self.untouched = False
         return scored
 
     def _free_ball(self, world: World, k: int, t: float, events: list[Event]) -> None:
-        """The ball to the centre of its quarter, robots cleared from around it; or, when the
-        last free ball has not been touched since, to the centre spot (docs/engine.md)."""
+        """The ball to the centre of its quarter, robots cleared from around it; no other free
+        ball until a robot has touched this one (docs/engine.md)."""
         bx, by = world.ball_x, world.ball_y
-        qx, qy = (0.0, 0.0) if self.untouched else self.rules.quarter_centre(bx, by)
+        qx, qy = self.rules.quarter_centre(bx, by)
         world.place_ball(qx, qy)
         cleared = self._clear(world, qx, qy)
         data: dict[str, Any] = {"from": [round(bx, 5), round(by, 5)], "to": [qx, qy]}

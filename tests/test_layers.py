@@ -23,6 +23,7 @@ MAY_IMPORT = {
     "learn": {"util"},
     "dsl": {"util", "engine", "learn", "strategies"},
     "apps": {"util", "engine", "learn", "dsl", "experiments"},
+    "env": {"util", "engine", "learn", "dsl", "apps"},
     "cli": {"util", "engine", "learn", "dsl", "apps"},
     # the names a user imports, `python -m teamplay`, teamplay.testing and the pytest plugin
     "facade": {"util", "engine", "dsl", "apps", "cli"},
@@ -89,6 +90,17 @@ def test_no_module_imports_a_higher_layer(layer, module, path):
 
 def test_the_contract_itself_has_no_cycle():
     """Lowest first: each layer imports only layers listed before it."""
-    order = ["util", "engine", "learn", "strategies", "experiments", "dsl", "apps", "cli", "facade"]
+    order = [
+        "util",
+        "engine",
+        "learn",
+        "strategies",
+        "experiments",
+        "dsl",
+        "apps",
+        "env",
+        "cli",
+        "facade",
+    ]
     for position, layer in enumerate(order):
         assert MAY_IMPORT[layer] <= set(order[:position]), layer

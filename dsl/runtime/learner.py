@@ -53,6 +53,13 @@ class RobotLearner:
         if self.agent.active:
             self.agent.step(self.goal_for if just_scored > 0 else self.goal_against, None)
 
+    def may_decide(self, step: int) -> bool:
+        """Whether a decision could fall at `step` (if the step covers this robot then): False
+        when it was covered at the step before and its last decision is still fresh."""
+        return (
+            self._seen != step - 1 or step - self._last >= self.every_steps or not self.agent.active
+        )
+
     def due(self, step: int) -> bool:
         seen, self._seen = self._seen, step
         return seen != step - 1 or step - self._last >= self.every_steps or not self.agent.active
@@ -66,3 +73,39 @@ class RobotLearner:
             self.values = tuple(agent.learner.values(state))
         self.role = self.actions[action]
         return self.role
+
+
+class Decision:
+    """What a learn step would decide at a step, found without deciding (`RobotLearner.probe`)."""
+
+    __slots__ = ("active", "state", "shaping")
+
+    def __init__(self, active: bool):
+        self.active = active
+        self.state: tuple | None = None
+        self.shaping = 0.0
+
+    def start(self, state) -> int:
+        self.state = tuple(state)
+        return 0
+
+    def step(self, reward: float, state) -> int | None:
+        if state is None:  # (a goal: no decision)
+            self.active = False
+            return None
+        self.state, self.shaping = tuple(state), reward
+        return 0
+
+
+def probe(learner: RobotLearner) -> tuple[RobotLearner, Decision]:
+    """A copy of a robot's learn step that records its decision instead of making it."""
+    decision = Decision(learner.agent.active)
+    copy = RobotLearner(
+        decision,  # type: ignore[arg-type]
+        learner.actions,
+        learner.every_steps,
+        learner.goal_for,
+        learner.goal_against,
+    )
+    copy.role, copy._last, copy._seen = learner.role, learner._last, learner._seen
+    return copy, decision

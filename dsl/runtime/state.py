@@ -40,3 +40,15 @@ class RobotState:
         # traced only: what each ranked assign step decided, and where the command came from
         self.why: list[tuple] = []
         self.branch = -1
+
+    def snapshot(self, learn: Any = None) -> RobotState:
+        """A copy whose step does not change this state (what it heard, its memory, its
+        claims...), with `learn` in place of its learn step's robot."""
+        copy = RobotState(self.memory_steps, self.role)
+        for name in self.__slots__:
+            value = getattr(self, name)
+            if isinstance(value, dict | list):
+                value = value.copy()
+            setattr(copy, name, value)
+        copy.learn = learn
+        return copy

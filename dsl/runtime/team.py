@@ -33,7 +33,7 @@ from ..strategy import (
     step_kind,
     step_roles,
 )
-from .learner import RobotLearner
+from .learner import RobotLearner, probe
 from .state import RobotState
 
 
@@ -99,6 +99,24 @@ class CompiledController:
             return self._fn(percept, inbox, self._state, self._attack)
         except Exception as exc:
             raise StrategyRuntimeError(_where(exc, self._lines)) from exc
+
+    @property
+    def learner(self) -> RobotLearner | None:
+        """This robot's part of the team's `learn` step (None without one)."""
+        return self._state.learn
+
+    def upcoming(self, percept: Percept, inbox) -> tuple[tuple, float] | None:
+        """(state vector, shaping reward) of the decision its `learn` step would make at a step
+        with this percept and inbox, or None when it would make none; nothing of the robot
+        changes (the step is played on a copy of its memory)."""
+        if self._state.learn is None or not self._state.learn.may_decide(percept.step):
+            return None
+        copy, decision = probe(self._state.learn)
+        try:
+            self._fn(percept, inbox, self._state.snapshot(copy), self._attack)
+        except Exception as exc:
+            raise StrategyRuntimeError(_where(exc, self._lines)) from exc
+        return None if decision.state is None else (decision.state, decision.shaping)
 
 
 def _where(exc: Exception, lines: tuple[tuple[str, int], ...]) -> str:

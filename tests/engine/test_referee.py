@@ -175,16 +175,16 @@ def test_a_free_ball_clears_robots_from_around_its_spot():
             assert math.dist(places[i], places[j]) >= 2 * rules.robot_radius
 
 
-def test_a_free_ball_nobody_touched_is_followed_by_one_at_the_centre_and_the_clock_runs():
-    """Two still teams: the stopped ball goes to its quarter centre, then (still untouched) to
-    the centre spot; free balls no longer hold the shot clock back, so it fires at 60 s."""
+def test_a_free_ball_waits_for_a_touch_and_the_shot_clock_runs_on():
+    """Two still teams: the stopped ball goes to its quarter centre; untouched, it is not freed
+    again (no run of free balls nobody plays); free balls no longer hold the shot clock back,
+    so it fires at 60 s, and the ball left at the centre is freed 2 s later."""
     rules = QUIET.replace(duration=65)
     result = Match(still("w"), still("e"), rules=rules, scenario=_roll(-0.9, -0.45, 0, 0)).run()
+    calls = [(e.kind, round(e.time, 1)) for e in result.events if e.kind != "kickoff"]
+    assert calls == [("free_ball", 2.0), ("shot_clock", 60.0), ("free_ball", 62.0)]
     free = [e for e in result.events if e.kind == "free_ball"]
     assert free[0].data["to"] == pytest.approx([-0.685, -0.38125])
-    assert all(e.data["to"] == [0.0, 0.0] for e in free[1:])
-    clock = [e for e in result.events if e.kind == "shot_clock"]
-    assert [round(e.time) for e in clock] == [60]
 
 
 def test_the_free_ball_loop_of_the_issue_is_gone():
