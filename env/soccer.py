@@ -18,7 +18,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from teamplay.dsl.runtime.team import CompiledTeam
+from teamplay.dsl.runtime.team import CompiledController, CompiledTeam
 from teamplay.dsl.teams import resolve_team
 from teamplay.engine.match import Match
 from teamplay.engine.rules import SIDES, Fault, Rules
@@ -60,7 +60,7 @@ class Steered:
 class SoccerEnv(ParallelEnv):
     """A teamplay match as a PettingZoo parallel environment (see `teamplay.env.soccer_v0`)."""
 
-    metadata = {
+    metadata: dict[str, Any] = {
         "name": "teamplay_soccer_v0",
         "render_modes": ["rgb_array", "human"],
         "render_fps": 20,
@@ -80,6 +80,7 @@ class SoccerEnv(ParallelEnv):
         shaping: Mapping[str, float] | None = None,
         model: str | None = None,
         replay: str | None = None,
+        seed: int | None = None,
         render_mode: str | None = None,
     ):
         self.control = _choice("control", control, CONTROLS)
@@ -105,6 +106,7 @@ class SoccerEnv(ParallelEnv):
                 f"{', '.join(SHAPING)} (roles mode: the learn step's own reward)"
             )
         self.replay = replay  # a replay file of each episode (the last one's stays)
+        self.seed = seed  # where the episodes' seeds start when reset() is given none
         self.team = _team("team", team, model)
         self.opponent = _team("opponent", opponent, None)
         n = self.rules.team_size
@@ -121,7 +123,7 @@ class SoccerEnv(ParallelEnv):
             low = np.array([f.low for f in features], dtype=np.float64)
             high = np.array([f.high for f in features], dtype=np.float64)
             self._observation = spaces.Box(low, high, dtype=np.float64)
-            self._action = spaces.Discrete(len(step.actions))
+            self._action: spaces.Space = spaces.Discrete(len(step.actions))
         else:
             self.possible_agents = [f"{self.side}_{p}" for p in range(n)]
             low, high = motors.bounds(self.rules, n, self.message_size)
@@ -165,9 +167,13 @@ class SoccerEnv(ParallelEnv):
             for i, agent in enumerate(self.possible_agents):
                 self.action_space(agent).seed(seed + i)
                 self.observation_space(agent).seed(seed + i)
-        self._seed = (
-            int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**32)
-        )
+        if seed is not None:  # (later resets without a seed go on from it, as in gymnasium)
+            self._seeds = np.random.default_rng(seed)
+            self._seed = int(seed)
+        else:
+            if getattr(self, "_seeds", None) is None:  # the first reset: from the option
+                self._seeds = np.random.default_rng(self.seed)
+            self._seed = int(self._seeds.integers(2**31))
         home, away = (
             (self.team, self.opponent) if self.side == "west" else (self.opponent, self.team)
         )
@@ -189,6 +195,7 @@ class SoccerEnv(ParallelEnv):
         self._obs = {a: blank.copy() for a in self.agents}  # (until an agent first decides)
         self._pending = dict.fromkeys(self.agents, 0.0)
         self._deciding: dict[str, bool] = dict.fromkeys(self.agents, False)
+        self._starts: dict[str, bool] = dict.fromkeys(self.agents, False)
         if self.control == "roles":
             self._steered = {a: self._steer(self._index[a]) for a in self.agents}
             self._advance()
@@ -286,12 +293,20 @@ class SoccerEnv(ParallelEnv):
 
     # -------------------------------------------------------------- roles mode
 
+    def _controller(self, index: int) -> CompiledController:
+        """The compiled controller of robot `index` (roles mode drives compiled teams only)."""
+        assert self.match is not None
+        controller = self.match.controllers[index]
+        assert isinstance(controller, CompiledController)
+        return controller
+
     def _robot(self, agent: str) -> int:
         return SIDES.index(self.side) * self.rules.team_size + int(agent.rsplit("_", 1)[1])
 
     def _steer(self, index: int) -> Steered:
         assert self.match is not None
-        learner = self.match.controllers[index].learner
+        learner = self._controller(index).learner
+        assert learner is not None  # (the team's learn step covers this robot)
         steered = Steered(learner.agent)
         learner.agent = steered
         return steered
@@ -308,12 +323,13 @@ class SoccerEnv(ParallelEnv):
                 steered = self._steered[agent]
                 self._pending[agent] += steered.reward
                 steered.reward = 0.0
-                upcoming = None
-                if percepts[i] is not None:
-                    upcoming = match.controllers[i].upcoming(percepts[i], inboxes[i])
+                percept, upcoming = percepts[i], None
+                if percept is not None:
+                    upcoming = self._controller(i).upcoming(percept, inboxes[i])
                 self._deciding[agent] = upcoming is not None
+                self._starts[agent] = upcoming is not None and upcoming[2]
                 if upcoming is not None:
-                    state, shaping = upcoming
+                    state, shaping, _ = upcoming
                     self._obs[agent] = np.clip(
                         np.asarray(state, np.float64), self._observation.low, self._observation.high
                     )
@@ -341,9 +357,10 @@ class SoccerEnv(ParallelEnv):
         percepts, inboxes = match.sense(), match.inboxes
         for agent, i in self._index.items():
             self._deciding[agent] = percepts[i] is not None
-            if percepts[i] is not None:  # (within the space by construction)
+            percept = percepts[i]
+            if percept is not None:  # (within the space by construction)
                 self._obs[agent] = motors.observe(
-                    percepts[i], inboxes[i], self.rules, self.message_size, self.rules.duration
+                    percept, inboxes[i], self.rules, self.message_size, self.rules.duration
                 )
 
     def _act_motors(self, actions: Mapping[str, Any]) -> dict[str, float]:
@@ -380,12 +397,14 @@ class SoccerEnv(ParallelEnv):
 
     def _info(self, agent: str) -> dict[str, Any]:
         """`deciding` (roles: whether the agent's action counts at this step), `time`, and in
-        roles mode the robot's `role`."""
+        roles mode the robot's `role` and `starts` (its decision begins a learner's episode:
+        the first, or the first after a goal, which ended the last one)."""
         assert self.match is not None
         info: dict[str, Any] = {"deciding": self._deciding[agent]}
         info["time"] = self.match.k * self.rules.step
         if self.control == "roles":
-            info["role"] = self.match.controllers[self._index[agent]].role
+            info["role"] = self._controller(self._index[agent]).role
+            info["starts"] = self._starts[agent]
         return info
 
     def _painter(self):

@@ -3,8 +3,21 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any, Protocol
 
 from teamplay.learn.qlambda import Agent
+
+
+class Decider(Protocol):
+    """What a robot's learner asks of the one who decides: a Q(λ) `Agent`, or an outside
+    policy standing in for it (the environment's `Steered`)."""
+
+    active: bool
+    learner: Any  # its action values are read for the trace
+
+    def start(self, state) -> int: ...
+
+    def step(self, reward: float, state) -> int | None: ...
 
 
 class RobotLearner:
@@ -32,7 +45,7 @@ class RobotLearner:
 
     def __init__(
         self,
-        agent: Agent,
+        agent: Agent | Decider,
         actions: Sequence[int],
         every_steps: int,
         goal_for: float,
@@ -78,15 +91,16 @@ class RobotLearner:
 class Decision:
     """What a learn step would decide at a step, found without deciding (`RobotLearner.probe`)."""
 
-    __slots__ = ("active", "state", "shaping")
+    __slots__ = ("active", "state", "shaping", "starts")
 
     def __init__(self, active: bool):
         self.active = active
         self.state: tuple | None = None
         self.shaping = 0.0
+        self.starts = False  # the decision begins an episode (the first, or after a goal)
 
     def start(self, state) -> int:
-        self.state = tuple(state)
+        self.state, self.starts = tuple(state), True
         return 0
 
     def step(self, reward: float, state) -> int | None:

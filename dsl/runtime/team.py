@@ -105,10 +105,11 @@ class CompiledController:
         """This robot's part of the team's `learn` step (None without one)."""
         return self._state.learn
 
-    def upcoming(self, percept: Percept, inbox) -> tuple[tuple, float] | None:
-        """(state vector, shaping reward) of the decision its `learn` step would make at a step
-        with this percept and inbox, or None when it would make none; nothing of the robot
-        changes (the step is played on a copy of its memory)."""
+    def upcoming(self, percept: Percept, inbox) -> tuple[tuple, float, bool] | None:
+        """(state vector, shaping reward, whether it begins an episode) of the decision its
+        `learn` step would make at a step with this percept and inbox, or None when it would
+        make none; nothing of the robot changes (the step is played on a copy of its
+        memory)."""
         if self._state.learn is None or not self._state.learn.may_decide(percept.step):
             return None
         copy, decision = probe(self._state.learn)
@@ -116,7 +117,9 @@ class CompiledController:
             self._fn(percept, inbox, self._state.snapshot(copy), self._attack)
         except Exception as exc:
             raise StrategyRuntimeError(_where(exc, self._lines)) from exc
-        return None if decision.state is None else (decision.state, decision.shaping)
+        if decision.state is None:
+            return None
+        return decision.state, decision.shaping, decision.starts
 
 
 def _where(exc: Exception, lines: tuple[tuple[str, int], ...]) -> str:
