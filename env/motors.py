@@ -52,29 +52,39 @@ def bounds(rules, team_size: int, message_size: int) -> tuple[np.ndarray, np.nda
 
 
 def observe(p: Percept, inbox: dict, rules, message_size: int, duration: float) -> np.ndarray:
-    """A robot's observation (the layout above), from its percept and inbox."""
-    turn = 1.0 if p.side == "west" else -1.0
+    """A robot's observation (the layout above), from its percept and inbox (one array built
+    from a list of floats: five robots call it at every step)."""
     n = rules.team_size
+    me = p.player
     mates = dict(zip(p.teammate_players, p.teammates_z))
-    points = [p.position_z, p.ball_z, p.own_goal_z, p.opp_goal_z]
-    points += [mates.get(q, 0j) for q in range(n) if q != p.player]
-    points += sorted(p.opponents_z, key=abs)
-    points += [0j] * (n - len(p.opponents_z))
-    vectors = (np.array(points, dtype=np.complex128) * turn).view(np.float64)
-    heading = p.heading if turn > 0 else p.heading - math.pi
-    tail = [1.0 if p.can_kick else 0.0, min(1.0, p.time / duration) if duration else 0.0]
-    tail += [float(p.goals_for), float(p.goals_against)]
+    opponents = p.opponents_z
+    points = [p.ball_z, p.own_goal_z, p.opp_goal_z]
+    points += [mates.get(q, 0j) for q in range(n) if q != me]
+    points += sorted(opponents, key=abs)
+    points += [0j] * (n - len(opponents))
+    position, heading = p.position_z, p.heading
+    if p.side != "west":  # (turned 180 degrees: exact negation)
+        points = [-z for z in points]
+        position, heading = -position, heading - math.pi
+    values = [position.real, position.imag, math.cos(heading), math.sin(heading)]
+    for z in points:
+        values += (z.real, z.imag)
+    values += (
+        1.0 if p.can_kick else 0.0,
+        min(1.0, p.time / duration) if duration else 0.0,
+        float(p.goals_for),
+        float(p.goals_against),
+    )
     if message_size:
         for q in range(n):
-            if q != p.player:
+            if q != me:
                 given = [float(x) for x in (inbox.get(q) or {}).get("m", ())][:message_size]
-                tail += given + [0.0] * (message_size - len(given))
-    head = np.array([math.cos(heading), math.sin(heading)])
-    return np.concatenate((vectors[:2], head, vectors[2:], np.array(tail)))
+                values += given + [0.0] * (message_size - len(given))
+    return np.array(values)
 
 
 def command(action, side: str, message_size: int) -> Command:
-    a = [float(x) for x in action]
+    a = action.tolist() if isinstance(action, np.ndarray) else [float(x) for x in action]
     heading = a[0] + (0.0 if side == "west" else math.pi)
     heading = math.remainder(heading, 2 * math.pi)
     speed = min(1.0, max(0.0, a[1]))

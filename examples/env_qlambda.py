@@ -1,7 +1,7 @@
 """The project's own Q(lambda) learning the paper's role assignment through the PettingZoo
 environment (what `teamplay train` does, written against the environment's API).
 
-    python examples/env_qlambda.py [--matches 20]
+    python examples/env_qlambda.py [--matches 20] [--duration 600]
 """
 
 from __future__ import annotations
@@ -10,6 +10,7 @@ import argparse
 
 import numpy as np
 
+from teamplay.engine.rules import Rules
 from teamplay.env import soccer_v0
 
 OPTIONS = {"team": "market-ql-grid", "opponent": "riy", "control": "roles"}
@@ -18,8 +19,9 @@ OPTIONS = {"team": "market-ql-grid", "opponent": "riy", "control": "roles"}
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--matches", type=int, default=20)
+    parser.add_argument("--duration", type=float, default=600.0, help="seconds a match")
     args = parser.parse_args()
-    env = soccer_v0.parallel_env(**OPTIONS)
+    env = soccer_v0.parallel_env(**OPTIONS, rules=Rules(duration=args.duration))
     learner = env.team.new_learner(env.rules)  # the learn step's settings, all values 0
     agents = {
         name: learner.agent(np.random.default_rng(i), learning=True)
