@@ -23,12 +23,18 @@ class Parser(argparse.ArgumentParser):
 
 
 def seconds(text: str) -> float:
+    """A match's length (`--duration`): a number in the range of the rule `duration`."""
+    from teamplay.engine.rules import RANGES
+
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be more than 0 seconds, got {text}")
+    allowed = RANGES["duration"]
+    if not allowed.contains(value):
+        raise argparse.ArgumentTypeError(
+            f"must be more than 0 and at most {allowed.high:g} seconds, got {text}"
+        )
     return value
 
 

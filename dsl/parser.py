@@ -15,6 +15,8 @@ from lark.exceptions import (
 )
 from lark.lexer import PatternStr
 
+from teamplay.util.numbers import too_large
+
 from . import ast
 from .ast import Span
 
@@ -107,7 +109,11 @@ class _ToAst(Transformer):
         return _span(self.origin, meta.line, meta.column, meta.end_line, meta.end_column)
 
     def number(self, meta, children):
-        return ast.Number(self._s(meta), float(children[0]))
+        value = float(children[0])
+        problem = too_large(str(children[0]), value)
+        if problem is not None:
+            raise FormulaSyntaxError(problem, self._s(meta))
+        return ast.Number(self._s(meta), value)
 
     def true(self, meta, children):
         return ast.Boolean(self._s(meta), True)

@@ -17,12 +17,12 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from teamplay.util.errors import ControllerError
+from teamplay.util.errors import ControllerError, MatchFileError
 
 from .protocol import Command, Controller, Event, Percept, Team
 from .radio import Radio
 from .referee import Referee
-from .rules import SIDES, Fault, Rules
+from .rules import FAULT_AT, SIDES, Fault, Rules, validate_rules
 from .sensing import Senses
 from .world import World
 
@@ -114,6 +114,11 @@ class Match:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ValueError(f"seed must be a whole number, 0 or more; got {seed!r}")
         self.rules = rules = rules or Rules()
+        validate_rules(rules)
+        for fault in faults:
+            problem = FAULT_AT.problem(fault.at)
+            if problem is not None:
+                raise MatchFileError(f"fault `at` {problem}")
         self.seed = seed
         self.teams = (home, away)
         self.recorder = recorder

@@ -15,6 +15,7 @@ from typing import Any
 
 from teamplay.util.errors import MatchFileError, Place
 from teamplay.util.names import did_you_mean
+from teamplay.util.numbers import Range
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml_file
 
 SIDES = ("west", "east")
@@ -129,24 +130,43 @@ class MatchSetup:
 
 
 _RULE_FIELDS = {f.name: f for f in dataclasses.fields(Rules)}
-_NON_NEGATIVE = {
-    "noise",
-    "message_loss",
-    "kick_noise",
-    "ball_braking",
-    "shot_clock",
-    "goal_depth",
-    "free_ball_clearance",
+# The numbers each rule takes (docs/engine.md lists them): wide enough for any field a robot
+# team plays on, narrow enough that no match overflows, runs for days or never finishes.
+RANGES = {
+    "field_length": Range(0.5, 100.0, "m"),
+    "field_width": Range(0.5, 100.0, "m"),
+    "goal_width": Range(0.0, 100.0, "m", low_open=True),
+    "goal_depth": Range(0.0, 10.0, "m"),
+    "corner_radius": Range(0.0, 100.0, "m", low_open=True),
+    "robot_radius": Range(0.0, 1.0, "m", low_open=True),
+    "ball_radius": Range(0.0, 1.0, "m", low_open=True),
+    "robot_speed": Range(0.0, 100.0, "m/s", low_open=True),
+    "robot_turn_rate": Range(0.0, 1000.0, "rad/s", low_open=True),
+    "kick_speed": Range(0.0, 100.0, "m/s", low_open=True),
+    "kick_spot_radius": Range(0.0, 1.0, "m", low_open=True),
+    "kick_noise": Range(0.0, math.pi, "rad"),
+    "ball_braking": Range(0.0, 100.0, "m/s²"),
+    "step": Range(0.001, 1.0, "s"),
+    "duration": Range(0.0, 86_400.0, "s", low_open=True),
+    "noise": Range(0.0, 10.0, "m"),
+    "message_loss": Range(0.0, 1.0),
+    "free_ball_time": Range(0.0, 86_400.0, "s", low_open=True),
+    "free_ball_distance": Range(0.0, 100.0, "m", low_open=True),
+    "free_ball_clearance": Range(0.0, 100.0, "m"),
+    "shot_clock": Range(0.0, 86_400.0, "s"),
 }
-_PROBABILITIES = {"message_loss"}
+MAX_STEPS = 1_728_000  # a day of play at the default 50 ms step
+MAX_COORDINATE = 1000.0  # metres from the centre spot, for any point a match file gives
 FAULT_KINDS = ("stop", "mute")
+FAULT_AT = Range(0.0, RANGES["duration"].high, "s")  # when a fault strikes
 
 
 def validate_rules(
     rules: Rules, where: dict[str, Place] | None = None, problems: list | None = None
 ) -> None:
-    """Refuse rule values that cannot make a match; `where` gives the place of each value.
-    With `problems`, every one is added to it instead of raising the first."""
+    """Refuse rule values that cannot make a match (each number in its range, `RANGES`); `where`
+    gives the place of each value. With `problems`, every one is added to it instead of raising
+    the first."""
     where = where or {}
 
     def fail(name: str, message: str) -> None:
@@ -155,17 +175,16 @@ def validate_rules(
             raise error
         problems.append(error)
 
-    for name in _RULE_FIELDS:
+    for name, allowed in RANGES.items():
         value = getattr(rules, name)
-        if isinstance(value, float) and not math.isfinite(value):
-            fail(name, "must be a finite number")
-        if isinstance(value, float) and name not in _NON_NEGATIVE and value <= 0:
-            fail(name, f"must be greater than 0, got {value:g}")
-        if isinstance(value, float) and value < 0:
-            fail(name, f"must not be negative, got {value:g}")
-    for name in _PROBABILITIES:
-        if getattr(rules, name) > 1:
-            fail(name, f"is a probability, between 0 and 1; got {getattr(rules, name):g}")
+        problem = allowed.problem(value)
+        if problem is None:
+            continue
+        if name == "message_loss" and value == value:
+            problem = f"is a probability, between 0 and 1; got {value:g}"
+        elif name == "step" and isinstance(value, float) and value > 1.0:
+            problem = f"{problem}; the physics is not stable with steps over 1 s (at most 1 s)"
+        fail(name, problem)
     if rules.first_kickoff not in SIDES:
         fail("first_kickoff", f"must be `west` or `east`, got {rules.first_kickoff!r}")
     if len(rules.kickoff_positions) != len(rules.receiving_positions):
@@ -174,8 +193,17 @@ def validate_rules(
         fail("kickoff_positions", "must list between 1 and 11 robots")
     if rules.goal_width >= rules.field_width:
         fail("goal_width", "must be narrower than the field")
-    if rules.step > 1.0:
-        fail("step", "must be at most 1 s; the physics is not stable with longer steps")
+    if RANGES["step"].contains(rules.step) and RANGES["duration"].contains(rules.duration):
+        steps = rules.duration / rules.step
+        if steps > MAX_STEPS:
+            fail(
+                "duration",
+                f"{rules.duration:g} s at a step of {rules.step:g} s is {steps:.0f} steps; "
+                f"a match has at most {MAX_STEPS:,} steps",
+            )
+    x, y = rules.corner_centre
+    if not (abs(x) <= MAX_COORDINATE and abs(y) <= MAX_COORDINATE):
+        fail("corner_centre", f"must be a point within {MAX_COORDINATE:g} m of the centre spot")
     for name in ("kickoff_positions", "receiving_positions"):
         for x, y in getattr(rules, name):
             inside_x = abs(x) <= rules.half_length - rules.robot_radius
@@ -284,10 +312,9 @@ def _fault(item: Any, item_place: Place) -> tuple[Fault, Place]:
     if isinstance(player, bool) or not isinstance(player, int):
         raise MatchFileError("fault `player` must be a player number", item.value_place("player"))
     at = item.get("at", 0.0)
-    if isinstance(at, bool) or not isinstance(at, int | float) or at < 0:
-        raise MatchFileError(
-            "fault `at` must be a time in seconds, 0 or more", item.value_place("at")
-        )
+    problem = FAULT_AT.problem(at)
+    if problem is not None:
+        raise MatchFileError(f"fault `at` {problem}", item.value_place("at"))
     kind = item.get("kind", "stop")
     if kind not in FAULT_KINDS:
         raise MatchFileError(

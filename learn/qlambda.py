@@ -36,6 +36,10 @@ _NO_INDEX = np.zeros(0, dtype=np.intp)
 _NO_TRACE = np.zeros(0)
 
 
+MAX_TILINGS = 256
+MAX_TABLE_SIZE = 1 << 24  # weights of 128 MB, the largest table a model file may hold
+
+
 @dataclass(frozen=True)
 class Settings:
     """Learner settings, as a strategy file's `learn` section gives them."""
@@ -61,8 +65,10 @@ class Settings:
             raise ValueError(f"approximator must be cmac or tabular, got {self.approximator!r}")
         if self.coding not in ("joint", "separate"):
             raise ValueError(f"coding must be joint or separate, got {self.coding!r}")
-        if self.tilings < 1 or self.table_size < 1:
-            raise ValueError("tilings and table_size must be 1 or more")
+        for name, high in (("tilings", MAX_TILINGS), ("table_size", MAX_TABLE_SIZE)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= high:
+                raise ValueError(f"{name} must be a whole number from 1 to {high}, got {value!r}")
 
 
 @dataclass

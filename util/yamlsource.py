@@ -14,6 +14,7 @@ from typing import Any
 import yaml
 
 from .errors import Place, SourceError
+from .numbers import EXPONENT_FLOAT, integer_too_long, too_large
 
 MAX_BYTES = 1 << 20
 MAX_DEPTH = 64
@@ -28,6 +29,13 @@ _PLAIN_TAGS = {
     "tag:yaml.org,2002:map",
     "tag:yaml.org,2002:seq",
 }
+
+
+class _Loader(yaml.SafeLoader):
+    """The safe loader, reading `1e-3` and `1E5` as numbers (YAML 1.1 wants `1.0e-3`)."""
+
+
+_Loader.add_implicit_resolver("tag:yaml.org,2002:float", EXPONENT_FLOAT, list("-+0123456789."))
 
 
 class YamlMap(dict):
@@ -103,7 +111,7 @@ def load_yaml(text: str, path: str) -> Any:
     """Parse YAML text into plain values, `YamlMap` and `YamlList`; None for an empty document."""
     _check_shape(text, path)
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:
         raise _yaml_error(exc, path, text) from None
     except yaml.YAMLError as exc:  # pragma: no cover - every PyYAML error we know is marked
@@ -224,10 +232,21 @@ class _Builder:
                     out.text_origins[index] = self._origin(item, value)
                 out.append(value)
             return out
+        if node.tag == "tag:yaml.org,2002:int":
+            problem = integer_too_long(node.value)
+            if problem is not None:
+                raise SourceError(problem, place)
         try:
-            return self.constructor.construct_object(node)
+            value = self.constructor.construct_object(node)
         except yaml.constructor.ConstructorError as exc:
             raise SourceError(f"YAML value: {exc.problem}", place) from None
+        except ValueError as exc:  # an integer Python will not convert
+            raise SourceError(f"YAML value: {exc}", place) from None
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            problem = too_large(node.value, value)
+            if problem is not None:
+                raise SourceError(problem, place)
+        return value
 
     def _mapping(self, node: yaml.MappingNode, place: Place, depth: int) -> YamlMap:
         out = YamlMap()

@@ -3,6 +3,8 @@ docs read these tables, so a field is added in one place."""
 
 from __future__ import annotations
 
+from teamplay.util.numbers import Range
+
 TOP_LEVEL = {
     "team": "the team's name (required)",
     "description": "one paragraph on what the team does",
@@ -52,3 +54,7 @@ REWARD_KEYS = {
     "shaping": "a formula added to the reward at every decision (default none)",
 }
 UNITS = ("m", "s", "rad", "m/s", "rad/s")
+# the numbers the numeric fields take (docs/language.md): a day is the longest match there is
+MEMORY = Range(0.0, 86_400.0, "s")
+EVERY = Range(0.0, 86_400.0, "s", low_open=True)
+GOAL_REWARD = Range(-1e6, 1e6)

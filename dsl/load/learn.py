@@ -10,7 +10,7 @@ from teamplay.util.yamlsource import YamlList, YamlMap
 
 from ..ast import Span
 from ..strategy import Feature, LearnStep, Ref, Reward, Setting
-from .fields import FEATURE_KEYS, LEARN_KEYS, REWARD_KEYS
+from .fields import EVERY, FEATURE_KEYS, GOAL_REWARD, LEARN_KEYS, REWARD_KEYS
 from .reader import Reader, is_number, is_whole
 
 
@@ -42,14 +42,11 @@ def read_learn(read: Reader, how: Any, span: Span, value_place: Place) -> LearnS
         read.report("TP002", "`learn` needs `state`: a mapping of names to number formulas", where)
     every = 0.5
     if "every" in how:
-        if is_number(how["every"]) and how["every"] > 0:
+        problem = EVERY.problem(how["every"])
+        if problem is None:
             every = float(how["every"])
         else:
-            read.report(
-                "TP113",
-                "`every` must be a number of seconds, more than 0",
-                how.value_place("every"),
-            )
+            read.report("TP113", f"`every` {problem}", how.value_place("every"))
     model = model_span = None
     if "model" in how:
         if isinstance(how["model"], str) and how["model"].strip():
@@ -86,10 +83,13 @@ def _reward(read: Reader, how: YamlMap) -> Reward:
     goals = {"goal_for": 1.0, "goal_against": -1.0}
     for key in goals:
         if key in reward:
-            if is_number(reward[key]):
+            problem = GOAL_REWARD.problem(reward[key])
+            if problem is None:
                 goals[key] = float(reward[key])
-            else:
+            elif not is_number(reward[key]):
                 read.report("TP002", f"`{key}` must be a number", reward.value_place(key))
+            else:
+                read.report("TP113", f"`{key}` {problem}", reward.value_place(key))
     shaping = read.formula(reward, "shaping", "`shaping`") if "shaping" in reward else None
     return Reward(goals["goal_for"], goals["goal_against"], shaping)
 

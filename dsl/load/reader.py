@@ -137,7 +137,10 @@ class Reader:
         if isinstance(value, bool):
             value = "true" if value else "false"
         elif is_number(value):
-            value = repr(float(value)) if math.isfinite(value) else "nan"
+            if not math.isfinite(value):
+                self.report("TP113", f"{what} must be a finite number, not {value}", place)
+                return None
+            value = repr(float(value))
             return self.parse(value, Origin(place.path, place.line, place.column, exact=False))
         if not isinstance(value, str):
             self.report("TP002", f"{what} must be a formula", place)

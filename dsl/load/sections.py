@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from teamplay.util.errors import Place
@@ -9,7 +10,7 @@ from teamplay.util.yamlsource import YamlList, YamlMap
 
 from ..ast import Span
 from ..strategy import Let, LetFunction, Param, Ref
-from .fields import PARAM_KEYS, UNITS
+from .fields import MEMORY, PARAM_KEYS, UNITS
 from .reader import Reader, is_number
 
 
@@ -25,6 +26,9 @@ def read_params(read: Reader, data: YamlMap) -> dict[str, Param]:
 def _param(read: Reader, name: str, value: Any, place: Place, vplace: Place) -> Param | None:
     span = Span.at(place, len(name))
     if is_number(value):
+        if not math.isfinite(value):
+            read.report("TP113", f"param `{name}` must be a finite number", vplace)
+            return None
         return Param(name, float(value), span)
     if not isinstance(value, YamlMap):
         read.report("TP002", f"param `{name}` must be a number or {{value, range, unit}}", vplace)
@@ -34,11 +38,14 @@ def _param(read: Reader, name: str, value: Any, place: Place, vplace: Place) -> 
     if not isinstance(number, int | float) or isinstance(number, bool):
         read.report("TP002", f"param `{name}` needs a numeric `value`", value.place)
         return None
+    if not math.isfinite(number):
+        read.report("TP113", f"param `{name}`: `value` must be a finite number", value.place)
+        return None
     bounds = None
     if "range" in value:
         given = value["range"]
         ok = isinstance(given, YamlList) and len(given) == 2 and all(is_number(b) for b in given)
-        if not ok or given[0] > given[1]:
+        if not ok or not given[0] <= given[1]:  # NaN is no bound; -.inf and .inf are
             read.report(
                 "TP113", f"param `{name}`: `range` must be [low, high]", value.value_place("range")
             )
@@ -90,9 +97,8 @@ def read_broadcast(read: Reader, data: YamlMap) -> tuple[Ref, ...] | None:
 
 def read_memory(read: Reader, data: YamlMap) -> float | None:
     value = data["memory"]
-    if is_number(value) and value >= 0:
+    problem = MEMORY.problem(value)
+    if problem is None:
         return float(value)
-    read.report(
-        "TP113", "`memory` must be a number of seconds, 0 or more", data.value_place("memory")
-    )
+    read.report("TP113", f"`memory` {problem}", data.value_place("memory"))
     return None

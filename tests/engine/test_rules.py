@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from teamplay.engine.rules import Fault, Rules, load_match_file
@@ -30,7 +32,12 @@ def test_match_file_overrides_rules_and_adds_faults(tmp_path):
     "text, message, line, column",
     [
         ("duration: 10\nduraton: 5\n", "unknown rule `duraton`; did you mean `duration`?", 2, 1),
-        ("duration: -5\n", "rule `duration`: must be greater than 0", 1, 11),
+        (
+            "duration: -5\n",
+            "rule `duration`: must be a number greater than 0 and at most 86400 s",
+            1,
+            11,
+        ),
         ("noise: fast\n", "rule `noise` takes a number", 1, 8),
         ("message_loss: 1.5\n", "is a probability", 1, 15),
         ("faults:\n  - {team: home, player: 9, at: 1}\n", "players are 0 to 4", 2, 26),
@@ -74,3 +81,58 @@ def test_a_match_file_reports_every_problem_it_has(tmp_path, capsys):
         f"{path}:6:7",
     ]
     assert "did you mean `kick_speed`?" in lines[0] and "at most 1 s" in lines[4]
+
+
+@pytest.mark.parametrize(
+    "text, message, column",
+    [
+        ("step: 1e-9\n", "rule `step`: must be a number from 0.001 to 1 s, got 1e-09", 7),
+        ("duration: 1e308\n", "number 1e308 is out of range", 11),
+        ("duration: 1e300\n", "greater than 0 and at most 86400 s, got 1e+300", 11),
+        ("duration: 1e9\n", "greater than 0 and at most 86400 s, got 1e+09", 11),
+        ("noise: .nan\n", "rule `noise`: must be a number from 0 to 10 m, got .nan", 8),
+        ("robot_speed: .inf\n", "greater than 0 and at most 100 m/s, got .inf", 14),
+        ("field_length: " + "9" * 400 + "\n", "numbers are between -1e300 and 1e300", 15),
+        ("field_length: " + "9" * 5000 + "\n", "numbers are between -1e300 and 1e300", 15),
+        ("faults:\n  - {team: home, player: 1, at: .nan}\n", "fault `at` must be a number", 33),
+        ("faults:\n  - {team: home, player: 1, at: -1}\n", "from 0 to 86400 s, got -1", 33),
+        ("step: 0.001\nduration: 86400\n", "is 86400000 steps; a match has at most 1,728,000", 11),
+    ],
+)
+def test_every_rule_takes_numbers_in_its_range(tmp_path, text, message, column):
+    path = tmp_path / "m.yaml"
+    path.write_text(text)
+    with pytest.raises((MatchFileError, SourceError)) as caught:
+        load_match_file(path)
+    assert message in caught.value.message
+    assert caught.value.place.column == column
+
+
+def test_a_scientist_writes_exponents_in_a_match_file(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text("noise: 1e-3\nkick_noise: 5E-2\nduration: 1.2e2\n")
+    rules = load_match_file(path).rules
+    assert (rules.noise, rules.kick_noise, rules.duration) == (0.001, 0.05, 120.0)
+
+
+def test_every_number_a_rule_holds_has_a_range():
+    import dataclasses
+
+    from teamplay.engine.rules import RANGES
+
+    floats = {
+        f.name for f in dataclasses.fields(Rules) if isinstance(getattr(Rules(), f.name), float)
+    }
+    assert floats == set(RANGES)
+    assert all(allowed.contains(getattr(Rules(), name)) for name, allowed in RANGES.items())
+
+
+def test_a_match_refuses_rules_out_of_range_given_in_python():
+    from teamplay.engine.match import Match
+    from teamplay.engine.rules import Fault
+    from tests.pyteams import still
+
+    with pytest.raises(MatchFileError, match="rule `duration`"):
+        Match(still(), still(), rules=Rules(duration=1e308))
+    with pytest.raises(MatchFileError, match="fault `at`"):
+        Match(still(), still(), faults=[Fault("home", 1, math.nan)])

@@ -193,3 +193,18 @@ def test_bad_model_files_are_refused(tmp_path, content):
 def test_settings_out_of_range_are_refused(bad):
     with pytest.raises(ValueError):
         Settings(**bad)
+
+
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        ({"table_size": 10**12}, "table_size must be a whole number from 1 to 16777216"),
+        ({"tilings": 0}, "tilings must be a whole number from 1 to 256"),
+        ({"table_size": 1.5}, "table_size must be a whole number"),
+        ({"alpha": float("nan")}, "alpha must be in [0, 1]"),
+    ],
+)
+def test_settings_out_of_range_are_refused_before_allocating(changes, message):
+    with pytest.raises(ValueError) as caught:
+        Settings(**changes)
+    assert message in str(caught.value)
