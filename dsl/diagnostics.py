@@ -346,6 +346,23 @@ _rule(
     "scenarios:\n  - name: the chaser chases\n    team: chaser.yml\n    expect:\n"
     "      - eventually: dist(robot(1) - ball) < 0.1\n",
 )
+_rule(
+    "TP125",
+    "too-big",
+    ERROR,
+    "A formula, with the let-functions it calls written out where they are called, nests "
+    "operations more than 200 deep, or the team's formulas written out make more than 200,000 "
+    "operations (a let-function that calls another twice, and so on, doubles each time).",
+    "The compiler writes each let-function call out in place; past these limits the "
+    "compiler, Python's own compiler or the checker's time would give out.",
+    _HEAD + "let:\n  h0(x): x * 2\n  h1(x): h0(x) + h0(x)\n  h2(x): h1(x) + h1(x)\n"
+    "  h3(x): h2(x) + h2(x)\n  h4(x): h3(x) + h3(x)\n  h5(x): h4(x) + h4(x)\n"
+    "  h6(x): h5(x) + h5(x)\n  h7(x): h6(x) + h6(x)\n  h8(x): h7(x) + h7(x)\n"
+    "  h9(x): h8(x) + h8(x)\n  h10(x): h9(x) + h9(x)\n  h11(x): h10(x) + h10(x)\n"
+    "  h12(x): h11(x) + h11(x)\n  h13(x): h12(x) + h12(x)\n  h14(x): h13(x) + h13(x)\n"
+    "  h15(x): h14(x) + h14(x)\n  h16(x): h15(x) + h15(x)\n  h17(x): h16(x) + h16(x)\n"
+    "roles:\n  chase: {move: toward(ball), speed: h17(0.5)}\nassign:\n  - chase: {rest: true}\n",
+)
 
 
 def diagnostic(code: str, message: str, span: Span, hint: str | None = None) -> Diagnostic:

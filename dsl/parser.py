@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from importlib import resources
 
-from lark import Lark, Transformer, v_args
+from lark import Lark, Token, Transformer, Tree, v_args
 from lark.exceptions import (
     UnexpectedCharacters,
     UnexpectedEOF,
@@ -22,6 +22,9 @@ from .ast import Span
 
 MAX_FORMULA = 4000  # characters; a formula is one line of arithmetic, not a program
 MAX_NESTING = 40  # brackets deep; LALR itself is iterative, the AST passes are not
+# operators deep, of any kind (`1+1+...+1`, `- - - 1`, calls in calls): every pass after the
+# parser (the AST, the checker, the compiler, Python's own) walks a formula recursively
+MAX_DEPTH = 100
 
 _GRAMMAR = resources.files(__package__).joinpath("grammar.lark").read_text(encoding="utf-8")
 _PARSER = Lark(_GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=False)
@@ -202,12 +205,33 @@ def parse_formula(text: str, origin: Origin) -> ast.Node:
         tree = _PARSER.parse(text)
     except UnexpectedInput as exc:
         raise _translate(exc, text, origin) from None
+    _check_depth(tree, origin)
     try:
         return _ToAst(origin).transform(tree)
     except VisitError as exc:
         if isinstance(exc.orig_exc, FormulaSyntaxError):
             raise exc.orig_exc from None
         raise
+
+
+def _check_depth(tree: Tree | Token, origin: Origin) -> None:
+    """Refuse a formula whose operators nest deeper than `MAX_DEPTH`, walking the parse tree
+    without recursion; the place is the operation that goes past the limit."""
+    stack: list[tuple[Tree | Token, int]] = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if not isinstance(node, Tree):
+            continue
+        if node.data != "arguments":  # a call's argument list is no level of its own
+            if depth > MAX_DEPTH:
+                meta = node.meta
+                raise FormulaSyntaxError(
+                    f"formula nests operations more than {MAX_DEPTH} deep",
+                    _span(origin, meta.line, meta.column, meta.line, meta.column + 1),
+                    "give parts of it names in `let`",
+                )
+            depth += 1
+        stack.extend((child, depth) for child in reversed(node.children))  # leftmost first
 
 
 def _check_nesting(text: str, origin: Origin) -> None:

@@ -29,6 +29,7 @@ class CallChecker:
         used: set[str]
         expanding: list[str]
         calls: int
+        call_site: Span | None
 
         def expr(self, node: ast.Node, env: Env) -> Typed: ...
 
@@ -84,6 +85,8 @@ class CallChecker:
         for param, arg in zip(fn.params, node.args):
             typed = self.expr(arg, env)
             inner = inner.binding(names[param], typed, self.checked.sets.get(id(arg)))
+        if not self.expanding:
+            self.call_site = node.span
         self.expanding.append(fn.name)
         try:
             typed = self.expr(body, inner)

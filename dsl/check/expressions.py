@@ -41,6 +41,11 @@ class Checked:
         return not any(d.severity == ERROR for d in self.diagnostics)
 
 
+# The compiler writes each let-function out where it is called: these bound what that makes
+MAX_EXPANDED_DEPTH = 200
+MAX_EXPANDED_NODES = 200_000
+
+
 class ExpressionChecker(CallChecker):
     """Types formulas against the vocabulary and the strategy's own params and lets."""
 
@@ -53,6 +58,10 @@ class ExpressionChecker(CallChecker):
         self.broadcast = {b.name for b in strategy.broadcast}
         self.expanding: list[str] = []  # let-functions being expanded, outermost first
         self.calls = 0  # expansions so far: each binds names of its own
+        self.depth = 0  # how deep the formula being typed is, let-functions written out
+        self.nodes = 0  # how many nodes all formulas have, let-functions written out
+        self.call_site: Span | None = None  # the outermost let-function call being expanded
+        self.too_big = False  # TP125 was reported: the rest is not typed
 
     def report(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
         self.out.append(diagnostic(code, message, span, hint))
@@ -69,9 +78,36 @@ class ExpressionChecker(CallChecker):
         return t, unit
 
     def expr(self, node: ast.Node, env: Env) -> Typed:
-        t, unit = self._expr(node, env)
+        self.nodes += 1
+        if self.depth >= MAX_EXPANDED_DEPTH or self.nodes > MAX_EXPANDED_NODES:
+            self._too_big(node)
+            return ANY, None
+        self.depth += 1
+        try:
+            t, unit = self._expr(node, env)
+        finally:
+            self.depth -= 1
         self.checked.types[id(node)] = t
         return t, unit
+
+    def _too_big(self, node: ast.Node) -> None:
+        """TP125, once: the formulas, with let-functions written out where they are called, nest
+        too deep or are too many for the compiler (and for the checker's time)."""
+        if self.too_big:
+            return
+        self.too_big = True
+        deep = self.depth >= MAX_EXPANDED_DEPTH
+        what = (
+            f"nests operations more than {MAX_EXPANDED_DEPTH} deep"
+            if deep
+            else f"makes the team's formulas more than {MAX_EXPANDED_NODES:,} operations"
+        )
+        self.report(
+            "TP125",
+            f"this formula, with the let-functions it calls written out, {what}",
+            self.call_site if self.expanding and self.call_site is not None else node.span,
+            "compute a part once in a plain let (lets are not written out where they are used)",
+        )
 
     def _expr(self, node: ast.Node, env: Env) -> Typed:
         if isinstance(node, ast.Invalid):
