@@ -25,8 +25,9 @@ from teamplay.dsl.teams import find_strategy, resolve_team
 from teamplay.engine.rules import Rules
 from teamplay.learn.qlambda import QLambda
 from teamplay.util.errors import ExperimentError, Place
-from teamplay.util.files import find_file, shipped_files
+from teamplay.util.files import cannot_write, find_file, kept_elsewhere, shipped_files
 from teamplay.util.names import did_you_mean
+from teamplay.util.stopping import sigterm_finishes_work
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml_file
 
 from . import tournament as t
@@ -248,6 +249,13 @@ class Plan:
         )
 
 
+def _train_in_worker(job: tuple[str, str, tuple[str, ...], int, int, Rules]) -> None:
+    """`_train_one` in a worker process: stopped (SIGTERM from the parent), it writes its
+    checkpoint before it ends."""
+    with sigterm_finishes_work():
+        _train_one(job)
+
+
 def _train_one(job: tuple[str, str, tuple[str, ...], int, int, Rules]) -> list[TrainingMatch]:
     """Train one team to the end (resuming a run this folder already holds)."""
     name, out, opponents, matches, seed, rules = job
@@ -296,9 +304,10 @@ def train_models(
             progress(sum(_trained_so_far(p) for p in paths.values()), total)
 
     workers = min(plan.options.workers, len(jobs), 2)
+    report()  # (what an earlier run kept: a resumed bar counts only new matches)
     if workers >= 2:
         with worker_pool(workers) as pool:
-            pending = pool.map_async(_train_one, jobs, chunksize=1)
+            pending = pool.map_async(_train_in_worker, jobs, chunksize=1)
             while not pending.ready():
                 pending.wait(2.0)
                 report()
@@ -356,8 +365,11 @@ def run(
     say: Callable[[str], None],
     progress: Callable[[t.FixtureResult], None] | None = None,
     training_progress: ExperimentProgress | None = None,
+    evaluating: ExperimentProgress | None = None,
 ) -> Path:
-    """Train (or take the shipped models), evaluate, and write the report; returns its path."""
+    """Train (or take the shipped models), evaluate, and write the report; returns its path.
+    `evaluating(kept, total)` is called as the evaluation starts: `kept` of its `total` matches
+    were finished by an earlier, interrupted run."""
     from .report import write_report
 
     plan = Plan.of(experiment, options)
@@ -370,10 +382,45 @@ def run(
         models = train_models(plan, say, training_progress)
         minutes["training"] = (time.perf_counter() - started) / 60
     fixtures = evaluation_fixtures(plan, models)
-    say(f"evaluating: {len(fixtures)} matches on {options.workers} workers")
+    journal = evaluation_journal(options.out, fixtures)
+    kept = f" ({len(journal.done)} kept from before)" if journal.done else ""
+    say(f"evaluating: {len(fixtures)} matches on {options.workers} workers{kept}")
+    if evaluating is not None:
+        evaluating(len(journal.done), len(fixtures))
     begun = time.perf_counter()
-    results = t.run(fixtures, t.LocalPool(options.workers), progress)
+    results = t.run(fixtures, t.LocalPool(options.workers), progress, journal)
     minutes["evaluation"] = (time.perf_counter() - begun) / 60
     minutes["in all"] = (time.perf_counter() - started) / 60
     history = training_history(models[experiment.team]) if experiment.team in models else []
-    return write_report(plan, models, results, history, minutes)
+    try:
+        return write_report(plan, models, results, history, minutes)
+    except OSError as exc:  # the work is done: the report goes elsewhere
+        return _report_elsewhere(plan, models, results, history, minutes, exc)
+
+
+def evaluation_journal(out: Path, fixtures: list[t.Fixture]) -> t.Journal:
+    """DIR/evaluation as the checkpoint of the evaluation: a run of the same command takes
+    the matches an interrupted one finished."""
+    journal = t.Journal(out / "evaluation", "run the same command again to continue")
+    journal.resume(fixtures)
+    return journal
+
+
+def _report_elsewhere(
+    plan: Plan,
+    models: dict[str, Path],
+    results: list[t.FixtureResult],
+    history: list[TrainingMatch],
+    minutes: dict[str, float],
+    exc: OSError,
+) -> Path:
+    from .report import write_report
+
+    out = plan.options.out
+    try:
+        folder = kept_elsewhere("report")
+        write_report(plan, models, results, history, minutes, folder)
+    except OSError:
+        kept = f"the models and matches are kept in {out} (run the same command again)"
+        raise cannot_write(out, "the report", exc, kept) from None
+    raise cannot_write(out, "the report", exc, f"it was written to {folder} instead") from None

@@ -1,30 +1,31 @@
-"""The one process pool: workers that leave Ctrl-C to the parent, stopped at once on failure."""
+"""The one process pool: workers that leave Ctrl-C and SIGTERM to the parent (and end with it),
+stopped at once on failure or interrupt."""
 
 from __future__ import annotations
 
 import multiprocessing
-import signal
 from collections.abc import Iterator
 from contextlib import contextmanager
 from multiprocessing.pool import Pool
 
-
-def _leave_interrupts_to_the_parent() -> None:
-    """In a worker: Ctrl-C is the parent's to handle, so it can cancel cleanly."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+from teamplay.util.files import interrupts_deferred
+from teamplay.util.stopping import as_worker
 
 
 @contextmanager
 def worker_pool(workers: int) -> Iterator[Pool]:
     """`workers` processes; on any failure or interrupt in the block they are terminated (their
-    matches and all), otherwise closed; either way joined before the block is left."""
-    pool = multiprocessing.Pool(workers, initializer=_leave_interrupts_to_the_parent)
+    matches and all), otherwise closed; either way joined before the block is left. A second
+    Ctrl-C or SIGTERM while they are being stopped waits until they are."""
+    pool = multiprocessing.Pool(workers, initializer=as_worker)
     try:
         yield pool
     except BaseException:
-        pool.terminate()
+        with interrupts_deferred():
+            pool.terminate()
+            pool.join()
         raise
     else:
-        pool.close()
-    finally:
-        pool.join()
+        with interrupts_deferred():
+            pool.close()
+            pool.join()

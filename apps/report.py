@@ -85,9 +85,11 @@ def write_report(
     results: Sequence[t.FixtureResult],
     history: Sequence[TrainingMatch],
     minutes: dict[str, float],
+    folder: Path | None = None,
 ) -> Path:
-    """report.md and its CSVs and PNGs in the output folder; returns the report's path."""
-    out = plan.options.out
+    """report.md and its CSVs and PNGs in the output folder (or `folder`, when that cannot be
+    written); returns the report's path."""
+    out = plan.options.out if folder is None else folder
     if history:
         write_curve(history, out / "learning-curve.csv")  # and learning-curve.png
     shares: list[float] = []

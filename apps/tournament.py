@@ -12,8 +12,11 @@ with the result.
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import itertools
 import json
+import shutil
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -21,10 +24,11 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from teamplay.dsl.pipeline import Overrides
-from teamplay.dsl.teams import resolve_team
+from teamplay.dsl.teams import find_strategy, resolve_team, split_spec
 from teamplay.engine.match import Match, Recorder
 from teamplay.engine.rules import Fault, Rules
-from teamplay.util.files import write_text_atomically
+from teamplay.util.errors import Place, TeamplayError
+from teamplay.util.files import cannot_write, write_text_atomically
 
 from .pool import worker_pool
 from .results import Record, csv_text, write_standings
@@ -134,9 +138,11 @@ def fixtures(
     both_sides: bool,
     rules: Rules,
     sets: dict[str, Overrides] | None = None,
+    faults: tuple[Fault, ...] = (),
 ) -> list[Fixture]:
     """Every pairing of different teams (home first as listed; and reversed with both_sides);
-    `sets` gives a team's params set to other values."""
+    `sets` gives a team's params set to other values; `faults` (a match file's) are injected
+    into every match."""
     pairs = list(itertools.combinations(teams, 2))
     if both_sides:
         pairs += [(b, a) for a, b in pairs]
@@ -146,17 +152,44 @@ def fixtures(
         for seed in range(1, seeds + 1):
             given = (sets.get(home, ()), sets.get(away, ()))
             out.append(
-                Fixture(len(out), home, away, seed, rules, home_set=given[0], away_set=given[1])
+                Fixture(
+                    len(out),
+                    home,
+                    away,
+                    seed,
+                    rules,
+                    faults,
+                    home_set=given[0],
+                    away_set=given[1],
+                )
             )
     return out
 
 
 def _slug(name: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_" else "-" for c in name)
+    """A team's name in a file name: letters, digits, - and _; at most 80 bytes, so that any
+    two names and a seed make a file name every file system takes."""
+    slug = "".join(c if c.isalnum() or c in "-_" else "-" for c in name)
+    while len(slug.encode()) > 80:
+        slug = slug[:-1]
+    return slug
 
 
-def write_results(folder: Path, results: Sequence[FixtureResult], table: Sequence[Record]) -> None:
-    """matches.csv and standings.csv/json, and one JSON file per match under matches/."""
+def match_file(played: FixtureResult) -> str:
+    """`matches/0003-home-v-away-seed2.json`: a match's file in a results folder."""
+    f = played.fixture
+    teams = f"{_slug(played.home_team)}-v-{_slug(played.away_team)}"
+    return f"matches/{f.index:04d}-{teams}-seed{f.seed}.json"
+
+
+def write_results(
+    folder: Path,
+    results: Sequence[FixtureResult],
+    table: Sequence[Record],
+    matches: bool = True,
+) -> None:
+    """matches.csv and standings.csv/json, and (unless a `Journal` wrote them as they were
+    played: `matches=False`) one JSON file per match under matches/."""
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "matches").mkdir(exist_ok=True)
     rows: list[list[Any]] = [["match", "home", "away", "seed", "home_goals", "away_goals", "steps"]]
@@ -165,21 +198,131 @@ def write_results(folder: Path, results: Sequence[FixtureResult], table: Sequenc
         rows.append(
             [f.index, r.home_team, r.away_team, f.seed, r.home_goals, r.away_goals, r.steps]
         )
-        teams = f"{_slug(r.home_team)}-v-{_slug(r.away_team)}"
-        name = f"{f.index:04d}-{teams}-seed{f.seed}"
-        write_text_atomically(folder / "matches" / f"{name}.json", json.dumps(r.result, indent=1))
+        if matches:
+            write_text_atomically(folder / match_file(r), json.dumps(r.result, indent=1))
     write_text_atomically(folder / "matches.csv", csv_text(rows))
     write_standings(folder, table)
+
+
+def fixture_key(fixture: Fixture) -> Any:
+    """Everything that decides a fixture's result, as JSON (what a resumed run compares)."""
+    key = {
+        "index": fixture.index,
+        "home": fixture.home,
+        "away": fixture.away,
+        "seed": fixture.seed,
+        "rules": fixture.rules.as_dict(),
+        "faults": [dataclasses.asdict(f) for f in fixture.faults],
+        "probe": repr(fixture.probe),
+        "home_set": fixture.home_set,
+        "away_set": fixture.away_set,
+        "files": [_digest(spec) for spec in (fixture.home, fixture.away)],
+    }
+    return json.loads(json.dumps(key))
+
+
+def _digest(spec: str) -> list[str]:
+    """What the files of a spec (strategy, model) hold, so that an edited strategy or a model
+    trained further since is played again."""
+    name, model = split_spec(spec)
+    return [_file_digest(find_strategy(name)), _file_digest(Path(model)) if model else ""]
+
+
+def _file_digest(path: Path) -> str:
+    try:
+        stat = path.stat()
+    except OSError:
+        return ""
+    return _digest_of(str(path), stat.st_mtime_ns, stat.st_size)
+
+
+@lru_cache(maxsize=64)
+def _digest_of(path: str, mtime: int, size: int) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+class Journal:
+    """A results folder as the checkpoint of the matches played into it: each finished match is
+    written to `matches/` the moment it comes in, then a note of what was asked of it (and its
+    probe's summary) to `.progress/`. A resumed run takes every match whose note matches its
+    fixture and plays only the others; since a match is a pure function of its fixture, the
+    folder ends with the same bytes as an uninterrupted run's. `again` says how to continue."""
+
+    def __init__(self, folder: Path, again: str):
+        self.folder = folder
+        self.again = again
+        self.done: dict[int, FixtureResult] = {}
+        self.progress = folder / ".progress"
+
+    def start(self) -> None:
+        """A fresh run: what an earlier run left here is no longer taken."""
+        shutil.rmtree(self.progress, ignore_errors=True)
+        self.progress.mkdir(parents=True, exist_ok=True)
+        (self.folder / "matches").mkdir(exist_ok=True)
+
+    def resume(self, fixture_list: Sequence[Fixture], required: bool = False) -> int:
+        """Take the finished matches of these fixtures; returns how many there were."""
+        if required and not self.progress.is_dir():
+            raise TeamplayError(
+                "nothing to resume: no tournament was played here yet (drop --resume to start)",
+                Place(str(self.folder)),
+            )
+        for fixture in fixture_list:
+            played = self._read(fixture)
+            if played is not None:
+                self.done[fixture.index] = played
+        self.progress.mkdir(parents=True, exist_ok=True)
+        (self.folder / "matches").mkdir(exist_ok=True)
+        return len(self.done)
+
+    def _read(self, fixture: Fixture) -> FixtureResult | None:
+        try:
+            note = json.loads((self.progress / f"{fixture.index:04d}.json").read_text())
+            if note["fixture"] != fixture_key(fixture):
+                return None
+            result = json.loads((self.folder / note["file"]).read_text())
+            probed = note["probed"]
+            return FixtureResult(
+                fixture,
+                result["home"]["team"],
+                result["away"]["team"],
+                result["home"]["goals"],
+                result["away"]["goals"],
+                result["steps"],
+                result,
+                tuple(probed) if isinstance(probed, list) else probed,
+            )
+        except (OSError, ValueError, KeyError, TypeError):  # not played, or cut short: again
+            return None
+
+    def record(self, played: FixtureResult) -> None:
+        """Keep a finished match; a failure to write is one clear line saying what is kept."""
+        name = match_file(played)
+        note = {"fixture": fixture_key(played.fixture), "file": name, "probed": played.probed}
+        try:
+            write_text_atomically(self.folder / name, json.dumps(played.result, indent=1))
+            index = played.fixture.index
+            write_text_atomically(self.progress / f"{index:04d}.json", json.dumps(note))
+        except OSError as exc:
+            kept = f"{len(self.done)} finished matches are kept in {self.folder} ({self.again})"
+            raise cannot_write(self.folder / name, "a match's result", exc, kept) from None
+        self.done[played.fixture.index] = played
 
 
 def run(
     fixture_list: Sequence[Fixture],
     backend: Backend,
     progress: Callable[[FixtureResult], None] | None = None,
+    journal: Journal | None = None,
 ) -> list[FixtureResult]:
-    results = []
-    for played in backend.map(fixture_list):
-        results.append(played)
+    """Every fixture's result, in fixture order; with a `journal`, the matches it already holds
+    are taken from it and each new one is kept in it as it comes in."""
+    results = dict(journal.done) if journal is not None else {}
+    todo = [f for f in fixture_list if f.index not in results]
+    for played in backend.map(todo):
+        if journal is not None:
+            journal.record(played)
+        results[played.fixture.index] = played
         if progress is not None:
             progress(played)
-    return results
+    return [results[f.index] for f in fixture_list]

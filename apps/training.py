@@ -5,16 +5,19 @@ plays west in the first round of opponents, east in the next, and so on, and mat
 own seed drawn from (seed, i). The robots share one learner (weights and index table) across
 all matches, each robot with its own traces.
 
-The model file is the checkpoint: every `checkpoint_every` matches it is rewritten atomically
-with the weights and a training record (the options, and each match's opponent, side and
-score). Ctrl-C (or any failure) undoes the match in progress and writes what the finished
-ones taught. `resume`
+The model file is the checkpoint: every `checkpoint_every` matches (by default a tenth of the
+run, at most 10 matches, and at least once a minute) it is rewritten atomically with the
+weights and a training record (the options, and each match's opponent, side and score).
+Ctrl-C, SIGTERM (or any failure) undoes the match in progress and writes what the finished
+ones taught. When the model cannot be written (a full disk), it is written to a folder of its
+own under the temporary folder instead and the error names it. `resume`
 reads the record and plays on from the next match; since a match depends only on the weights
 before it and its own seed, a resumed run ends with the same bytes as an uninterrupted one.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,11 +29,14 @@ from teamplay.dsl.runtime.team import CompiledTeam
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 from teamplay.learn.qlambda import QLambda
-from teamplay.util.errors import Place, TrainingError
-from teamplay.util.files import interrupts_deferred
+from teamplay.util.errors import OutputError, Place, TrainingError
+from teamplay.util.files import cannot_write, interrupts_deferred, kept_elsewhere
 
 from .curve import curve_path, write_curve
 from .results import points
+
+CHECKPOINT_MATCHES = 10  # the most matches between two checkpoints, by default
+CHECKPOINT_SECONDS = 60.0  # ... and the longest time
 
 
 def match_seed(seed: int, index: int) -> int:
@@ -67,7 +73,7 @@ class Trainer:
         seed: int = 0,
         rules: Rules | None = None,
         resume: bool = False,
-        checkpoint_every: int = 10,
+        checkpoint_every: int | None = None,
     ):
         if team.learn_step is None:
             raise TrainingError(f"{team.path} has no `learn` step: there is nothing to train")
@@ -78,7 +84,7 @@ class Trainer:
         self.out = Path(out)
         self.seed = seed
         self.rules = rules or Rules()
-        self.checkpoint_every = max(1, checkpoint_every)
+        self.checkpoint_every = checkpoint_every
         self.history: list[TrainingMatch] = []
         record = self._record()
         if resume:
@@ -148,23 +154,34 @@ class Trainer:
         )
         return TrainingMatch(index, opponent.name, side, ours, theirs)
 
+    def every(self, matches: int) -> int:
+        """Matches between checkpoints: as asked, else a tenth of the run (at most 10)."""
+        if self.checkpoint_every is not None:
+            return max(1, self.checkpoint_every)
+        return max(1, min(CHECKPOINT_MATCHES, matches // 10))
+
     def run(
         self, matches: int, progress: Callable[[TrainingMatch], None] | None = None
     ) -> list[TrainingMatch]:
         """Play on until `matches` have been played in all; returns the whole history."""
         snapshot = self.learner.snapshot()
-        since = 0
+        since, every, last = 0, self.every(matches), time.monotonic()
         try:
             while len(self.history) < matches:
                 played = self.play(len(self.history))
                 self.history.append(played)
                 snapshot = self.learner.snapshot()
                 since += 1
-                if since >= self.checkpoint_every:
+                due = (
+                    self.checkpoint_every is None and time.monotonic() - last >= CHECKPOINT_SECONDS
+                )
+                if since >= every or due:
                     self.checkpoint()
-                    since = 0
+                    since, last = 0, time.monotonic()
                 if progress is not None:
                     progress(played)
+        except OutputError:  # the checkpoint could not be written: it was, elsewhere
+            raise
         except BaseException:  # Ctrl-C, or a strategy failing mid-match: keep what was learned
             self.learner.restore(snapshot)  # undo the match that was cut short
             self.checkpoint()
@@ -175,10 +192,31 @@ class Trainer:
 
     def checkpoint(self) -> None:
         """The model with its training record, and the learning curve beside it; a Ctrl-C
-        while they are written waits until they are."""
+        or SIGTERM while they are written waits until they are. When they cannot be written
+        they are written to a folder of their own (`kept_elsewhere`), and the `OutputError`
+        says where."""
         with interrupts_deferred():
             self.learner.extra = {
                 "training": {**self._record(), "history": [p.as_list() for p in self.history]}
             }
-            self.learner.save(self.out)
-            write_curve(self.history, curve_path(self.out))
+            try:
+                self._save(self.out)
+            except OSError as exc:
+                raise self._kept_elsewhere(exc) from None
+
+    def _save(self, out: Path) -> None:
+        self.learner.save(out)
+        write_curve(self.history, curve_path(out))
+
+    def _kept_elsewhere(self, exc: OSError) -> OutputError:
+        done = len(self.history)
+        finished = f"the model of {done} finished match" + ("" if done == 1 else "es")
+        try:
+            folder = kept_elsewhere(self.out.stem)
+            self._save(folder / self.out.name)
+        except OSError:
+            return cannot_write(self.out, "the model", exc, f"{finished} could not be kept")
+        again = f"move it to {self.out} to continue with --resume"
+        return cannot_write(
+            self.out, "the model", exc, f"{finished} was written to {folder} instead ({again})"
+        )

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from teamplay.util.errors import TeamplayError
+from teamplay.util.stopping import exit_status, sigterm_raises, stop_word
 
 from . import (
     lint,
@@ -91,21 +92,40 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
     try:
-        return COMMANDS[args.command].run(args)
+        with sigterm_raises():
+            code = COMMANDS[args.command].run(args)
+            sys.stdout.flush()  # (a full disk under a redirected stdout shows here, not at exit)
+        return code
     except TeamplayError as exc:
         for problem in getattr(exc, "problems", None) or [exc]:  # (a file with several)
             print(f"teamplay: error: {problem}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("teamplay: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM where the command keeps nothing
+        print(f"teamplay: {stop_word(exc)}", file=sys.stderr)
+        return exit_status(exc)
     except BrokenPipeError:
         # the reader (say `| head`) went away: stop quietly, as Unix tools do
-        import os
+        _drop_stdout()
+        return 1
+    except OSError as exc:  # an output no command foresaw (say stdout on a full disk)
+        if exc.filename is None:
+            _drop_stdout()
+        where = f"{exc.filename}: " if exc.filename is not None else "the output: "
+        reason = (exc.strerror or str(exc)).rstrip(".")
+        print(f"teamplay: error: {where}cannot write: {reason}", file=sys.stderr)
+        return EXIT_USAGE
 
+
+def _drop_stdout() -> None:
+    """Point stdout at /dev/null, so that nothing more is written to a reader that went away
+    or a disk that is full (not even at exit)."""
+    import os
+
+    try:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-        return 1
+    except (OSError, ValueError):  # pragma: no cover - stdout already closed
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from contextlib import nullcontext
 from pathlib import Path
+
+from teamplay.util.files import cannot_write, check_output, no_temporaries_left
 
 from .common import EXIT_OK, add_set_option, count, overrides, progress_bar, seconds, seed
 
@@ -32,6 +35,13 @@ def register(commands) -> None:
     match.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _play(match, args: argparse.Namespace, rules, title: str):
+    if args.quiet or args.json:
+        return match.run()
+    with progress_bar(total=rules.steps, unit="step", desc=title, leave=False) as bar:
+        return match.run(progress=lambda done, total: bar.update(done - bar.n))
+
+
 def run(args: argparse.Namespace) -> int:
     from teamplay.dsl.teams import resolve_team
     from teamplay.engine.match import Match
@@ -52,16 +62,19 @@ def run(args: argparse.Namespace) -> int:
     replay = args.replay
     if page is not None and replay is None:  # the viewer reads a replay: write one beside it
         replay = str(page.with_name(page.name.removesuffix(".html") + ".jsonl.gz"))
+    outputs = [(replay, "the replay"), (page, "the viewer page")]
+    for path, what in outputs:
+        if path is not None:
+            check_output(path, what)
     recorder = ReplayWriter(replay) if replay else None
     match = Match(home, away, rules=rules, seed=args.seed, faults=setup.faults, recorder=recorder)
     started = time.perf_counter()
-    if args.quiet or args.json:
-        result = match.run()
-    else:
-        with progress_bar(
-            total=rules.steps, unit="step", desc=f"{home.name} v {away.name}", leave=False
-        ) as bar:
-            result = match.run(progress=lambda done, total: bar.update(done - bar.n))
+    try:
+        with no_temporaries_left(replay) if replay else nullcontext():
+            result = _play(match, args, rules, f"{home.name} v {away.name}")
+    except OSError as exc:  # the replay could not be written: the match is played again as is
+        again = f"nothing was kept (the same --seed {args.seed} plays the same match again)"
+        raise cannot_write(replay, "the replay", exc, again) from None
     wall = time.perf_counter() - started
     if args.json:
         print(json.dumps(result.as_dict()))

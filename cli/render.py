@@ -3,9 +3,17 @@
 from __future__ import annotations
 
 import argparse
+import errno
+import os
 from pathlib import Path
 
-from teamplay.util.errors import TeamplayError
+from teamplay.util.files import (
+    atomic_output,
+    cannot_write,
+    check_output,
+    check_output_folder,
+    no_temporaries_left,
+)
 
 from .common import EXIT_OK, count, positive_int, progress_bar
 
@@ -31,15 +39,37 @@ def register(commands) -> None:
     render.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def complete_mp4(path: Path) -> bool:
+    """Whether an MP4 file was finished: its top-level boxes fill it exactly and include the
+    index (`moov`) that ffmpeg writes last (a full disk leaves it out)."""
+    kinds = set()
+    with open(path, "rb") as handle:
+        end = handle.seek(0, 2)
+        at = 0
+        while at + 8 <= end:
+            handle.seek(at)
+            head = handle.read(16)
+            size, kind = int.from_bytes(head[:4], "big"), head[4:8]
+            if size == 1 and len(head) == 16:  # a 64-bit size follows the type
+                size = int.from_bytes(head[8:16], "big")
+            if size < 8:
+                return False
+            kinds.add(kind)
+            at += size
+    return at == end and b"moov" in kinds
+
+
 def run(args: argparse.Namespace) -> int:
     from teamplay.engine.render import render
     from teamplay.engine.replay import read_replay
 
     kind, out = next((k, getattr(args, k)) for k in ("gif", "png", "mp4") if getattr(args, k))
     target = Path(out)
-    parent = target if kind == "png" else target.parent
-    if kind != "png" and not parent.exists():
-        raise TeamplayError(f"folder {str(parent)!r} does not exist")
+    what = {"gif": "the GIF", "png": "the PNG frames", "mp4": "the MP4 video"}[kind]
+    if kind == "png":
+        check_output_folder(target, what)
+    else:
+        check_output(target, what)
     replay = read_replay(args.replay)
     options = dict(every=args.every, fps=args.fps, scale=args.scale, start=args.start, end=args.end)
     bars: list = []
@@ -49,8 +79,21 @@ def run(args: argparse.Namespace) -> int:
             bars.append(progress_bar(total=total, unit="frame", desc="render", leave=False))
         bars[0].update(done - bars[0].n)
 
+    draw = progress if not args.quiet else None
     try:
-        frames = render(replay, target, kind, progress=None if args.quiet else progress, **options)
+        if kind == "mp4":  # ffmpeg's failures are checked here, before the video takes its name
+            with no_temporaries_left(target), atomic_output(target, suffix=".mp4") as temp:
+                frames = render(replay, temp, kind, progress=draw, **options)
+                if not complete_mp4(Path(temp)):
+                    full = os.statvfs(target.parent or ".").f_bavail == 0
+                    number = errno.ENOSPC if full else errno.EIO
+                    reason = os.strerror(number) if full else "ffmpeg could not finish the video"
+                    raise OSError(number, reason, str(target))
+        else:
+            frames = render(replay, target, kind, progress=draw, **options)
+    except OSError as exc:  # (a GIF or MP4 is written whole or not at all; PNGs one by one)
+        kept = "the frames written so far are kept" if kind == "png" else "nothing was kept"
+        raise cannot_write(target, what, exc, f"{kept}; {args.replay} is untouched") from None
     finally:
         for bar in bars:
             bar.close()

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from teamplay.util.files import check_output_folder
+from teamplay.util.stopping import exit_status, stop_word
+
 from .common import EXIT_OK, WORKERS, positive_int, progress_bar, say, seconds, seed
 
 
@@ -51,33 +54,41 @@ def run(args: argparse.Namespace) -> int:
         duration=args.duration,
         shipped_models=args.shipped_models,
     )
-    if args.quiet:
-        path = run_experiment(experiment, options, say)
-    else:
-        bars: dict = {}
+    out = check_output_folder(args.out, "the report")
+    bars: dict = {}
 
-        def bar(name: str, total: int):
-            if name not in bars:
-                for other in bars.values():
-                    other.close()
-                bars[name] = progress_bar(total=total, unit="match", desc=name)
-            return bars[name]
+    def bar(name: str, total: int, initial: int = 0):
+        if name not in bars:  # (begun where an interrupted run stopped: its rate is of new work)
+            for other in bars.values():
+                other.close()
+            bars[name] = progress_bar(total=total, initial=initial, unit="match", desc=name)
+        return bars[name]
 
-        def training(done: int, total: int) -> None:
-            b = bar("training", total)
-            b.update(done - b.n)
+    def training(done: int, total: int) -> None:
+        b = bar("training", total, done)
+        b.update(done - b.n)
 
-        evaluation_total = len(experiment.against) * (args.matches or experiment.matches)
-        try:
-            path = run_experiment(
-                experiment,
-                options,
-                say,
-                lambda played: bar("evaluation", evaluation_total).update(1),
-                training,
-            )
-        finally:
-            for b in bars.values():
-                b.close()
+    show = not args.quiet
+    try:
+        path = run_experiment(
+            experiment,
+            options,
+            say,
+            (lambda played: bars["evaluation"].update(1)) if show else None,
+            training if show else None,
+            (lambda kept, total: bar("evaluation", total, kept)) if show else None,
+        )
+    except KeyboardInterrupt as stop:
+        for b in bars.values():
+            b.close()
+        say(
+            f"teamplay: {stop_word(stop)}; the training checkpoints in {out / 'models'} and the "
+            f"finished evaluation matches in {out / 'evaluation'} are kept (run the same "
+            "command again to continue)"
+        )
+        return exit_status(stop)
+    finally:
+        for b in bars.values():
+            b.close()
     print(f"report written to {path}")
     return EXIT_OK

@@ -6,9 +6,11 @@ import argparse
 import json
 from pathlib import Path
 
-from teamplay.util.errors import TeamplayError
+from teamplay.util.errors import OutputError, TeamplayError
+from teamplay.util.files import check_output_folder
+from teamplay.util.stopping import exit_status, stop_word
 
-from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, WORKERS, count, positive_int
+from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, WORKERS, count, positive_int, say
 
 
 def register(commands) -> None:
@@ -55,7 +57,7 @@ def scenario_files(paths: list[str]) -> list[Path]:
 
 def run(args: argparse.Namespace) -> int:
     from teamplay.apps.scenarios import check_file, report, summary_line
-    from teamplay.apps.scenarios.runner import run_many
+    from teamplay.apps.scenarios.runner import record_failures, run_many
     from teamplay.dsl.diagnostics import render
 
     scenarios = []
@@ -69,10 +71,22 @@ def run(args: argparse.Namespace) -> int:
     if bad:
         print("the scenario files have errors: nothing was played")
         return EXIT_USAGE
-    outcomes = run_many(scenarios, args.workers, Path(args.failures))
+    folder = check_output_folder(args.failures, "the replays of failing runs")
+    try:
+        outcomes = run_many(scenarios, args.workers)
+    except KeyboardInterrupt as stop:
+        say(f"teamplay: {stop_word(stop)}; no outcome kept (run the same command again)")
+        return exit_status(stop)
     failed = [o for o in outcomes if not o.passed]
+    unwritten = None
+    try:
+        record_failures(failed, folder)
+    except OutputError as exc:  # the outcomes are shown all the same, then the error
+        unwritten = exc
     if args.format == "json":
         print(json.dumps([_as_dict(o) for o in outcomes], indent=2))
+        if unwritten is not None:
+            raise unwritten
         return EXIT_FINDINGS if failed else EXIT_OK
     for outcome in outcomes:
         print(summary_line(outcome))
@@ -81,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
         print(report(outcome))
     passed = len(outcomes) - len(failed)
     print(f"\n{count(len(outcomes), 'scenario')}: {passed} passed, {len(failed)} failed")
+    if unwritten is not None:
+        raise unwritten
     return EXIT_FINDINGS if failed else EXIT_OK
 
 

@@ -6,8 +6,11 @@ import argparse
 import json
 import time
 from pathlib import Path
+from typing import Any
 
 from teamplay.util.errors import TeamplayError
+from teamplay.util.files import cannot_write, check_output_folder
+from teamplay.util.stopping import exit_status, stop_word
 
 from .common import (
     EXIT_OK,
@@ -17,6 +20,7 @@ from .common import (
     overrides,
     positive_int,
     progress_bar,
+    say,
     seconds,
 )
 
@@ -32,7 +36,14 @@ def register(commands) -> None:
     tour.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
     tour.add_argument("--rules", metavar="FILE", help="match file for every match")
     tour.add_argument("--json", action="store_true", help="print matches and standings as JSON")
-    tour.add_argument("--out", metavar="DIR", help="write matches.csv, standings and match JSON")
+    tour.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write matches.csv, standings and match JSON; each match is kept as it finishes",
+    )
+    tour.add_argument(
+        "--resume", action="store_true", help="play only the matches --out DIR does not hold yet"
+    )
     add_set_option(tour, "a team's name or file name")
     tour.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -57,33 +68,91 @@ def run(args: argparse.Namespace) -> int:
         raise TeamplayError(f"two teams share a name: {', '.join(names)}")
     setup = load_match_file(args.rules) if args.rules else MatchSetup()
     rules = setup.rules if args.duration is None else setup.rules.replace(duration=args.duration)
-    fixture_list = t.fixtures(paths, args.seeds, args.both_sides, rules, sets)
-    backend = t.LocalPool(args.workers)
+    fixture_list = t.fixtures(paths, args.seeds, args.both_sides, rules, sets, setup.faults)
+    journal = _journal(args, fixture_list)
     started = time.perf_counter()
-    if args.quiet or args.json:
-        results = t.run(fixture_list, backend)
-    else:
-        with progress_bar(total=len(fixture_list), unit="match", leave=False) as bar:
-
-            def progress(played):
-                bar.set_postfix_str(
-                    f"{played.home_team} {played.home_goals}:{played.away_goals} {played.away_team}"
-                )
-                bar.update(1)
-
-            results = t.run(fixture_list, backend, progress)
+    played: list[t.FixtureResult] = []
+    try:
+        results = _play(args, fixture_list, journal, played.append)
+    except KeyboardInterrupt as stop:
+        say(_kept(stop, args, journal, len(played), len(fixture_list)))
+        return exit_status(stop)
     wall = time.perf_counter() - started
     table = r.standings(results)
-    if args.out:
-        t.write_results(Path(args.out), results, table)
+    failure = None
+    if journal is not None:
+        try:
+            t.write_results(journal.folder, results, table, matches=False)
+        except OSError as exc:  # the matches are kept: --resume writes the tables
+            kept = f"all {count(len(results), 'match')} are kept in {journal.folder}/matches "
+            failure = cannot_write(args.out, "the tables", exc, kept + "(run again with --resume)")
     if args.json:
         matches = [played.result | {"seed": played.fixture.seed} for played in results]
         print(json.dumps({"matches": matches, "standings": [s.as_dict() for s in table]}))
-        return EXIT_OK
-    print(r.format_table(r.cross_table(results, names)))
-    print()
-    print(r.format_table(r.standings_rows(table)))
-    print(f"\n{count(len(results), 'match')} in {wall:.1f} s with {count(args.workers, 'worker')}")
-    if args.out:
+    else:
+        print(r.format_table(r.cross_table(results, names)))
+        print()
+        print(r.format_table(r.standings_rows(table)))
+        new = len(played)
+        print(
+            f"\n{count(new, 'match')} in {wall:.1f} s with {count(args.workers, 'worker')}"
+            + (f" ({len(results) - new} more kept from before)" if len(results) > new else "")
+        )
+    if failure is not None:
+        raise failure
+    if args.out and not args.json:
         print(f"results written to {args.out}")
     return EXIT_OK
+
+
+def _journal(args: argparse.Namespace, fixture_list: list) -> Any:
+    """The results folder as the tournament's checkpoint (None without --out)."""
+    from teamplay.apps import tournament as t
+
+    if args.out is None:
+        if args.resume:
+            raise TeamplayError("--resume continues the tournament in --out DIR: give --out")
+        return None
+    folder = check_output_folder(args.out, "the results")
+    journal = t.Journal(folder, "continue with --resume")
+    try:
+        if args.resume:
+            journal.resume(fixture_list, required=True)
+        else:
+            journal.start()
+    except OSError as exc:
+        raise cannot_write(folder, "the results", exc) from None
+    return journal
+
+
+def _play(args: argparse.Namespace, fixture_list: list, journal: Any, played: Any) -> list:
+    from teamplay.apps import tournament as t
+
+    backend = t.LocalPool(args.workers)
+    done = len(journal.done) if journal is not None else 0
+    if args.quiet or args.json:
+        return t.run(fixture_list, backend, played, journal)
+    with progress_bar(total=len(fixture_list), initial=done, unit="match", leave=False) as bar:
+
+        def progress(result):
+            played(result)
+            bar.set_postfix_str(
+                f"{result.home_team} {result.home_goals}:{result.away_goals} {result.away_team}"
+            )
+            bar.update(1)
+
+        return t.run(fixture_list, backend, progress, journal)
+
+
+def _kept(stop: BaseException, args: argparse.Namespace, journal: Any, new: int, total: int) -> str:
+    """The line an interrupted tournament ends with: what was kept, and how to continue."""
+    head = f"teamplay: {stop_word(stop)}"
+    if journal is None:
+        return (
+            f"{head}; {new} of {count(total, 'match')} played, none kept "
+            "(with --out DIR each finished match is kept, and --resume continues)"
+        )
+    return (
+        f"{head}; {len(journal.done)} of {count(total, 'match')} kept in {args.out} "
+        "(continue with --resume)"
+    )

@@ -8,6 +8,8 @@ import time
 from pathlib import Path
 
 from teamplay.util.errors import TeamplayError
+from teamplay.util.files import check_output
+from teamplay.util.stopping import exit_status, stop_word
 
 from .common import (
     EXIT_OK,
@@ -43,7 +45,11 @@ def register(commands) -> None:
     train.add_argument("--resume", action="store_true", help="continue the run saved in --out")
     train.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
     train.add_argument(
-        "--checkpoint-every", type=positive_int, default=10, metavar="N", help="matches (10)"
+        "--checkpoint-every",
+        type=positive_int,
+        metavar="N",
+        help="matches between checkpoints (default: a tenth of the run, at most 10, and at "
+        "least once a minute)",
     )
     add_set_option(train, "the trained team's name, or an opponent's")
     train.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -67,6 +73,8 @@ def run(args: argparse.Namespace) -> int:
     team = resolve_team(args.team, sets["team"])
     opponents = [resolve_team(spec, sets[f"against{i}"]) for i, spec in enumerate(args.against)]
     out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
+    check_output(out, "the model")
+    check_output(curve_path(out), "the learning curve")
     rules = Rules() if args.duration is None else Rules(duration=args.duration)
     trainer = Trainer(
         team,
@@ -98,16 +106,16 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         history = trainer.run(args.matches, progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as stop:
         if bar is not None:
             bar.close()
         kept = len(trainer.history)
         print(
-            f"teamplay: interrupted; {count(kept, 'finished match')} kept in {out} "
+            f"teamplay: {stop_word(stop)}; {count(kept, 'finished match')} kept in {out} "
             "(continue with --resume)",
             file=sys.stderr,
         )
-        return 130
+        return exit_status(stop)
     finally:
         if bar is not None:
             bar.close()

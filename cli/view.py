@@ -6,7 +6,7 @@ import argparse
 import webbrowser
 from pathlib import Path
 
-from teamplay.util.errors import TeamplayError
+from teamplay.util.files import cannot_write, check_output
 
 from .common import EXIT_OK
 
@@ -35,9 +35,11 @@ def default_page(replay: Path) -> Path:
 def write(replay: Path, out: Path, open_it: bool) -> Path:
     from teamplay.apps.viewer import write_viewer
 
-    if not out.parent.exists():
-        raise TeamplayError(f"folder {str(out.parent)!r} does not exist")
-    write_viewer(replay, out)
+    check_output(out, "the viewer page")
+    try:
+        write_viewer(replay, out)
+    except OSError as exc:
+        raise cannot_write(out, "the viewer page", exc, f"{replay} is kept") from None
     if open_it:
         webbrowser.open(out.resolve().as_uri())
     return out

@@ -101,5 +101,12 @@ class TrainingError(TeamplayError):
     """Raised when a training run cannot start or resume as asked."""
 
 
+class OutputError(TeamplayError):
+    """Raised when an output cannot be written (a missing or read-only folder, a folder where a
+    file is meant, a name too long, a full disk); the message says what was kept, and where.
+
+    The whole text is the message (no place), so that it crosses from a worker process intact."""
+
+
 class ExperimentError(TeamplayError):
     """Raised when an experiment file cannot be read or names something that does not exist."""

@@ -10,6 +10,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from .errors import OutputError
+
 
 def ordinary_mode() -> int:
     """The mode a plainly created file gets (0o666 less the umask); mkstemp makes 0o600."""
@@ -36,6 +38,93 @@ def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
         Path(temp).unlink(missing_ok=True)
 
 
+NAME_MAX = 255  # bytes in one file name, on every common file system
+
+
+def _reason(exc: OSError) -> str:
+    return (exc.strerror or str(exc)).rstrip(".")
+
+
+def cannot_write(path: str | Path, what: str, exc: OSError, kept: str = "") -> OutputError:
+    """The one line for an output that failed: where, what, why, and what was kept."""
+    more = f"; {kept}" if kept else ""
+    return OutputError(f"{path}: cannot write {what}: {_reason(exc)}{more}")
+
+
+def _probe(folder: Path, path: Path, what: str) -> None:
+    """Make and remove a file in `folder`: the one sure test that it can be written."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=".teamplay-probe-", dir=folder)
+        os.close(fd)
+        os.unlink(name)
+    except OSError as exc:
+        raise cannot_write(path, what, exc) from None
+
+
+def check_output(path: str | Path, what: str) -> Path:
+    """Before the work: `path` can be written as a file (its folder exists and takes files, it
+    is not a folder, its name is not too long); else a clear `OutputError`."""
+    path = Path(path)
+    folder = path.parent
+    if path.is_dir():
+        raise OutputError(f"{path}: cannot write {what}: it is a folder, not a file")
+    if not folder.exists():
+        raise OutputError(f"{path}: cannot write {what}: folder {str(folder)!r} does not exist")
+    if not folder.is_dir():
+        raise OutputError(f"{path}: cannot write {what}: {str(folder)!r} is not a folder")
+    if len(os.fsencode(path.name)) > NAME_MAX:
+        raise OutputError(
+            f"{str(path)[:60]}...: cannot write {what}: the file name is too long "
+            f"({len(os.fsencode(path.name))} bytes; at most {NAME_MAX})"
+        )
+    _probe(folder, path, what)
+    return path
+
+
+def check_output_folder(folder: str | Path, what: str) -> Path:
+    """Before the work: `folder` is, or can be made, a folder that takes files."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"{folder}: cannot write {what}: it is a file, not a folder")
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise OutputError(f"{folder}: cannot write {what}: {str(existing)!r} is not a folder")
+    _probe(existing, folder, what)
+    return folder
+
+
+def kept_elsewhere(name: str) -> Path:
+    """A new folder for work that could not be written where it was meant to go: under the
+    system's temporary folder (TMPDIR), else the current one. Raises OSError when neither
+    takes it."""
+    error: OSError | None = None
+    for base in (None, "."):
+        try:
+            return Path(tempfile.mkdtemp(prefix=f"teamplay-kept-{name}-", dir=base))
+        except OSError as exc:
+            error = exc
+    assert error is not None
+    raise error
+
+
+@contextmanager
+def no_temporaries_left(path: str | Path) -> Iterator[None]:
+    """On a failure in the block, remove the temporary files a writer of `path` left beside
+    it (named `.NAME.*`, as `atomic_output` and the replay writer name theirs)."""
+    path = Path(path)
+    pattern = f".{path.name}.*"
+    before = set(path.parent.glob(pattern)) if path.parent.is_dir() else set()
+    try:
+        yield
+    except BaseException:
+        if path.parent.is_dir():
+            for left in set(path.parent.glob(pattern)) - before:
+                left.unlink(missing_ok=True)
+        raise
+
+
 def write_text_atomically(path: str | Path, text: str) -> None:
     with atomic_output(path) as temp, open(temp, "w", encoding="utf-8", newline="") as handle:
         handle.write(text)
@@ -43,7 +132,8 @@ def write_text_atomically(path: str | Path, text: str) -> None:
 
 @contextmanager
 def interrupts_deferred() -> Iterator[None]:
-    """Hold Ctrl-C until the block is done, then raise it: for writes that must finish.
+    """Hold Ctrl-C and SIGTERM until the block is done, then act on them: for writes that
+    must finish.
 
     Outside the main thread (where signals cannot be handled) the block simply runs.
     """
@@ -51,13 +141,19 @@ def interrupts_deferred() -> Iterator[None]:
         yield
         return
     caught: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda number, frame: caught.append(number))
+    numbers = (signal.SIGINT, signal.SIGTERM)
+    previous = {n: signal.signal(n, lambda number, frame: caught.append(number)) for n in numbers}
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
-    if caught and previous not in (signal.SIG_IGN, None):
-        raise KeyboardInterrupt
+        for name, handler in previous.items():
+            signal.signal(name, handler)
+    for number in dict.fromkeys(caught):
+        handler = previous[signal.Signals(number)]
+        if callable(handler):
+            handler(number, None)
+        elif handler == signal.SIG_DFL:
+            os.kill(os.getpid(), number)
 
 
 def shipped_files(package: str) -> dict[str, Path]:

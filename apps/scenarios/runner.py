@@ -7,11 +7,14 @@ import re
 from collections.abc import Sequence
 from pathlib import Path
 
+from teamplay.util.errors import OutputError
+from teamplay.util.files import cannot_write, no_temporaries_left
+
 from ..pool import worker_pool
 from .model import Scenario
 from .run import Outcome, SeedOutcome, play_seed
 
-__all__ = ["Outcome", "run", "run_many"]
+__all__ = ["Outcome", "record_failures", "run", "run_many"]
 
 
 def _job(job: tuple[Scenario, int]) -> SeedOutcome:
@@ -43,11 +46,24 @@ def run_many(
         outcome.seeds.append(seed_outcome)
     results = [out[id(s)] for s in scenarios if id(s) in out]
     if failures is not None:
-        for outcome in results:
-            for seed in outcome.seeds:
-                if not seed.passed:
-                    _record(outcome.scenario, seed, failures)
+        record_failures(results, failures)
     return results
+
+
+def record_failures(results: Sequence[Outcome], folder: Path) -> None:
+    """A replay and a viewer page of each failing seed in `folder`; one that cannot be written
+    is an `OutputError` (raised once the others are written), and leaves no temporary file."""
+    error: OutputError | None = None
+    for outcome in results:
+        for seed in outcome.seeds:
+            if seed.passed:
+                continue
+            try:
+                _record(outcome.scenario, seed, folder)
+            except OSError as exc:
+                error = error or cannot_write(folder, "the replay of a failing run", exc)
+    if error is not None:
+        raise error
 
 
 def run(scenario: Scenario, workers: int = 1, failures: Path | None = None) -> Outcome:
@@ -67,7 +83,8 @@ def _record(scenario: Scenario, seed: SeedOutcome, folder: Path) -> None:
         f"{_slug(Path(scenario.path).name.removesuffix('.scenario.yaml'))}-{_slug(scenario.name)}"
     )
     replay = folder / f"{stem}-seed{seed.seed}.jsonl.gz"
-    play_seed(scenario, seed.seed, replay)
+    with no_temporaries_left(replay):
+        play_seed(scenario, seed.seed, replay)
     seed.replay = str(replay)
     page = replay.with_name(replay.name.removesuffix(".jsonl.gz") + ".html")
     write_viewer(replay, page)
