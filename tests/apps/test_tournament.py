@@ -150,3 +150,20 @@ def test_ctrl_c_stops_a_tournament_and_its_workers_without_a_traceback():
     assert "Traceback" not in err.decode()
     assert left == [], f"processes still running: {left}"
     assert b"matches in" not in out  # cut short: no standings of matches never played
+
+
+def test_tournament_rules_apply_the_match_files_faults_as_match_rules_does(tmp_path, capsys):
+    rules = tmp_path / "faults.yaml"
+    rules.write_text(
+        "duration: 10\nfaults:\n"
+        + "".join(f"  - {{team: home, player: {n}, at: 0}}\n" for n in range(1, 5))
+    )
+    assert (
+        main(["match", "market", "basic-team", "--seed", "1", "--json", "--rules", str(rules)]) == 0
+    )
+    played = json.loads(capsys.readouterr().out)
+    assert [e["player"] for e in played["events"] if e["kind"] == "fault"] == [1, 2, 3, 4]
+    argv = ["tournament", "market", "basic-team", "--seeds", "1", "--workers", "1", "--json"]
+    assert main([*argv, "--rules", str(rules)]) == 0
+    (match,) = json.loads(capsys.readouterr().out)["matches"]
+    assert match == played
