@@ -198,3 +198,33 @@ def test_a_tournament_plays_a_learning_team_with_the_model_it_is_given(tmp_path,
         capsys, "tournament", f"market-ql-grid={tmp_path / 'none.npz'}", "go-to-ball", "--quiet"
     )
     assert code == 2 and "no such model file" in err
+
+
+def test_sigterm_while_the_curve_png_is_written_waits_for_it_and_leaves_no_temporary_file(
+    tmp_path, monkeypatch
+):
+    """SIGTERM (as `kill` sends it) in the middle of a checkpoint: the model and both curve
+    files are written whole, nothing is left under a temporary name, and then it stops."""
+    import os
+    import signal
+
+    from matplotlib.figure import Figure
+
+    from teamplay.util.stopping import Terminated, sigterm_raises
+
+    _trainer(tmp_path, "whole.npz").run(2)
+    savefig = Figure.savefig
+
+    def killed_while_saving(self, name, **options):
+        os.kill(os.getpid(), signal.SIGTERM)  # arrives while the PNG is being written
+        savefig(self, name, **options)
+
+    monkeypatch.setattr(Figure, "savefig", killed_while_saving)
+    trainer = _trainer(tmp_path, "cut.npz")
+    with pytest.raises(Terminated), sigterm_raises():
+        trainer.run(2)
+    assert len(QLambda.load(tmp_path / "cut.npz").extra["training"]["history"]) == 2
+    assert (tmp_path / "cut.npz").read_bytes() == (tmp_path / "whole.npz").read_bytes()
+    png = curve_path(tmp_path / "cut.npz").with_suffix(".png")
+    assert png.read_bytes() == curve_path(tmp_path / "whole.npz").with_suffix(".png").read_bytes()
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
