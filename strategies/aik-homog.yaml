@@ -22,8 +22,8 @@ let:
   post_side: if ball_field.y > 0 then 1 else -1
   slide: if ball_behind_goalie then post_side else sin(angle(ball_field - vec(goalie_x, 0)))
   goalie_spot: at(goalie_x, slide * goal_width / 2)
-  spot_north: spot(0.4 * field_length, goal_width / 2 + robot_radius)
-  spot_south: spot(0.4 * field_length, -(goal_width / 2 + robot_radius))
+  spot_north: at(attack * 0.4 * field_length, goal_width / 2 + robot_radius)
+  spot_south: at(attack * 0.4 * field_length, -(goal_width / 2 + robot_radius))
   at_a_spot: dist(goalie_spot) < margin or dist(spot_north) < margin or dist(spot_south) < margin
   pull: >-
     (if any(teammates, dist(it - goalie_spot) < margin) then vec(0, 0) else inverse_square(goalie_spot, 2.0))
@@ -32,13 +32,20 @@ let:
   force: >-
     if at_a_spot then vec(0, 0)
     else sum_of(teammates, inverse_square(it, -1.0)) + walls(1.0) + pull
-  # the attacker aims through the free direction toward their goal
-  free_goal: free_direction(opp_goal, others, reach=reach)
-  aim: if angle_between(free_goal, forward) < pi / 6 then unit(free_goal) * dist(opp_goal) else opp_goal
-  offset: kick_offset * unit(ball - aim)
+  # the attacker aims through the free direction toward their goal: every player nearer
+  # than the goal and nearer to it than me counts (the reach is the goal's distance)
+  free_goal: free_direction(opp_goal, others, reach=dist(opp_goal))
+  aim: if angle_between(free_goal, forward) <= pi / 6 then free_goal else opp_goal
   side_step: rotate(unit(ball), pi / 2)
-  around: if dot(side_step, offset) >= 0 then kick_offset * side_step else -kick_offset * side_step
-  kick_position: ball + (if dot(ball, offset) > 0 then around else offset)
+  # the spot kick_offset behind the ball from a target, turned around the ball to 90° from
+  # my line to it when I am on the wrong side
+  kick_spot_for(target): >-
+    ball + (if dot(ball, kick_offset * unit(ball - target)) > 0
+      then (if dot(side_step, unit(ball - target)) > 0 then kick_offset * side_step else -kick_offset * side_step)
+      else kick_offset * unit(ball - target))
+  kick_position: kick_spot_for(aim)
+  # lined up: the kick spot for the free direction itself
+  shot_position: kick_spot_for(free_goal)
 roles:
   robot:
     select:
@@ -51,7 +58,7 @@ roles:
             # as in the original: the negated angle of the free direction (reflected about x)
             heading: -angle(free_goal)
             speed: 1
-          - heading: angle(kick_position)
+          - heading: angle(shot_position)
             speed: 1
             kick: true
       - when: dist(force) < 1

@@ -97,44 +97,69 @@ def _walls(strength: float, position: complex, half_length: float, half_width: f
     return complex(fx, fy) * strength
 
 
+def _blocked_arc(r: complex, target: complex, length: float, clearance: float):
+    """The angles a robot at `r` blocks on the way to `target`, as (right, left) bearings:
+    within `clearance` of me, ±99° about its bearing; otherwise from its bearing shifted
+    `clearance` across the path (the edge toward the path) to its bearing moved `clearance`
+    back toward me along the path (the far edge), so a robot more than `clearance` from the
+    path blocks nothing of it."""
+    d = abs(r)
+    if d <= clearance:
+        half = 1.1 * math.pi / 2
+        centre = cmath.phase(r)
+        return centre - half, centre + half
+    ahead = target / length
+    left_of_path = ahead.real * r.imag - ahead.imag * r.real >= 0.0
+    inner = r + clearance * ahead * (-1j if left_of_path else 1j)
+    back = r - clearance * ahead
+    if left_of_path:
+        return cmath.phase(inner), cmath.phase(back)
+    return cmath.phase(back), cmath.phase(inner)
+
+
 def _free_direction(
     target: complex, robots: list, reach: float, clearance: float, radius: float
 ) -> complex:
-    """`target` turned to the nearest direction that no robot blocks (same length).
+    """`target` turned to the nearer edge of the blocked arc that holds it (same length).
 
-    A robot blocks when it touches my clearance circle, or when it is within `reach`, no farther
-    than the target and nearer to the target than I am. It blocks the angles within
-    asin(clearance / distance) of its bearing (±99° when touching); overlapping blocked arcs
-    merge, and the direction moves to the nearer edge of the arc that holds it.
+    A robot blocks when it is within `clearance` of me, or when it is within `reach`, no
+    farther than the target (plus a radius) and nearer to the target than I am; its arc is
+    `_blocked_arc`'s. Overlapping arcs merge; only the most counter-clockwise of the merged
+    arcs deflects (as TeamBots' AIKHomoG checks only the first of its list): a direction
+    blocked by another one is kept.
     """
     length = abs(target)
     if length == 0.0:
         return target
     bearing = cmath.phase(target)
     arcs = []
-    far = clearance if clearance > reach else reach  # beyond both tests below
     for r in robots:
         d = abs(r)
-        if d > far or d == 0.0:
+        if d == 0.0:
             continue
-        if d <= clearance:
-            half = 1.1 * math.pi / 2
-        elif d <= reach and d < length + radius and abs(r - target) < length:
-            half = math.asin(clearance / d)
-        else:
-            continue
-        centre = wrap_angle(cmath.phase(r) - bearing)
-        arcs.append((centre - half, centre + half))
-    low = high = 0.0
-    changed = True
-    while changed:  # grow the blocked arc around the bearing until no arc overlaps it
-        changed = False
-        for a, b in arcs:
-            if a < high and b > low and (a < low or b > high):
-                low, high, changed = min(low, a), max(high, b), True
-    if high - low >= 2 * math.pi or (low == 0.0 and high == 0.0):
+        if d <= clearance or (d < reach and d < length + radius and abs(target - r) < length):
+            right, left = _blocked_arc(r, target, length, clearance)
+            low = wrap_angle(right - bearing)
+            arcs.append([low, low + (left - right) % (2 * math.pi)])
+    if not arcs:
         return target
-    turn = low if -low < high else high
+    arcs.sort()
+    merged = [arcs[0]]
+    for a, b in arcs[1:]:  # arcs relative to the bearing, from clockwise-most
+        if a <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], b)
+        else:
+            merged.append([a, b])
+    first = max(merged, key=lambda arc: arc[0] + arc[1])  # the most counter-clockwise
+    low, high = first
+    inside = low < 0.0 < high or low < 2 * math.pi < high
+    if not inside:
+        return target
+    if high - low >= 2 * math.pi:
+        return target
+    to_left = high if low < 0.0 else high - 2 * math.pi
+    to_right = low if low < 0.0 else low - 2 * math.pi
+    turn = to_left if abs(to_left) < abs(to_right) else to_right
     return cmath.rect(length, bearing + turn)
 
 
@@ -202,9 +227,11 @@ function(
     [p("target", V), p("robots", R), p("reach", N, 0.3), p("clearance", N, 0.14)],
     V,
     "same",
-    "Obstacle avoidance: `target` turned to the nearest direction the robots of the set leave "
-    "free (a robot within `reach`, between me and the target, blocks the angles within "
-    "asin(clearance/d) of its bearing, ±99° when touching; blocked arcs merge).",
+    "Obstacle avoidance (TeamBots' AIKHomoG): `target` turned to the nearer edge of the "
+    "blocked arc holding it. A robot within `clearance` blocks ±99° of its bearing; one within "
+    "`reach`, between me and the target, blocks from its bearing shifted `clearance` across the "
+    "path to its bearing moved `clearance` back along it; arcs merge, and only the most "
+    "counter-clockwise one deflects.",
     _free_direction,
     needs=("rule:robot_radius",),
 )

@@ -149,11 +149,23 @@ def test_a_match_step_pairs_each_winner_with_a_distinct_target():
 
 
 def test_free_direction_steers_around_a_robot_in_the_way():
+    """AIKHomoG's avoider: a robot near the path turns me to the nearer edge of what it
+    blocks, its bearing moved `clearance` back toward me; one off the path, or behind me, does
+    not; of two blocked arcs only the counter-clockwise one deflects."""
     free = FUNCTIONS["free_direction"].call
     target = complex(1.0, 0.0)
     assert free(target, [], 0.3, 0.14, 0.06) == target
-    blocked = free(target, [complex(0.2, 0.0)], 0.3, 0.14, 0.06)
+    blocked = free(target, [complex(0.2, 0.01)], 0.3, 0.14, 0.06)
     assert abs(blocked) == pytest.approx(1.0)
-    assert abs(math.atan2(blocked.imag, blocked.real)) == pytest.approx(math.asin(0.14 / 0.2))
+    assert math.atan2(blocked.imag, blocked.real) == pytest.approx(math.atan2(0.01, 0.2 - 0.14))
+    mirrored = free(target, [complex(0.2, -0.01)], 0.3, 0.14, 0.06)
+    assert math.atan2(mirrored.imag, mirrored.real) == pytest.approx(-math.atan2(0.01, 0.06))
+    assert free(target, [complex(0.2, 0.15)], 0.3, 0.14, 0.06) == target  # off the path
     behind = free(target, [complex(-0.2, 0.0)], 0.3, 0.14, 0.06)
     assert behind == target  # a robot behind me does not block
+    # a robot ahead on my left, off the path, and one on my path to the right
+    # (which blocks, alone): only the left one's arc counts, and it does not hold the target
+    pair = [complex(0.1, 0.25), complex(0.25, -0.02)]
+    alone = free(target, pair[1:], 0.3, 0.14, 0.06)
+    assert alone != target
+    assert free(target, pair, 0.3, 0.14, 0.06) == target
