@@ -29,7 +29,14 @@ demo: $(STAMP)
 test: lint typecheck browser
 	$(BIN)/python -m pytest -q -m "not slow"
 
+# the slow tests run the PPO example too: the `rl` extra (stable-baselines3, SuperSuit, torch).
+# RL_TORCH is installed first so that pip takes a CPU build, not the several-GB CUDA one
+RL_TORCH ?= torch==2.13.0
+
 test-slow: $(STAMP)
+	$(BIN)/python -c "import stable_baselines3, supersuit" 2>/dev/null || { \
+		$(BIN)/python -m pip install --quiet '$(RL_TORCH)' && \
+		$(QUIET_EDITABLE) $(BIN)/python -m pip install --quiet -e '.[rl]'; }
 	$(BIN)/python -m pytest -q -m slow
 
 bench: $(STAMP)

@@ -69,8 +69,8 @@ class SoccerEnv(ParallelEnv):
 
     def __init__(
         self,
-        team: str = "market-ql-grid",
-        opponent: str = "riy",
+        team: str,
+        opponent: str,
         control: str = "roles",
         side: str = "west",
         rules: Rules | Mapping[str, Any] | None = None,
@@ -83,6 +83,19 @@ class SoccerEnv(ParallelEnv):
         seed: int | None = None,
         render_mode: str | None = None,
     ):
+        self._options(control, side, rules, faults, max_cycles, message_size, shaping, render_mode)
+        self.replay = replay  # a replay file of each episode (the last one's stays)
+        self.seed = seed  # where the episodes' seeds start when reset() is given none
+        self.team = _team("team", team, model)
+        self.opponent = _team("opponent", opponent, None)
+        self._spaces(team)
+        self.agents: list[str] = []
+        self.match: Match | None = None
+
+    def _options(
+        self, control, side, rules, faults, max_cycles, message_size, shaping, render_mode
+    ) -> None:
+        """Check and keep the options that are not teams (OptionError names a bad one)."""
         self.control = _choice("control", control, CONTROLS)
         self.side = _choice("side", side, SIDES)
         self.render_mode = (
@@ -105,10 +118,10 @@ class SoccerEnv(ParallelEnv):
                 f"shaping: {', '.join(sorted(unknown)) or 'shaping'} — motors mode takes "
                 f"{', '.join(SHAPING)} (roles mode: the learn step's own reward)"
             )
-        self.replay = replay  # a replay file of each episode (the last one's stays)
-        self.seed = seed  # where the episodes' seeds start when reset() is given none
-        self.team = _team("team", team, model)
-        self.opponent = _team("opponent", opponent, None)
+
+    def _spaces(self, team: str) -> None:
+        """The agents and their spaces: roles, the learn step's robots, states and actions;
+        motors, the side's robots, percept vectors and (heading, speed, kick[, message])."""
         n = self.rules.team_size
         if self.control == "roles":
             step = self.team.learn_step
@@ -149,8 +162,6 @@ class SoccerEnv(ParallelEnv):
             )
             for a in self.possible_agents
         }
-        self.agents: list[str] = []
-        self.match: Match | None = None
 
     # -------------------------------------------------------------- spaces
 

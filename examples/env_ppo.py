@@ -2,7 +2,7 @@
 environment, and compare the policy with random role choices against riy.
 
     pip install 'teamplay[rl]'        # stable-baselines3 and supersuit (they pull in torch)
-    python examples/env_ppo.py [--steps 100000] [--matches 10]
+    python examples/env_ppo.py [--steps 100000] [--matches 10] [--quick]
 
 The four robots market-ql-grid's learn step covers share one policy (SuperSuit turns the
 parallel environment into a vector of single agents); observations are the learn step's
@@ -43,10 +43,14 @@ def evaluate(choose, matches: int) -> tuple[tuple[int, int, int], tuple[int, int
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser()
+    parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--steps", type=int, default=100_000)
     parser.add_argument("--matches", type=int, default=10)
+    parser.add_argument("--quick", action="store_true", help="1,024 steps, one match each")
+    parser.add_argument("--out", help="(unused: this example writes nothing)")
     args = parser.parse_args()
+    if args.quick:
+        args.steps, args.matches = 1024, 1
     env = soccer_v0.parallel_env(**OPTIONS, rules=Rules(duration=600), seed=1)
     vec = supersuit.pettingzoo_env_to_vec_env_v1(env)
     vec = supersuit.concat_vec_envs_v1(vec, 1, num_cpus=0, base_class="stable_baselines3")

@@ -1,7 +1,7 @@
 """The project's own Q(lambda) learning the paper's role assignment through the PettingZoo
 environment (what `teamplay train` does, written against the environment's API).
 
-    python examples/env_qlambda.py [--matches 20] [--duration 600]
+    python examples/env_qlambda.py [--matches 20] [--duration 600] [--quick]
 """
 
 from __future__ import annotations
@@ -17,10 +17,14 @@ OPTIONS = {"team": "market-ql-grid", "opponent": "riy", "control": "roles"}
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser()
+    parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--matches", type=int, default=20)
     parser.add_argument("--duration", type=float, default=600.0, help="seconds a match")
+    parser.add_argument("--quick", action="store_true", help="two 60-second matches")
+    parser.add_argument("--out", help="(unused: this example writes nothing)")
     args = parser.parse_args()
+    if args.quick:
+        args.matches, args.duration = 2, 60.0
     env = soccer_v0.parallel_env(**OPTIONS, rules=Rules(duration=args.duration))
     learner = env.team.new_learner(env.rules)  # the learn step's settings, all values 0
     agents = {

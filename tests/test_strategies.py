@@ -78,13 +78,35 @@ def test_shipped_team_plays_a_full_match(name):
     assert result.steps == 12001
 
 
-@pytest.mark.parametrize("script", sorted((ROOT / "examples").glob("*.py")), ids=lambda p: p.name)
-def test_example_runs(script, tmp_path):
-    done = subprocess.run(
-        [sys.executable, str(script), "--quick", "--out", str(tmp_path)],
+# examples that need an optional extra: run by `make test-slow`, which installs it
+NEEDS_EXTRA = {"env_ppo.py": "rl"}
+EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
+
+
+def _run_example(script: Path, out: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, str(script), "--quick", "--out", str(out)],
         capture_output=True,
         text=True,
         timeout=300,
         cwd=ROOT,
     )
+
+
+@pytest.mark.parametrize(
+    "script", [p for p in EXAMPLES if p.name not in NEEDS_EXTRA], ids=lambda p: p.name
+)
+def test_example_runs(script, tmp_path):
+    done = _run_example(script, tmp_path)
     assert done.returncode == 0, done.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(NEEDS_EXTRA))
+def test_example_with_its_extra_runs(name, tmp_path):
+    """PPO through the environment (the `rl` extra): it trains, then says how it did against
+    random role choices."""
+    done = _run_example(ROOT / "examples" / name, tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "PPO v riy over 1 matches" in done.stdout
+    assert "random v riy over 1 matches" in done.stdout
