@@ -889,7 +889,38 @@ k_register(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return NULL;
 }
 
+/* length(x): vocabulary.numbers.length, abs() total on every float: CPython's complex abs
+   (_Py_c_abs: an infinite part gives inf, else a nan part nan, else hypot) without the
+   OverflowError it raises when hypot of finite parts overflows; that is inf here too */
+static PyObject *
+k_length(PyObject *self, PyObject *x)
+{
+    if (PyComplex_CheckExact(x)) {
+        Py_complex z = ((PyComplexObject *)x)->cval;
+        double r;
+        if (isinf(z.real))
+            r = fabs(z.real);
+        else if (isinf(z.imag))
+            r = fabs(z.imag);
+        else if (isnan(z.real) || isnan(z.imag))
+            r = Py_NAN;
+        else
+            r = hypot(z.real, z.imag);
+        return PyFloat_FromDouble(r);
+    }
+    if (PyFloat_CheckExact(x))
+        return PyFloat_FromDouble(fabs(PyFloat_AS_DOUBLE(x)));
+    PyObject *result = PyNumber_Absolute(x);
+    if (result == NULL && PyErr_ExceptionMatches(PyExc_OverflowError)) {
+        PyErr_Clear();
+        return PyFloat_FromDouble(Py_HUGE_VAL);
+    }
+    return result;
+}
+
 static PyMethodDef methods[] = {
+    {"length", (PyCFunction)k_length, METH_O,
+     "length(x): abs(x), inf where a complex abs would overflow (vocabulary.numbers.length)."},
     {"clearance", (PyCFunction)(void (*)(void))k_clearance, METH_FASTCALL,
      "clearance(v, robots, start, radius, cap): vocabulary.costs._clearance, natively."},
     {"t_align", (PyCFunction)(void (*)(void))k_t_align, METH_FASTCALL,

@@ -19,7 +19,12 @@ _kernels = load("teamplay.dsl._kernels") if sys.version_info < (3, 14) else None
 
 ACTIVE = _kernels is not None
 
-__all__ = ["ACTIVE", "native", "strict"]
+__all__ = ["ACTIVE", "native", "strict", "total"]
+
+
+def total(reference):
+    """The kernel for `length` (abs() that does not overflow), or its Python `reference`."""
+    return reference if _kernels is None else _kernels.length
 
 
 def native(name: str, reference):

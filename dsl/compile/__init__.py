@@ -21,8 +21,9 @@ from teamplay.engine.rules import Rules
 
 from ..check import Checked
 from ..runtime import auction
-from ..runtime.helpers import clamp_index, held_for, keep, marked, recall, since
+from ..runtime.helpers import clamp_index, held_for, keep, marked, recall, reward, since
 from ..vocabulary import FUNCTIONS, HELPERS, OPERATORS
+from ..vocabulary.numbers import length
 from .behaviours import Branch
 from .function import Generator
 
@@ -43,12 +44,14 @@ def namespace() -> dict[str, Any]:
         "_assign": auction.assign,
         "_claims": auction.claims,
         "_clamp_index": clamp_index,
+        "_reward": reward,
         "_recall": recall,
         "_keep": keep,
         "_held_for": held_for,
         "_since": since,
         "_marked": marked,
-        "__builtins__": {name: getattr(builtins, name) for name in _BUILTINS},
+        # `abs` is the one that does not overflow (inf for a vector too long for a float)
+        "__builtins__": {**{name: getattr(builtins, name) for name in _BUILTINS}, "abs": length},
     }
 
 

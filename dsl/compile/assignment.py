@@ -273,8 +273,17 @@ class AssignmentCompiler(BehaviourCompiler):
             values.append(py.Starred(value=a.name(items), ctx=py.Load()))
         shaping: py.expr = a.const(0.0)
         if learn.reward.shaping is not None:
-            pre, shaping = self.capture(learn.reward.shaping.node)
-            decide += pre
+            pre, formula = self.capture(learn.reward.shaping.node)
+            # on a line of its own, so that a reward that is not a number names its formula
+            decide += [
+                *pre,
+                a.assign(
+                    "REWARD",
+                    a.call("_reward", formula, robot),
+                    self.line(learn.reward.shaping.span),
+                ),
+            ]
+            shaping = a.name("REWARD")
         chosen = py.Call(
             func=a.part(robot, "decide"),
             args=[now, a.tuple_of(values), a.call("float", shaping)],

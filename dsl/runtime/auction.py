@@ -18,6 +18,7 @@ from teamplay.util.numbers import milli
 
 from ..native import native
 from ..vocabulary import INF
+from ..vocabulary.numbers import length
 from .state import RobotState
 
 BIG = 1e12  # an unknown (inf) cost in a team-profit sum: never chosen over a known one
@@ -106,7 +107,7 @@ def _keys(heard: str | None, key: Any, mates, state, robots) -> list:
     """Every robot's key, aligned with [me, *mates]: mine and each teammate's as last heard
     of a broadcast let; or each robot's sensed distance to a point."""
     if heard is None:
-        return [abs(key), *(abs(key - m) for m in robots)]
+        return [length(key), *(length(key - m) for m in robots)]
     return [key, *(_heard(state, q, heard) for q in mates)]
 
 
@@ -298,7 +299,7 @@ def _match(step: PlanStep, row, margin, points, context, free, memory, index):
         if type(heard) is tuple:
             rows[q] = heard
         else:
-            rows[q] = tuple(INF if p is None else abs(p - where) for p in points)
+            rows[q] = tuple(INF if p is None else length(p - where) for p in points)
     targets = [t for t in range(len(row)) if any(rows[q][t] < INF for q in free if q in rows)]
     claimed = set(memory.get(index, ())) if memory is not None and margin else set()
     held = {(q, t) for q, t in claimed if q in free}

@@ -10,6 +10,15 @@ def clamp_index(value: float, top: int) -> int:
     return 0 if value < 0 else top if value >= top else int(value)
 
 
+def reward(value, learner) -> float:
+    """A `shaping` reward: when it is learned from, a finite number or an error (a nan or
+    infinite reward would make every learned value nan); otherwise it is not used."""
+    value = float(value)
+    if value - value != 0.0 and learner.agent.active and getattr(learner.agent, "learning", 1):
+        raise ValueError(f"the `shaping` reward is {value}; a reward must be a finite number")
+    return value
+
+
 def recall(state, slot: int, first):
     """`prev(value)`, read at the top of a step: the value kept at the last step (`first`, the
     type's zero, at the first step)."""

@@ -8,11 +8,12 @@ import cmath
 from teamplay.util.angles import wrap_angle
 
 from .inline import binop, call
+from .numbers import length
 from .registry import NUMBER, ROBOTS, VECTOR, functions_of, p
 
 
 def _t_dist(v: complex, speed: float) -> float:
-    return abs(v) / speed
+    return length(v) / speed
 
 
 def _inline_t_dist(t: str, v: py.expr, speed: py.expr) -> py.expr:
@@ -35,7 +36,7 @@ def _clearance(v: complex, robots: list, start: complex, radius: float, cap: flo
     best = cap
     if length2 == 0.0:
         for r in robots:
-            d = abs(r - start)
+            d = length(r - start)
             if d < best + radius:
                 best = d - radius
     else:
@@ -43,7 +44,7 @@ def _clearance(v: complex, robots: list, start: complex, radius: float, cap: flo
         for r in robots:
             r = r - start
             t = (r * conjugate).real / length2
-            d = abs(r - v * (0.0 if t < 0.0 else 1.0 if t > 1.0 else t))
+            d = length(r - v * (0.0 if t < 0.0 else 1.0 if t > 1.0 else t))
             if d < best + radius:
                 best = d - radius
     return best if best > 0.0 else 0.0

@@ -14,13 +14,14 @@ import math
 from teamplay.util.angles import wrap_angle
 
 from .inline import bind, binop, call, const, name, part
+from .numbers import length
 from .registry import NUMBER, ROBOTS, VECTOR, functions_of, p
 
 INF = math.inf
 
 
 def unit_vector(v: complex) -> complex:
-    d = abs(v)
+    d = length(v)
     return v / d if d > 0.0 else 0j
 
 
@@ -95,17 +96,27 @@ def _inline_field_point(t: str, point: py.expr) -> py.expr:
 def _cell(point: complex, attack: float, half_length: float, half_width: float) -> float:
     """The paper's 12-cell grid, seen from the attacking side: 4·row + column."""
     x, y = point.real * attack, point.imag * attack  # the east team's field turned 180°
-    column = math.floor((x + half_length) / (half_length / 2))  # 4 sections of the length
-    row = math.floor((y + half_width) / (2 * half_width / 3))  # 3 bands of the width
-    column = 0 if column < 0 else 3 if column > 3 else column
-    row = 0 if row < 0 else 2 if row > 2 else row
+    across = (x + half_length) / (half_length / 2)  # 4 sections of the length
+    up = (y + half_width) / (2 * half_width / 3)  # 3 bands of the width
+    if across != across or up != up:
+        return math.nan  # no cell holds a point with a nan coordinate
+    # clamped before rounding down, so that an infinite coordinate is the end column or row
+    column = 0 if across < 0 else 3 if across >= 4 else math.floor(across)
+    row = 0 if up < 0 else 2 if up >= 3 else math.floor(up)
     return float(4 * row + column)
+
+
+def _clip(v: complex, n: float) -> complex:
+    d = length(v)
+    if d > n:
+        return v / d * n if n >= 0.0 else 0j
+    return v
 
 
 def _closest(robots: list, to: complex) -> complex:
     best, best_d = 0j, INF
     for r in robots:
-        d = abs(r - to)
+        d = length(r - to)
         if d < best_d:
             best, best_d = r, d
     return best
@@ -114,7 +125,14 @@ def _closest(robots: list, to: complex) -> complex:
 function = functions_of("Geometry")
 
 N, V, R = NUMBER, VECTOR, ROBOTS
-function("dist", [p("v", V)], N, "m", "Length of a vector: distance from me to a point.", abs)
+function(
+    "dist",
+    [p("v", V)],
+    N,
+    "m",
+    "Length of a vector: distance from me to a point (inf for a vector too long for a float).",
+    length,
+)
 function("angle", [p("v", V)], N, "rad", "Direction of a vector, in (-π, π].", cmath.phase)
 function(
     "unit",
@@ -149,8 +167,8 @@ function(
     [p("v", V), p("length", N)],
     V,
     "same",
-    "v shortened to at most `length`.",
-    lambda v, n: v / abs(v) * n if abs(v) > n else v,
+    "v shortened to at most `length` (a length below 0 counts as 0, nan leaves v as it is).",
+    _clip,
 )
 function(
     "behind",
@@ -211,7 +229,8 @@ function(
     "The paper's grid (its Fig. 5): the number, 0 to 11, of the cell that holds the point. "
     "Columns 0-3 run from our end to theirs (backward, two midfield sections, forward), rows "
     "0-2 from the right wing to the left as seen attacking; cell = 4·row + column, the same "
-    "from either end of the field. `count(opponents, cell(it) == 5)` counts a cell.",
+    "from either end of the field. `count(opponents, cell(it) == 5)` counts a cell. A point "
+    "beyond the field is in the cell at its edge (an infinite one too); nan for a nan point.",
     _cell,
     needs=("value:attack", "rule:half_length", "rule:half_width"),
     kernel="cell",

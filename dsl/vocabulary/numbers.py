@@ -1,7 +1,8 @@
 """Arithmetic: the operators' semantics at the edges, and the functions of numbers.
 
-Every one is total: division by zero gives ±inf (nan for 0/0), `%` by zero nan, a power that
-overflows inf, instead of stopping a match.
+Every one is total: division by zero gives ±inf (nan for 0/0), `%` by zero (or of an infinite
+number) nan, a power that overflows inf, a vector too long for a float the length inf, instead
+of stopping a match.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import math
 
 from teamplay.util.angles import wrap_angle
 
+from ..native import total
 from .registry import NUMBER, functions_of, p
 
 INF = math.inf
@@ -26,7 +28,21 @@ def divide(a, b):
 
 
 def modulo(a: float, b: float) -> float:
-    return math.fmod(a, b) if b else math.nan
+    """`a % b` with a's sign (C's fmod): nan for b = 0 and for an infinite or nan a; a itself
+    for an infinite b."""
+    return math.fmod(a, b) if b and a - a == 0 else math.nan
+
+
+def _length(x):
+    try:
+        return abs(x)
+    except OverflowError:  # |v| of finite parts past the largest float
+        return INF
+
+
+# abs() total on every float: the length of a vector too long for a float is inf, where
+# Python's abs raises OverflowError; the generated code's `abs` is this one
+length = total(_length)
 
 
 def power(a: float, b: float) -> float:

@@ -11,11 +11,12 @@ from teamplay.util.angles import wrap_angle
 
 from .geometry import _inline_unit, unit_vector
 from .inline import bind, binop, call, const, name, part
+from .numbers import length as vector_length
 from .registry import NUMBER, ROBOTS, VECTOR, functions_of, p
 
 
 def _linear_attraction(v: complex, full: float, dead: float) -> complex:
-    d = abs(v)
+    d = vector_length(v)
     if d <= dead or d == 0.0:
         return 0j
     strength = 1.0 if d >= full or full <= dead else (d - dead) / (full - dead)
@@ -26,7 +27,7 @@ def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex
     total = 0j
     biggest = 0.0
     for v in robots:
-        centre = abs(v)
+        centre = vector_length(v)
         if centre == 0.0:
             continue
         d = centre - radius  # to the robot's surface, 0 when touching
@@ -41,14 +42,14 @@ def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex
         total -= v / centre * strength
         if strength > biggest:
             biggest = strength
-    length = abs(total)
+    length = vector_length(total)
     if length > 1.0:
         total = total / length * biggest
     return total
 
 
 def _swirl(obstacle: complex, ref: complex, sphere: float, safety: float) -> complex:
-    d = abs(obstacle)
+    d = vector_length(obstacle)
     if d >= sphere or d == 0.0:
         return 0j
     delta = wrap_angle(cmath.phase(ref) - cmath.phase(obstacle))
@@ -107,19 +108,21 @@ def _free_direction(
     asin(clearance / distance) of its bearing (±99° when touching); overlapping blocked arcs
     merge, and the direction moves to the nearer edge of the arc that holds it.
     """
-    length = abs(target)
+    length = vector_length(target)
     if length == 0.0:
         return target
+    if not clearance > 0.0:  # a negative (or nan) clearance is none
+        clearance = 0.0
     bearing = cmath.phase(target)
     arcs = []
     far = clearance if clearance > reach else reach  # beyond both tests below
     for r in robots:
-        d = abs(r)
+        d = vector_length(r)
         if d > far or d == 0.0:
             continue
         if d <= clearance:
             half = 1.1 * math.pi / 2
-        elif d <= reach and d < length + radius and abs(r - target) < length:
+        elif d <= reach and d < length + radius and vector_length(r - target) < length:
             half = math.asin(clearance / d)
         else:
             continue
@@ -204,7 +207,8 @@ function(
     "same",
     "Obstacle avoidance: `target` turned to the nearest direction the robots of the set leave "
     "free (a robot within `reach`, between me and the target, blocks the angles within "
-    "asin(clearance/d) of its bearing, ±99° when touching; blocked arcs merge).",
+    "asin(clearance/d) of its bearing, ±99° when touching; blocked arcs merge; a clearance "
+    "below 0 counts as 0).",
     _free_direction,
     needs=("rule:robot_radius",),
 )

@@ -284,3 +284,19 @@ def test_matches_and_training_are_the_same_bytes_without_the_kernels():
     assert runs[0][1:] == runs[1][1:]
     assert len(set(runs[0][1:4])) == 3  # three different matches, not one result thrice
     assert hashlib.sha256(b"").hexdigest() not in runs[0]
+
+
+_HUGE = st.sampled_from([1.7e308, -1.7e308, 1.3e308, 9e307])
+
+
+@settings(max_examples=600, deadline=None)
+@given(x=st.one_of(_POINT, st.builds(complex, _HUGE, _HUGE), _COORD, st.integers(-5, 5)))
+def test_length_is_abs_where_abs_gives_a_number_and_inf_where_it_overflows(x):
+    from teamplay.dsl.vocabulary.numbers import _length
+
+    _same("length", _length, x)
+    expected = outcome(abs, x)
+    if expected == ("raises", OverflowError):
+        assert KERNELS.length(x) == math.inf
+    else:
+        assert outcome(KERNELS.length, x) == expected

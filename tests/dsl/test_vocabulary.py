@@ -12,6 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from teamplay.dsl.vocabulary import FUNCTIONS, HELPERS, NUMBER, VALUES, VECTOR
+from teamplay.dsl.vocabulary.numbers import length
 from teamplay.engine.rules import Rules
 from tests.bits import outcome
 
@@ -36,7 +37,8 @@ def _template_function(fn):
         body=body,
     )
     tree = py.fix_missing_locations(py.Expression(body=lam))
-    scope = {**HELPERS, "__builtins__": {"abs": abs, "complex": complex, "float": float}}
+    # the generated code's `abs` is the one that does not overflow
+    scope = {**HELPERS, "__builtins__": {"abs": length, "complex": complex, "float": float}}
     return eval(compile(tree, "<template>", "eval"), scope)  # our own AST, no user text
 
 
