@@ -11,11 +11,12 @@ from teamplay.util.angles import wrap_angle
 
 from .geometry import _inline_unit, unit_vector
 from .inline import bind, binop, call, const, name, part
+from .numbers import length as vector_length
 from .registry import NUMBER, ROBOTS, VECTOR, functions_of, p
 
 
 def _linear_attraction(v: complex, full: float, dead: float) -> complex:
-    d = abs(v)
+    d = vector_length(v)
     if d <= dead or d == 0.0:
         return 0j
     strength = 1.0 if d >= full or full <= dead else (d - dead) / (full - dead)
@@ -26,7 +27,7 @@ def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex
     total = 0j
     biggest = 0.0
     for v in robots:
-        centre = abs(v)
+        centre = vector_length(v)
         if centre == 0.0:
             continue
         d = centre - radius  # to the robot's surface, 0 when touching
@@ -41,14 +42,14 @@ def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex
         total -= v / centre * strength
         if strength > biggest:
             biggest = strength
-    length = abs(total)
+    length = vector_length(total)
     if length > 1.0:
         total = total / length * biggest
     return total
 
 
 def _swirl(obstacle: complex, ref: complex, sphere: float, safety: float) -> complex:
-    d = abs(obstacle)
+    d = vector_length(obstacle)
     if d >= sphere or d == 0.0:
         return 0j
     delta = wrap_angle(cmath.phase(ref) - cmath.phase(obstacle))
@@ -103,7 +104,7 @@ def _blocked_arc(r: complex, target: complex, length: float, clearance: float):
     `clearance` across the path (the edge toward the path) to its bearing moved `clearance`
     back toward me along the path (the far edge), so a robot more than `clearance` from the
     path blocks nothing of it."""
-    d = abs(r)
+    d = vector_length(r)
     if d <= clearance:
         half = 1.1 * math.pi / 2
         centre = cmath.phase(r)
@@ -128,16 +129,19 @@ def _free_direction(
     arcs deflects (as TeamBots' AIKHomoG checks only the first of its list): a direction
     blocked by another one is kept.
     """
-    length = abs(target)
+    length = vector_length(target)
     if length == 0.0:
         return target
+    if not clearance > 0.0:  # a negative (or nan) clearance is none
+        clearance = 0.0
     bearing = cmath.phase(target)
     arcs = []
     for r in robots:
-        d = abs(r)
+        d = vector_length(r)
         if d == 0.0:
             continue
-        if d <= clearance or (d < reach and d < length + radius and abs(target - r) < length):
+        ahead = d < reach and d < length + radius and vector_length(target - r) < length
+        if d <= clearance or ahead:
             right, left = _blocked_arc(r, target, length, clearance)
             low = wrap_angle(right - bearing)
             arcs.append([low, low + (left - right) % (2 * math.pi)])
@@ -227,11 +231,11 @@ function(
     [p("target", V), p("robots", R), p("reach", N, 0.3), p("clearance", N, 0.14)],
     V,
     "same",
-    "Obstacle avoidance (TeamBots' AIKHomoG): `target` turned to the nearer edge of the "
+    "Obstacle avoidance (as TeamBots' AIKHomoG): `target` turned to the nearer edge of the "
     "blocked arc holding it. A robot within `clearance` blocks ±99° of its bearing; one within "
     "`reach`, between me and the target, blocks from its bearing shifted `clearance` across the "
     "path to its bearing moved `clearance` back along it; arcs merge, and only the most "
-    "counter-clockwise one deflects.",
+    "counter-clockwise one deflects; a clearance below 0 counts as 0.",
     _free_direction,
     needs=("rule:robot_radius",),
 )
