@@ -21,10 +21,12 @@ from teamplay.learn.qlambda import QLambda
 from tests.cli.commands import experiment, report_without_timing, tree
 from tests.processes import in_session, settle
 
-TOURNAMENT = ["tournament", "go-to-ball", "basic-team", "--seeds", "6", "--duration", "15"]
+# (matches long enough that each run is still playing when the signal comes: a 600 s match
+# of go-to-ball takes about a second, a learning team is slower)
+TOURNAMENT = ["tournament", "go-to-ball", "basic-team", "--seeds", "4", "--duration", "600"]
 TRAIN = ["train", "market-ql", "--against", "go-to-ball", "basic-team", "--matches", "4"]
-TRAIN += ["--duration", "15"]
-REPRODUCE = ["--train-matches", "4", "--matches", "2", "--duration", "10", "--workers", "2"]
+TRAIN += ["--duration", "100"]
+REPRODUCE = ["--train-matches", "4", "--matches", "4", "--duration", "80", "--workers", "2"]
 HOW = {"SIGINT": (signal.SIGINT, 130), "SIGTERM": (signal.SIGTERM, 143)}
 
 
@@ -83,12 +85,12 @@ def test_a_stopped_tournament_keeps_its_matches_and_resumes_to_the_same_files(
     )
     kept = len(list(progress.glob("*.json")))
     line = _last_line(err)
-    assert f"{kept} of 6 matches kept in {out}" in line and "--resume" in line
-    assert 1 <= kept < 6
+    assert f"{kept} of 4 matches kept in {out}" in line and "--resume" in line
+    assert 1 <= kept < 4
     assert main([*TOURNAMENT, "--workers", "2", "--out", str(out), "--resume"]) == 0
     resumed = capsys.readouterr()
-    assert f" {kept}/6 [" in resumed.err  # the bar starts where the stopped run had got to
-    assert f"{6 - kept} matches in" in resumed.out or f"{6 - kept} match in" in resumed.out
+    assert f" {kept}/4 [" in resumed.err  # the bar starts where the stopped run had got to
+    assert f"{4 - kept} matches in" in resumed.out or f"{4 - kept} match in" in resumed.out
     assert tree(out) == whole_tournament
 
 
