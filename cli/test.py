@@ -31,8 +31,8 @@ def register(commands) -> None:
     test.add_argument(
         "--failures",
         metavar="DIR",
-        default="teamplay-failures",
-        help="where replays of failing runs go (default teamplay-failures/)",
+        help="where replays of failing runs go (default teamplay-failures/); checked before "
+        "anything is played when given",
     )
 
 
@@ -71,7 +71,9 @@ def run(args: argparse.Namespace) -> int:
     if bad:
         print("the scenario files have errors: nothing was played")
         return EXIT_USAGE
-    folder = check_output_folder(args.failures, "the replays of failing runs")
+    folder = Path(args.failures or "teamplay-failures")
+    if args.failures:  # (the default is only written to when a scenario fails)
+        check_output_folder(folder, "the replays of failing runs")
     try:
         outcomes = run_many(scenarios, args.workers)
     except KeyboardInterrupt as stop:

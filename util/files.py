@@ -64,26 +64,38 @@ def _probe(folder: Path, path: Path, what: str) -> None:
 def check_output(path: str | Path, what: str) -> Path:
     """Before the work: `path` can be written as a file (its folder exists and takes files, it
     is not a folder, its name is not too long); else a clear `OutputError`."""
-    path = Path(path)
+    try:
+        return _check_output(Path(path), what)
+    except OSError as exc:  # (a folder's name too long, a loop of links...)
+        raise cannot_write(path, what, exc) from None
+
+
+def _check_output(path: Path, what: str) -> Path:
     folder = path.parent
+    if len(os.fsencode(path.name)) > NAME_MAX:  # (first: asking about such a name fails)
+        raise OutputError(
+            f"{str(path)[:60]}...: cannot write {what}: the file name is too long "
+            f"({len(os.fsencode(path.name))} bytes; at most {NAME_MAX})"
+        )
     if path.is_dir():
         raise OutputError(f"{path}: cannot write {what}: it is a folder, not a file")
     if not folder.exists():
         raise OutputError(f"{path}: cannot write {what}: folder {str(folder)!r} does not exist")
     if not folder.is_dir():
         raise OutputError(f"{path}: cannot write {what}: {str(folder)!r} is not a folder")
-    if len(os.fsencode(path.name)) > NAME_MAX:
-        raise OutputError(
-            f"{str(path)[:60]}...: cannot write {what}: the file name is too long "
-            f"({len(os.fsencode(path.name))} bytes; at most {NAME_MAX})"
-        )
     _probe(folder, path, what)
     return path
 
 
 def check_output_folder(folder: str | Path, what: str) -> Path:
     """Before the work: `folder` is, or can be made, a folder that takes files."""
-    folder = Path(folder)
+    try:
+        return _check_output_folder(Path(folder), what)
+    except OSError as exc:
+        raise cannot_write(folder, what, exc) from None
+
+
+def _check_output_folder(folder: Path, what: str) -> Path:
     if folder.exists() and not folder.is_dir():
         raise OutputError(f"{folder}: cannot write {what}: it is a file, not a folder")
     existing = folder

@@ -230,6 +230,14 @@ def test_a_missing_folder_is_refused_before_the_work(tmp_path, replay, argv, cap
     assert not (tmp_path / "missing").exists()
 
 
+def test_a_file_name_too_long_is_refused_before_the_work(tmp_path, capsys):
+    name = tmp_path / ("m" * 300 + ".jsonl.gz")
+    assert main(["match", "go-to-ball", "basic-team", "--replay", str(name)]) == 2
+    captured = capsys.readouterr()
+    assert "the file name is too long (309 bytes; at most 255)" in captured.err
+    assert captured.out == ""
+
+
 def test_a_file_where_a_results_folder_is_meant_is_refused(tmp_path, capsys):
     taken = tmp_path / "results"
     taken.write_text("mine")
