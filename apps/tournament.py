@@ -244,25 +244,26 @@ def _digest_of(path: str, mtime: int, size: int) -> str:
 class Journal:
     """A results folder as the checkpoint of the matches played into it: each finished match is
     written to `matches/` the moment it comes in, then a note of what was asked of it (and its
-    probe's summary) to `.progress/`. A resumed run takes every match whose note matches its
-    fixture and plays only the others; since a match is a pure function of its fixture, the
-    folder ends with the same bytes as an uninterrupted run's. `again` says how to continue."""
+    probe's summary) to `.teamplay-progress/`. A resumed run takes every match whose note
+    matches its fixture and plays only the others; since a match is a pure function of its
+    fixture, the folder ends with the same bytes as an uninterrupted run's. `again` says how
+    to continue."""
 
     def __init__(self, folder: Path, again: str):
         self.folder = folder
         self.again = again
         self.done: dict[int, FixtureResult] = {}
-        self.progress = folder / ".progress"
+        self.notes = folder / ".teamplay-progress"
 
     def start(self) -> None:
         """A fresh run: what an earlier run left here is no longer taken."""
-        shutil.rmtree(self.progress, ignore_errors=True)
-        self.progress.mkdir(parents=True, exist_ok=True)
+        shutil.rmtree(self.notes, ignore_errors=True)
+        self.notes.mkdir(parents=True, exist_ok=True)
         (self.folder / "matches").mkdir(exist_ok=True)
 
     def resume(self, fixture_list: Sequence[Fixture], required: bool = False) -> int:
         """Take the finished matches of these fixtures; returns how many there were."""
-        if required and not self.progress.is_dir():
+        if required and not self.notes.is_dir():
             raise TeamplayError(
                 "nothing to resume: no tournament was played here yet (drop --resume to start)",
                 Place(str(self.folder)),
@@ -271,13 +272,13 @@ class Journal:
             played = self._read(fixture)
             if played is not None:
                 self.done[fixture.index] = played
-        self.progress.mkdir(parents=True, exist_ok=True)
+        self.notes.mkdir(parents=True, exist_ok=True)
         (self.folder / "matches").mkdir(exist_ok=True)
         return len(self.done)
 
     def _read(self, fixture: Fixture) -> FixtureResult | None:
         try:
-            note = json.loads((self.progress / f"{fixture.index:04d}.json").read_text())
+            note = json.loads((self.notes / f"{fixture.index:04d}.json").read_text())
             if note["fixture"] != fixture_key(fixture):
                 return None
             result = json.loads((self.folder / note["file"]).read_text())
@@ -302,7 +303,7 @@ class Journal:
         try:
             write_text_atomically(self.folder / name, json.dumps(played.result, indent=1))
             index = played.fixture.index
-            write_text_atomically(self.progress / f"{index:04d}.json", json.dumps(note))
+            write_text_atomically(self.notes / f"{index:04d}.json", json.dumps(note))
         except OSError as exc:
             kept = f"{len(self.done)} finished matches are kept in {self.folder} ({self.again})"
             raise cannot_write(self.folder / name, "a match's result", exc, kept) from None

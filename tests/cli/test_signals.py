@@ -78,7 +78,7 @@ def test_a_stopped_tournament_keeps_its_matches_and_resumes_to_the_same_files(
     tmp_path, how, whole_tournament, capsys
 ):
     out = tmp_path / "t"
-    progress = out / ".progress"
+    progress = out / ".teamplay-progress"
     argv = [*TOURNAMENT, "--workers", "2", "--quiet", "--out", str(out)]
     _, err = _stopped(
         argv, lambda pid: progress.is_dir() and any(progress.iterdir()), how, tmp_path
@@ -177,7 +177,7 @@ def _same_experiment(out: Path, whole: Path) -> None:
 
 
 @pytest.mark.parametrize(
-    ("how", "stage"), [("SIGTERM", "models"), ("SIGINT", "evaluation/.progress")]
+    ("how", "stage"), [("SIGTERM", "models"), ("SIGINT", "evaluation/.teamplay-progress")]
 )
 def test_a_stopped_reproduce_stops_its_workers_and_continues_to_the_same_report(
     tmp_path, how, stage, whole_experiment, capsys, monkeypatch
