@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import glob
 import os
 import signal
 import tempfile
 import threading
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 from .errors import OutputError
@@ -25,10 +26,15 @@ def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
     """Yield a temporary name beside `path`; on success it replaces `path` in one step.
 
     On any failure (or Ctrl-C) the temporary file is removed and `path` is untouched.
-    `suffix` helps writers that choose the format by the name's ending.
+    `suffix` helps writers that choose the format by the name's ending. The temporary name
+    holds the writer's process id, so that what a killed writer left (SIGKILL cannot be
+    handled) is removed by the next write of the same file.
     """
     path = Path(path)
-    fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    _remove_stale_temporaries(path)
+    fd, temp = tempfile.mkstemp(
+        prefix=f".{path.name}.{os.getpid()}.", suffix=suffix, dir=path.parent
+    )
     os.close(fd)
     try:
         yield temp
@@ -36,6 +42,32 @@ def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
         os.replace(temp, path)
     finally:
         Path(temp).unlink(missing_ok=True)
+
+
+def _remove_stale_temporaries(path: Path) -> None:
+    """Remove `.NAME.PID.*` files beside `path` whose writer (process PID) is gone."""
+    if os.name != "posix":  # (elsewhere there is no harmless way to ask about a process)
+        return
+    start = f".{path.name}."
+    try:
+        siblings = list(path.parent.glob(glob.escape(start) + "*"))
+    except OSError:
+        return
+    for sibling in siblings:
+        pid = sibling.name[len(start) :].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            with suppress(OSError):  # (not ours to remove after all: leave it)
+                sibling.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
 
 
 NAME_MAX = 255  # bytes in one file name, on every common file system

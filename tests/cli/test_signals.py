@@ -213,3 +213,30 @@ def test_a_stopped_scenario_run_stops_its_workers(tmp_path):
     running = lambda pid: len(in_session(pid)) >= 3  # noqa: E731 (the command and two workers)
     _, err = _stopped(argv, running, "SIGTERM", tmp_path)
     assert "teamplay: terminated" in _last_line(err)
+
+
+KILLED_WHILE_SAVING = """
+import os, signal, sys
+from matplotlib.figure import Figure
+saved = Figure.savefig
+def killed(self, name, **options):
+    saved(self, name, **options)  # the curve's PNG is written under its temporary name,
+    os.kill(os.getpid(), signal.SIGKILL)  # and the writer is killed before it is moved
+Figure.savefig = killed
+from teamplay.cli.main import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_a_writer_killed_mid_write_leaves_a_temporary_file_the_next_write_removes(
+    tmp_path, whole_training
+):
+    model = tmp_path / "m.npz"
+    argv = [*TRAIN, "--quiet", "--out", str(model)]
+    killed = subprocess.run([sys.executable, "-c", KILLED_WHILE_SAVING, *argv], cwd=tmp_path)
+    assert killed.returncode == -signal.SIGKILL
+    left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert len(left) == 1 and left[0].startswith(".m.curve.png."), left
+    assert main([*argv, "--resume"]) == 0
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+    _same_model(model, whole_training)
