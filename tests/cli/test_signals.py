@@ -21,10 +21,12 @@ from teamplay.learn.qlambda import QLambda
 from tests.cli.commands import experiment, report_without_timing, tree
 from tests.processes import in_session, settle
 
-TOURNAMENT = ["tournament", "go-to-ball", "basic-team", "--seeds", "6", "--duration", "15"]
+# (matches long enough that each run is still playing when the signal comes: a 600 s match
+# of go-to-ball takes about a second, a learning team is slower)
+TOURNAMENT = ["tournament", "go-to-ball", "basic-team", "--seeds", "4", "--duration", "600"]
 TRAIN = ["train", "market-ql", "--against", "go-to-ball", "basic-team", "--matches", "4"]
-TRAIN += ["--duration", "15"]
-REPRODUCE = ["--train-matches", "4", "--matches", "2", "--duration", "10", "--workers", "2"]
+TRAIN += ["--duration", "100"]
+REPRODUCE = ["--train-matches", "4", "--matches", "4", "--duration", "80", "--workers", "2"]
 HOW = {"SIGINT": (signal.SIGINT, 130), "SIGTERM": (signal.SIGTERM, 143)}
 
 
@@ -76,19 +78,19 @@ def test_a_stopped_tournament_keeps_its_matches_and_resumes_to_the_same_files(
     tmp_path, how, whole_tournament, capsys
 ):
     out = tmp_path / "t"
-    progress = out / ".progress"
+    progress = out / ".teamplay-progress"
     argv = [*TOURNAMENT, "--workers", "2", "--quiet", "--out", str(out)]
     _, err = _stopped(
         argv, lambda pid: progress.is_dir() and any(progress.iterdir()), how, tmp_path
     )
     kept = len(list(progress.glob("*.json")))
     line = _last_line(err)
-    assert f"{kept} of 6 matches kept in {out}" in line and "--resume" in line
-    assert 1 <= kept < 6
+    assert f"{kept} of 4 matches kept in {out}" in line and "--resume" in line
+    assert 1 <= kept < 4
     assert main([*TOURNAMENT, "--workers", "2", "--out", str(out), "--resume"]) == 0
     resumed = capsys.readouterr()
-    assert f" {kept}/6 [" in resumed.err  # the bar starts where the stopped run had got to
-    assert f"{6 - kept} matches in" in resumed.out or f"{6 - kept} match in" in resumed.out
+    assert f" {kept}/4 [" in resumed.err  # the bar starts where the stopped run had got to
+    assert f"{4 - kept} matches in" in resumed.out or f"{4 - kept} match in" in resumed.out
     assert tree(out) == whole_tournament
 
 
@@ -175,7 +177,7 @@ def _same_experiment(out: Path, whole: Path) -> None:
 
 
 @pytest.mark.parametrize(
-    ("how", "stage"), [("SIGTERM", "models"), ("SIGINT", "evaluation/.progress")]
+    ("how", "stage"), [("SIGTERM", "models"), ("SIGINT", "evaluation/.teamplay-progress")]
 )
 def test_a_stopped_reproduce_stops_its_workers_and_continues_to_the_same_report(
     tmp_path, how, stage, whole_experiment, capsys, monkeypatch
@@ -211,3 +213,30 @@ def test_a_stopped_scenario_run_stops_its_workers(tmp_path):
     running = lambda pid: len(in_session(pid)) >= 3  # noqa: E731 (the command and two workers)
     _, err = _stopped(argv, running, "SIGTERM", tmp_path)
     assert "teamplay: terminated" in _last_line(err)
+
+
+KILLED_WHILE_SAVING = """
+import os, signal, sys
+from matplotlib.figure import Figure
+saved = Figure.savefig
+def killed(self, name, **options):
+    saved(self, name, **options)  # the curve's PNG is written under its temporary name,
+    os.kill(os.getpid(), signal.SIGKILL)  # and the writer is killed before it is moved
+Figure.savefig = killed
+from teamplay.cli.main import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_a_writer_killed_mid_write_leaves_a_temporary_file_the_next_write_removes(
+    tmp_path, whole_training
+):
+    model = tmp_path / "m.npz"
+    argv = [*TRAIN, "--quiet", "--out", str(model)]
+    killed = subprocess.run([sys.executable, "-c", KILLED_WHILE_SAVING, *argv], cwd=tmp_path)
+    assert killed.returncode == -signal.SIGKILL
+    left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert len(left) == 1 and left[0].startswith(".m.curve.png."), left
+    assert main([*argv, "--resume"]) == 0
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+    _same_model(model, whole_training)
