@@ -2,9 +2,11 @@
 
 Robots move by the SoccerBots kinematics (turn at most `robot_turn_rate`, speed at most
 `robot_speed`, walls clamp each axis, a step that would overlap another robot or a corner panel is
-cancelled), computed here so that those limits hold exactly. They are kinematic pymunk bodies, so
-pymunk's contact solver pushes the ball with them; the ball is the one dynamic body, bouncing
-elastically off walls and corners and braking linearly. See docs/engine.md for every choice.
+cancelled), computed here so that those limits hold exactly. The ball is the one dynamic body:
+each step it first rolls, braking linearly and bouncing elastically off walls, corners and the
+robots where they stood; then the robots move, and a robot that comes into contact with it
+pushes it as SoccerBots does: the ball is put at contact distance on the robot-to-ball line and
+given the robot's speed along it. See docs/engine.md for every choice.
 """
 
 from __future__ import annotations
@@ -82,6 +84,13 @@ class Motion(NamedTuple):
 
 
 _bodies = _Bodies()
+
+
+def _still_body(handle, velocity) -> None:
+    """The robots' bodies are given no velocity: they stand where they were during the ball's
+    roll and are moved after it (World.advance)."""
+
+
 _kinematics = load("teamplay.engine._kinematics")
 _move_robots = None if _kinematics is None else _kinematics.move_robots
 
@@ -106,14 +115,17 @@ class World:
         for _ in range(self.count):
             body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             shape = pymunk.Circle(body, rules.robot_radius)
-            shape.elasticity = 0.0
+            shape.elasticity = 1.0  # the rolling ball bounces off a robot as off a wall
             shape.friction = 0.0
             self.space.add(body, shape)
             self.robot_bodies.append(body)
         self._handles = [_bodies.handle(body) for body in self.robot_bodies]
-        # the velocity each robot body was last given: a step that gives the same one skips the
-        # call, and a still robot's position needs no resetting after pymunk's step
+        # each robot's velocity at its last move (the bodies themselves stay still in pymunk:
+        # the ball rolls against the robots where they stood, then `_push` moves it): a robot
+        # that did not move needs no position update
         self._velocity = [(0.0, 0.0)] * self.count
+        self._contact = rules.robot_radius + rules.ball_radius
+        self._start: tuple[list[float], list[float], list[float]] = ([], [], [0.0] * self.count)
         mass = 0.046
         self.ball = pymunk.Body(mass, pymunk.moment_for_circle(mass, 0, rules.ball_radius))
         ball_shape = pymunk.Circle(self.ball, rules.ball_radius)
@@ -238,6 +250,7 @@ class World:
         The native kernel does exactly this (tests/engine/test_physics.py compares them); it
         leaves the step to the code below whenever an input is not a finite float.
         """
+        self._start = (self.x[:], self.y[:], speeds)  # what `_push` needs of a cancelled move
         if _move_robots is not None and _move_robots(
             self.x,
             self.y,
@@ -248,7 +261,7 @@ class World:
             headings,
             speeds,
             self._motion,
-            _bodies.raw_set_velocity,
+            _still_body,
         ):
             return
         self._move_robots(headings, speeds)
@@ -257,7 +270,7 @@ class World:
         """World's own kinematics, which the native kernel does operation for operation."""
         motion = self._motion
         xs, ys, hs, moved = self.x, self.y, self.heading, self.speed
-        set_velocity, handles, velocity = _bodies.raw_set_velocity, self._handles, self._velocity
+        set_velocity, handles, velocity = _still_body, self._handles, self._velocity
         still = (0.0, 0.0)
         for i in range(self.count):
             h0 = hs[i]
@@ -304,16 +317,11 @@ class World:
         return nx, ny
 
     def advance(self) -> None:
-        """Brake the ball, let pymunk move it against walls, corners and robots, then settle."""
+        """Let pymunk roll the ball against walls, corners and the robots where they stood, then
+        brake it (SoccerBots' order: a kicked ball's first step is at full kick speed); then put
+        the robot bodies where the kinematics moved them, and push."""
         r = self.rules
-        dt = r.step
-        vx, vy = self.ball_vx, self.ball_vy
-        speed = math.hypot(vx, vy)
-        if speed > 0.0:
-            slower = speed - r.ball_braking * dt
-            scale = slower / speed if slower > 0.0 else 0.0
-            _bodies.set_velocity(self.ball, vx * scale, vy * scale)
-        self.space.step(dt)
+        self.space.step(r.step)
         set_position, handles, velocity = _bodies.raw_set_position, self._handles, self._velocity
         still = (0.0, 0.0)
         xs, ys = self.x, self.y
@@ -323,8 +331,54 @@ class World:
             if velocity[i] != still:
                 set_position(handles[i], (xs[i], ys[i]))
         bx, by, vx, vy = _bodies.state(self.ball)
+        speed = math.hypot(vx, vy)
+        if speed > 0.0:
+            slower = speed - r.ball_braking * r.step
+            scale = slower / speed if slower > 0.0 else 0.0
+            vx, vy = vx * scale, vy * scale
+            _bodies.set_velocity(self.ball, vx, vy)
+        bx, by, vx, vy = self._push(bx, by, vx, vy)
         bx, by, vx, vy = self._keep_ball_inside(bx, by, vx, vy)
         self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = bx, by, vx, vy
+
+    def _push(self, bx: float, by: float, vx: float, vy: float):
+        """SoccerBots' push: each robot driving this step (west 0..n, then east; a later push
+        wins) whose spot overlaps the ball puts it at contact distance along the line from that
+        spot, with the robot's speed along that line: a ball it carries moves with it. The spot
+        is where the robot went or, when another robot or a corner stopped it, where it was
+        going (walls clamped): a blocked robot still shoves the ball, as in SoccerBots."""
+        contact, xs, ys, moved, hs = self._contact, self.x, self.y, self.speed, self.heading
+        from_x, from_y, commanded = self._start
+        m = self._motion
+        pushed = False
+        for i in range(self.count):
+            c = commanded[i]
+            if not c > 0.0:
+                continue
+            speed = moved[i]
+            px, py = xs[i], ys[i]
+            if speed == 0.0:  # stopped by a robot or a corner: the spot it was going to
+                length = (c if c < 1.0 else 1.0) * m.step_length
+                px = from_x[i] + length * math.cos(hs[i])
+                py = from_y[i] + length * math.sin(hs[i])
+                px = m.x_limit if px > m.x_limit else -m.x_limit if px < -m.x_limit else px
+                py = m.y_limit if py > m.y_limit else -m.y_limit if py < -m.y_limit else py
+                speed = math.hypot(px - from_x[i], py - from_y[i]) / m.dt
+                if speed == 0.0:
+                    continue
+            dx, dy = bx - px, by - py
+            d2 = dx * dx + dy * dy
+            if d2 >= contact * contact or d2 == 0.0:
+                continue
+            d = math.sqrt(d2)
+            ux, uy = dx / d, dy / d
+            bx, by = px + contact * ux, py + contact * uy
+            vx, vy = speed * ux, speed * uy
+            pushed = True
+        if pushed:
+            self.ball.position = (bx, by)
+            self.ball.velocity = (vx, vy)
+        return bx, by, vx, vy
 
     def _keep_ball_inside(self, bx: float, by: float, vx: float, vy: float):
         """A ball squeezed between a robot and a wall can be forced through it: put it back."""

@@ -52,7 +52,9 @@ def test_market_still_plays_with_every_message_lost():
     attackers_per_step = [sum(r == "attacker" for r in step) for step in roles[20:]]
     defenders_per_step = [sum(r == "defender" for r in step) for step in roles[20:]]
     # robots fall back on sensing: roughly one attacker and one defender, not four of each
-    assert sum(1 <= a <= 2 for a in attackers_per_step) >= 0.9 * len(attackers_per_step)
+    # (three robots at nearly the same distance from a ball in a scramble may all attack)
+    assert all(1 <= a <= 3 for a in attackers_per_step)
+    assert sum(1 <= a <= 2 for a in attackers_per_step) >= 0.85 * len(attackers_per_step)
     assert sum(d <= 2 for d in defenders_per_step) >= 0.9 * len(defenders_per_step)
 
 

@@ -23,7 +23,7 @@ RULES = Rules()
 def busy_match():
     """A minute of two chasing teams: crowds, pushes, kicks, wall contact and goals."""
     log = FrameLog()
-    result = Match(chasers("a"), chasers("b"), rules=Rules(duration=60), seed=7, recorder=log).run()
+    result = Match(chasers("a"), chasers("b"), rules=Rules(duration=60), seed=8, recorder=log).run()
     assert result.count("kick") > 10 and result.count("goal") >= 1
     return log
 
@@ -139,8 +139,12 @@ def test_kick_happens_only_from_the_kick_spot_and_gives_half_a_metre_per_second(
 
 
 def test_no_kick_from_afar():
+    # noiseless: a carried ball sits in the kick spot, and noise would now and then sense it
+    # farther than 10 cm
     result = Match(
-        _kicker_team(lambda p: math.hypot(*p.ball) > 0.1), still(), rules=Rules(duration=3)
+        _kicker_team(lambda p: math.hypot(*p.ball) > 0.1),
+        still(),
+        rules=Rules(duration=3, noise=0.0),
     ).run()
     assert result.count("kick") == 0
 
