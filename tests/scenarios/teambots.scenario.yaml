@@ -55,3 +55,42 @@ scenarios:
     expect:
       - eventually: dist(robot(0) - (own_goal + ball) / 2) < 0.1
         within: 4
+
+  - name: dteam's forward parks at the opponents' goalie
+    team: dteam
+    setup:
+      ball: [-0.6, 0.3]
+    expect:
+      - eventually: dist(robot(2) - opponent(0)) < 0.2
+        within: 6
+
+  - name: dteam's goalie stays in its box beside its goal while the ball is in front of it
+    team: dteam
+    setup:
+      ball: [-0.3, 0.3]
+    expect:
+      - eventually: robot(0).x < -1.28 and abs(robot(0).y) < 0.26
+        within: 2
+      - at_end: robot(0).x < -1.25
+
+  - name: dave-hetero-g marks the opponents nearest its markers, one each
+    team: dave-hetero-g
+    setup:
+      ball: [-0.6, 0.0]
+      away:
+        1: [-0.5, 0.4]
+        2: [-0.5, -0.4]
+        4: [-0.3, 0.0]
+    expect:
+      - eventually: >-
+          dist(robot(2) - opponent(1)) < 0.3 and dist(robot(4) - opponent(2)) < 0.3
+          and dist(robot(1) - opponent(4)) < 0.3
+        within: 5
+
+  - name: dave-hetero-g's goalie follows the ball's y on its goal line
+    team: dave-hetero-g
+    setup:
+      ball: [-0.8, -0.2]
+    expect:
+      - eventually: robot(0).x < -1.25 and abs(robot(0).y + 0.2) < 0.05
+        within: 3
