@@ -216,7 +216,7 @@ class Trainer:
             self._save(folder / self.out.name)
         except OSError:
             return cannot_write(self.out, "the model", exc, f"{finished} could not be kept")
-        again = f"move it to {self.out} to continue with --resume"
+        again = f"move it to {self.out} to continue"
         return cannot_write(
             self.out, "the model", exc, f"{finished} was written to {folder} instead ({again})"
         )

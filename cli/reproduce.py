@@ -81,10 +81,11 @@ def run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt as stop:
         for b in bars.values():
             b.close()
+        kept = f"the finished evaluation matches in {out / 'evaluation'}"
+        if not args.shipped_models and experiment.train:
+            kept = f"the training checkpoints in {out / 'models'} and {kept}"
         say(
-            f"teamplay: {stop_word(stop)}; the training checkpoints in {out / 'models'} and the "
-            f"finished evaluation matches in {out / 'evaluation'} are kept (run the same "
-            "command again to continue)"
+            f"teamplay: {stop_word(stop)}; {kept} are kept (run the same command again to continue)"
         )
         return exit_status(stop)
     finally:
