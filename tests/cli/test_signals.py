@@ -205,7 +205,7 @@ def test_a_stopped_reproduce_stops_its_workers_and_continues_to_the_same_report(
 def test_a_stopped_scenario_run_stops_its_workers(tmp_path):
     scenario = tmp_path / "long.scenario.yaml"
     scenario.write_text(
-        "defaults: {opponent: basic-team, rules: {duration: 30}}\n"
+        "defaults: {opponent: basic-team, rules: {duration: 600}}\n"
         "scenarios:\n"
         "  - {name: plays on, team: go-to-ball, seeds: 8, expect: [{at_end: goals_for >= 0}]}\n"
     )
