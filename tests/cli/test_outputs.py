@@ -136,6 +136,16 @@ def test_a_full_disk_after_the_training_writes_the_model_elsewhere_and_says_wher
     assert (folder / "m.npz").read_bytes() == (tmp_path / "whole.npz").read_bytes()
 
 
+def test_a_viewer_page_that_does_not_fit_keeps_the_replay_beside_it(tmp_path):
+    argv = ["match", "go-to-ball", "basic-team", "--duration", "2", "--quiet"]
+    run = on_small_disk(tmp_path, teamplay(*argv, "--view", "disk/m.html"), size="16k")
+    line = _one_clear_line(run, "No space left on device")
+    assert "the viewer page" in line and "disk/m.jsonl.gz is kept" in line
+    assert [p.name for p in run.disk.iterdir()] == ["m.jsonl.gz"]
+    assert main([*argv, "--replay", str(tmp_path / "m.jsonl.gz")]) == 0
+    assert (run.disk / "m.jsonl.gz").read_bytes() == (tmp_path / "m.jsonl.gz").read_bytes()
+
+
 def test_a_full_disk_during_a_tournament_keeps_the_finished_matches_and_resume_ends_the_same(
     tmp_path,
 ):
