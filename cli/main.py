@@ -107,12 +107,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         # the reader (say `| head`) went away: stop quietly, as Unix tools do
         _drop_stdout()
         return 1
-    except OSError as exc:  # an output no command foresaw (say stdout on a full disk)
+    except OSError as exc:  # a file no command foresaw, or stdout on a full disk
+        reason = (exc.strerror or str(exc)).rstrip(".")
         if exc.filename is None:
             _drop_stdout()
-        where = f"{exc.filename}: " if exc.filename is not None else "the output: "
-        reason = (exc.strerror or str(exc)).rstrip(".")
-        print(f"teamplay: error: {where}cannot write: {reason}", file=sys.stderr)
+            print(f"teamplay: error: the output: cannot write: {reason}", file=sys.stderr)
+        else:
+            print(f"teamplay: error: {exc.filename}: {reason}", file=sys.stderr)
         return EXIT_USAGE
 
 
