@@ -2,8 +2,18 @@
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
+
+# teamplay as a terminal's foreground job runs it: Ctrl-C raises KeyboardInterrupt (a test run
+# started in the background inherits SIGINT ignored, and a command it starts would too)
+TEAMPLAY = [
+    sys.executable,
+    "-c",
+    "import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+    "from teamplay.cli.main import main; sys.exit(main(sys.argv[1:]))",
+]
 
 
 def in_session(session: int) -> list[int]:

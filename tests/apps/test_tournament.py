@@ -116,15 +116,12 @@ def test_ctrl_c_stops_a_tournament_and_its_workers_without_a_traceback():
     import os
     import signal
     import subprocess
-    import sys
     import time
 
-    from tests.processes import settle
+    from tests.processes import TEAMPLAY, settle
 
     command = [
-        sys.executable,
-        "-m",
-        "teamplay.cli.main",
+        *TEAMPLAY,
         "tournament",
         "aik-homog",
         "schema-new-hetero",

@@ -19,7 +19,7 @@ from teamplay.apps.training import Trainer
 from teamplay.cli.main import main
 from teamplay.learn.qlambda import QLambda
 from tests.cli.commands import experiment, report_without_timing, tree
-from tests.processes import in_session, settle
+from tests.processes import TEAMPLAY, in_session, settle
 
 # (matches long enough that each run is still playing when the signal comes: a 600 s match
 # of go-to-ball takes about a second, a learning team is slower)
@@ -30,20 +30,12 @@ REPRODUCE = ["--train-matches", "4", "--matches", "4", "--duration", "80", "--wo
 HOW = {"SIGINT": (signal.SIGINT, 130), "SIGTERM": (signal.SIGTERM, 143)}
 
 
-# teamplay as a terminal's foreground job runs it: Ctrl-C raises KeyboardInterrupt (a test run
-# started in the background inherits SIGINT ignored, and the command would too)
-TEAMPLAY = (
-    "import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
-    "from teamplay.cli.main import main; sys.exit(main(sys.argv[1:]))"
-)
-
-
 def _stopped(argv: list[str], ready: Callable[[int], bool], how: str, cwd: Path) -> tuple[str, str]:
     """Run teamplay, wait until `ready(its pid)`, stop it `how`; check that it ended as it
     should and left no process behind. Returns its stdout and stderr."""
     number, code = HOW[how]
     process = subprocess.Popen(
-        [sys.executable, "-c", TEAMPLAY, *argv],
+        [*TEAMPLAY, *argv],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
