@@ -19,7 +19,7 @@ from teamplay.apps.training import Trainer
 from teamplay.cli.main import main
 from teamplay.learn.qlambda import QLambda
 from tests.cli.commands import experiment, report_without_timing, tree
-from tests.processes import in_session, settle
+from tests.processes import TEAMPLAY, in_session, settle
 
 # (matches long enough that each run is still playing when the signal comes: a 600 s match
 # of go-to-ball takes about a second, a learning team is slower)
@@ -35,7 +35,7 @@ def _stopped(argv: list[str], ready: Callable[[int], bool], how: str, cwd: Path)
     should and left no process behind. Returns its stdout and stderr."""
     number, code = HOW[how]
     process = subprocess.Popen(
-        [sys.executable, "-m", "teamplay.cli.main", *argv],
+        [*TEAMPLAY, *argv],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -205,7 +205,7 @@ def test_a_stopped_reproduce_stops_its_workers_and_continues_to_the_same_report(
 def test_a_stopped_scenario_run_stops_its_workers(tmp_path):
     scenario = tmp_path / "long.scenario.yaml"
     scenario.write_text(
-        "defaults: {opponent: basic-team, rules: {duration: 30}}\n"
+        "defaults: {opponent: basic-team, rules: {duration: 600}}\n"
         "scenarios:\n"
         "  - {name: plays on, team: go-to-ball, seeds: 8, expect: [{at_end: goals_for >= 0}]}\n"
     )
