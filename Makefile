@@ -30,7 +30,8 @@ test: lint typecheck browser
 	$(BIN)/python -m pytest -q -m "not slow"
 
 # the slow tests run the PPO example too: the `rl` extra (stable-baselines3, SuperSuit, torch).
-# RL_TORCH is installed first so that pip takes a CPU build, not the several-GB CUDA one
+# RL_TORCH is installed first: the version this project's machines keep as a CPU build; from
+# plain PyPI a Linux torch is the several-GB CUDA build (docs/env.md: the CPU index instead)
 RL_TORCH ?= torch==2.13.0
 
 test-slow: $(STAMP)

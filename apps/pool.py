@@ -9,7 +9,7 @@ from contextlib import contextmanager
 from multiprocessing.pool import Pool
 
 from teamplay.util.files import interrupts_deferred
-from teamplay.util.stopping import as_worker
+from teamplay.util.stopping import as_worker, signals_held
 
 
 @contextmanager
@@ -17,7 +17,8 @@ def worker_pool(workers: int) -> Iterator[Pool]:
     """`workers` processes; on any failure or interrupt in the block they are terminated (their
     matches and all), otherwise closed; either way joined before the block is left. A second
     Ctrl-C or SIGTERM while they are being stopped waits until they are."""
-    pool = multiprocessing.Pool(workers, initializer=as_worker)
+    with signals_held():  # (a worker is born with them held, until it has its own handlers)
+        pool = multiprocessing.Pool(workers, initializer=as_worker)
     try:
         yield pool
     except BaseException:

@@ -102,7 +102,8 @@ def write_report(
         ]
         write_text_atomically(out / "opponent-cells.csv", csv_text(rows))
         plot_cells(shares, out / "opponent-cells.png")
-    t.write_results(out / "evaluation", results, standings(results))
+    # (each match's file was written by the evaluation's journal as it ended, in DIR/evaluation)
+    t.write_results(out / "evaluation", results, standings(results), matches=False)
     path = out / "report.md"
     write_text_atomically(path, markdown(plan, models, results, history, shares, minutes))
     return path

@@ -18,6 +18,7 @@ import itertools
 import json
 import shutil
 from collections.abc import Callable, Iterator, Sequence
+from contextlib import suppress
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -119,7 +120,8 @@ class Serial:
 
 
 class LocalPool:
-    """Plays in `workers` processes on this machine."""
+    """Plays in `workers` processes on this machine; results come as matches end, in any
+    order (`run` puts them in fixture order)."""
 
     def __init__(self, workers: int):
         self.workers = workers
@@ -128,8 +130,8 @@ class LocalPool:
         if self.workers <= 1 or len(fixtures) <= 1:
             yield from Serial().map(fixtures)
             return
-        with worker_pool(self.workers) as pool:
-            yield from pool.imap(play_fixture, fixtures, chunksize=1)
+        with worker_pool(self.workers) as pool:  # (as they finish: each is kept at once)
+            yield from pool.imap_unordered(play_fixture, fixtures, chunksize=1)
 
 
 def fixtures(
@@ -222,23 +224,63 @@ def fixture_key(fixture: Fixture) -> Any:
 
 
 def _digest(spec: str) -> list[str]:
-    """What the files of a spec (strategy, model) hold, so that an edited strategy or a model
-    trained further since is played again."""
+    """What decides how a spec plays besides the fixture: every file its strategy reads (the
+    files it extends too), the model it plays, and the code that plays it, so that an edited
+    base file, a model trained further or another version of teamplay plays the match again."""
     name, model = split_spec(spec)
-    return [_file_digest(find_strategy(name)), _file_digest(Path(model)) if model else ""]
+    files = [_file_digest(path) for path in _strategy_files(find_strategy(name))]
+    return [*files, _file_digest(Path(model)) if model else "", _code_digest()]
 
 
-def _file_digest(path: Path) -> str:
+_FILES: dict[str, tuple[tuple[str, tuple[int, int] | None], ...]] = {}
+
+
+def _stat(path: str) -> tuple[int, int] | None:
     try:
-        stat = path.stat()
+        stat = Path(path).stat()
     except OSError:
-        return ""
-    return _digest_of(str(path), stat.st_mtime_ns, stat.st_size)
+        return None
+    return stat.st_mtime_ns, stat.st_size
 
 
-@lru_cache(maxsize=64)
+def _strategy_files(path: Path) -> list[str]:
+    """The files a strategy reads, bases first; known again without loading while none of them
+    has changed (a changed `extends` changes a file)."""
+    known = _FILES.get(str(path))
+    if known is None or any(_stat(f) != stat for f, stat in known):
+        from teamplay.dsl.load import load_strategy
+
+        strategy, _ = load_strategy(path)
+        files = strategy.files or (str(path),)
+        known = _FILES[str(path)] = tuple((f, _stat(f)) for f in files)
+    return [f for f, _ in known]
+
+
+def _file_digest(path: str | Path) -> str:
+    stat = _stat(str(path))
+    return "" if stat is None else _digest_of(str(path), *stat)
+
+
+@lru_cache(maxsize=256)
 def _digest_of(path: str, mtime: int, size: int) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+@lru_cache(maxsize=1)
+def _code_digest() -> str:
+    """The engine's, the language's and the learners' code (and the version installed)."""
+    from importlib import metadata
+
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    with suppress(metadata.PackageNotFoundError):  # (run from a source tree)
+        digest.update(metadata.version("teamplay").encode())
+    for layer in ("util", "engine", "learn", "dsl"):
+        for source in sorted((root / layer).rglob("*")):
+            if source.suffix in (".py", ".c", ".lark"):
+                digest.update(str(source.relative_to(root)).encode())
+                digest.update(source.read_bytes())
+    return digest.hexdigest()
 
 
 class Journal:

@@ -7,6 +7,7 @@ Each command is a module of this package with `register(commands)`, which adds i
 from __future__ import annotations
 
 import argparse
+import errno
 import sys
 from collections.abc import Sequence
 from types import ModuleType
@@ -109,12 +110,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except OSError as exc:  # a file no command foresaw, or stdout on a full disk
         reason = (exc.strerror or str(exc)).rstrip(".")
-        if exc.filename is None:
+        if exc.filename is None and exc.errno in _FULL:  # stdout, redirected to a full disk
             _drop_stdout()
             print(f"teamplay: error: the output: cannot write: {reason}", file=sys.stderr)
+        elif exc.filename is None:  # (too many open files, no memory to start a worker...)
+            print(f"teamplay: error: {reason}", file=sys.stderr)
         else:
             print(f"teamplay: error: {exc.filename}: {reason}", file=sys.stderr)
         return EXIT_USAGE
+
+
+# errors of a write to a file that has no name here: stdout, redirected to a full disk
+_FULL = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EIO, errno.EROFS}
 
 
 def _drop_stdout() -> None:

@@ -17,7 +17,6 @@ import gzip
 import math
 import os
 import queue
-import tempfile
 import threading
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -27,7 +26,7 @@ from typing import IO, Any, cast
 import orjson
 
 from teamplay.util.errors import Place, ReplayError
-from teamplay.util.files import ordinary_mode
+from teamplay.util.files import ordinary_mode, temporary_beside
 from teamplay.util.numbers import milli
 
 from .match import MatchResult, Note
@@ -67,7 +66,7 @@ class _Output:
     error there (a full disk) is raised here, at the next batch or at the close."""
 
     def __init__(self, path: Path):
-        fd, self.temp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+        fd, self.temp = temporary_beside(path)
         self.raw = os.fdopen(fd, "wb")
         self.gz = (
             gzip.GzipFile(fileobj=self.raw, mode="wb", mtime=0, compresslevel=COMPRESSION)
@@ -223,10 +222,14 @@ class ReplayWriter:
 
     def abort(self) -> None:
         """Drop the half-written file (an interrupted or failed match)."""
-        if self._out is not None:
-            self._out.close()
-            Path(self._out.temp).unlink(missing_ok=True)
-            self._out = None
+        out, self._out = self._out, None
+        if out is not None:
+            try:
+                out.close()
+            except OSError:  # (a full disk: the file is dropped all the same)
+                pass
+            finally:
+                Path(out.temp).unlink(missing_ok=True)
 
     def _started(self) -> _Output:
         if self._out is None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import glob
 import os
+import re
 import signal
 import tempfile
 import threading
@@ -26,15 +27,10 @@ def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
     """Yield a temporary name beside `path`; on success it replaces `path` in one step.
 
     On any failure (or Ctrl-C) the temporary file is removed and `path` is untouched.
-    `suffix` helps writers that choose the format by the name's ending. The temporary name
-    holds the writer's process id, so that what a killed writer left (SIGKILL cannot be
-    handled) is removed by the next write of the same file.
+    `suffix` helps writers that choose the format by the name's ending.
     """
     path = Path(path)
-    _remove_stale_temporaries(path)
-    fd, temp = tempfile.mkstemp(
-        prefix=f".{path.name}.{os.getpid()}.", suffix=suffix, dir=path.parent
-    )
+    fd, temp = temporary_beside(path, suffix)
     os.close(fd)
     try:
         yield temp
@@ -44,18 +40,31 @@ def atomic_output(path: str | Path, suffix: str = "") -> Iterator[str]:
         Path(temp).unlink(missing_ok=True)
 
 
+def temporary_beside(path: Path, suffix: str = "") -> tuple[int, str]:
+    """A new temporary file beside `path` that is then moved onto it: (descriptor, name). The
+    name, `.NAME.PID.xxxxxxxx[suffix]`, holds the writer's process id, so that what a killed
+    writer left (SIGKILL cannot be handled) is removed here, by the next write of `path`."""
+    _remove_stale_temporaries(path)
+    return tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=suffix, dir=path.parent)
+
+
+def _temporary_pattern(path: Path) -> re.Pattern[str]:
+    """The names `temporary_beside` gives, whatever their suffix; group 1 is the pid."""
+    return re.compile(re.escape(f".{path.name}.") + r"(\d+)\.[A-Za-z0-9_]{8}(\.[A-Za-z0-9.]*)?")
+
+
 def _remove_stale_temporaries(path: Path) -> None:
-    """Remove `.NAME.PID.*` files beside `path` whose writer (process PID) is gone."""
+    """Remove the temporary files of `path` whose writer (process PID) is gone."""
     if os.name != "posix":  # (elsewhere there is no harmless way to ask about a process)
         return
-    start = f".{path.name}."
+    pattern = _temporary_pattern(path)
     try:
-        siblings = list(path.parent.glob(glob.escape(start) + "*"))
+        siblings = list(path.parent.glob(glob.escape(f".{path.name}.") + "*"))
     except OSError:
         return
     for sibling in siblings:
-        pid = sibling.name[len(start) :].split(".", 1)[0]
-        if pid.isdigit() and not _alive(int(pid)):
+        found = pattern.fullmatch(sibling.name)
+        if found and not _alive(int(found.group(1))):
             with suppress(OSError):  # (not ours to remove after all: leave it)
                 sibling.unlink(missing_ok=True)
 
@@ -71,6 +80,8 @@ def _alive(pid: int) -> bool:
 
 
 NAME_MAX = 255  # bytes in one file name, on every common file system
+# what a temporary name adds to the file's: ".NAME.PID.xxxxxxxx" and a suffix of up to 8
+TEMPORARY_EXTRA = 1 + 1 + 7 + 1 + 8 + 8
 
 
 def _reason(exc: OSError) -> str:
@@ -104,10 +115,11 @@ def check_output(path: str | Path, what: str) -> Path:
 
 def _check_output(path: Path, what: str) -> Path:
     folder = path.parent
-    if len(os.fsencode(path.name)) > NAME_MAX:  # (first: asking about such a name fails)
+    longest = NAME_MAX - TEMPORARY_EXTRA  # (the file is written under a longer name first)
+    if len(os.fsencode(path.name)) > longest:  # (first: asking about such a name fails)
         raise OutputError(
             f"{str(path)[:60]}...: cannot write {what}: the file name is too long "
-            f"({len(os.fsencode(path.name))} bytes; at most {NAME_MAX})"
+            f"({len(os.fsencode(path.name))} bytes; at most {longest})"
         )
     if path.is_dir():
         raise OutputError(f"{path}: cannot write {what}: it is a folder, not a file")
@@ -146,7 +158,8 @@ def kept_elsewhere(name: str) -> Path:
     error: OSError | None = None
     for base in (None, "."):
         try:
-            return Path(tempfile.mkdtemp(prefix=f"teamplay-kept-{name}-", dir=base))
+            short = name[:40]  # (the name a user gave may be as long as a file system takes)
+            return Path(tempfile.mkdtemp(prefix=f"teamplay-kept-{short}-", dir=base))
         except OSError as exc:
             error = exc
     assert error is not None
@@ -158,14 +171,16 @@ def no_temporaries_left(path: str | Path) -> Iterator[None]:
     """On a failure in the block, remove the temporary files a writer of `path` left beside
     it (named `.NAME.*`, as `atomic_output` and the replay writer name theirs)."""
     path = Path(path)
-    pattern = f".{path.name}.*"
+    pattern = glob.escape(f".{path.name}.") + "*"
+    names = _temporary_pattern(path)
     before = set(path.parent.glob(pattern)) if path.parent.is_dir() else set()
     try:
         yield
     except BaseException:
         if path.parent.is_dir():
             for left in set(path.parent.glob(pattern)) - before:
-                left.unlink(missing_ok=True)
+                if names.fullmatch(left.name):
+                    left.unlink(missing_ok=True)
         raise
 
 

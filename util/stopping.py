@@ -58,12 +58,33 @@ def _die_with_the_parent() -> None:
         pass
 
 
+STOPPING = {signal.SIGINT, signal.SIGTERM}
+
+
+@contextmanager
+def signals_held() -> Iterator[None]:
+    """Hold Ctrl-C and SIGTERM (POSIX) while workers are started: a forked worker would
+    otherwise take one with the parent's handlers, before `as_worker` has set its own, and
+    print a traceback. What arrived meanwhile is acted on when the block ends."""
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, STOPPING)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
 def as_worker() -> None:
     """In a worker process: Ctrl-C is the parent's to handle (it stops the workers), SIGTERM
-    ends the worker at once, and so does the parent's end."""
+    ends the worker at once, and so does the parent's end. (A worker starts with both held,
+    `signals_held`: released once its handlers are set.)"""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     _die_with_the_parent()
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPPING)
 
 
 @contextmanager

@@ -164,3 +164,21 @@ def test_tournament_rules_apply_the_match_files_faults_as_match_rules_does(tmp_p
     assert main([*argv, "--rules", str(rules)]) == 0
     (match,) = json.loads(capsys.readouterr().out)["matches"]
     assert match == played
+
+
+def test_a_resumed_tournament_plays_again_a_match_whose_base_file_changed(tmp_path, capsys):
+    """A team's result depends on every file it extends: editing only the base makes
+    `--resume` play that team's matches again instead of keeping the old results."""
+    base = tmp_path / "base.yaml"
+    base.write_text((shipped_teams()["go-to-ball"]).read_text())
+    (tmp_path / "mine.yaml").write_text("team: Mine\nextends: base.yaml\n")
+    out = tmp_path / "out"
+    argv = ["tournament", str(tmp_path / "mine.yaml"), "go-to-ball", "--seeds", "1"]
+    argv += ["--duration", "5", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main([*argv, "--resume"]) == 0
+    assert "(1 more kept from before)" in capsys.readouterr().out
+    base.write_text(base.read_text() + "\n# a comment: the file changed\n")
+    assert main([*argv, "--resume"]) == 0
+    assert "kept from before" not in capsys.readouterr().out

@@ -240,11 +240,14 @@ def test_a_missing_folder_is_refused_before_the_work(tmp_path, replay, argv, cap
     assert not (tmp_path / "missing").exists()
 
 
-def test_a_file_name_too_long_is_refused_before_the_work(tmp_path, capsys):
-    name = tmp_path / ("m" * 300 + ".jsonl.gz")
+@pytest.mark.parametrize("length", [300, 240])
+def test_a_file_name_too_long_is_refused_before_the_work(tmp_path, capsys, length):
+    """Too long for the file system, or for the temporary name it is first written under
+    (240 bytes fit a file system, not with `.NAME.PID.xxxxxxxx` around them)."""
+    name = tmp_path / ("m" * length + ".jsonl.gz")
     assert main(["match", "go-to-ball", "basic-team", "--replay", str(name)]) == 2
     captured = capsys.readouterr()
-    assert "the file name is too long (309 bytes; at most 255)" in captured.err
+    assert f"the file name is too long ({length + 9} bytes; at most 229)" in captured.err
     assert captured.out == ""
 
 

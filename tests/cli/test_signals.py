@@ -81,8 +81,8 @@ def test_a_stopped_tournament_keeps_its_matches_and_resumes_to_the_same_files(
     progress = out / ".teamplay-progress"
     argv = [*TOURNAMENT, "--workers", "2", "--quiet", "--out", str(out)]
     _, err = _stopped(
-        argv, lambda pid: progress.is_dir() and any(progress.iterdir()), how, tmp_path
-    )
+        argv, lambda pid: progress.is_dir() and any(progress.glob("*.json")), how, tmp_path
+    )  # (a whole note: a temporary one ends in its writer's pid and 8 letters)
     kept = len(list(progress.glob("*.json")))
     line = _last_line(err)
     assert f"{kept} of 4 matches kept in {out}" in line and "--resume" in line
@@ -240,3 +240,31 @@ def test_a_writer_killed_mid_write_leaves_a_temporary_file_the_next_write_remove
     assert main([*argv, "--resume"]) == 0
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
     _same_model(model, whole_training)
+
+
+KILLED_WHILE_PLAYING = """
+import os, signal, sys
+from teamplay.engine.match import Match
+act = Match.act
+def killed(self, commands=None):
+    if self.k == 300:  # the replay is half-written under its temporary name
+        os.kill(os.getpid(), signal.SIGKILL)
+    return act(self, commands)
+Match.act = killed
+from teamplay.cli.main import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_a_match_killed_mid_replay_leaves_a_temporary_file_the_next_replay_removes(tmp_path):
+    replay = tmp_path / "m.jsonl.gz"
+    argv = ["match", "go-to-ball", "basic-team", "--duration", "30", "--quiet"]
+    argv += ["--replay", str(replay)]
+    killed = subprocess.run([sys.executable, "-c", KILLED_WHILE_PLAYING, *argv], cwd=tmp_path)
+    assert killed.returncode == -signal.SIGKILL
+    left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert len(left) == 1 and left[0].startswith(".m.jsonl.gz."), left
+    assert not replay.exists()
+    assert main(argv) == 0
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+    assert replay.exists()
