@@ -27,6 +27,8 @@ let:
     2 * robot_radius * (sum_of(teammates, -3 * robot_radius / surface(it) * unit(it))
     + sum_of(opponents, -robot_radius / surface(it) * unit(it)))
   guard: face + guard_gap * unit(ball - face) + push_off
+  # the original marks the opponents nearest the ball first: here the three nearest are marked
+  nearer_to_ball(r): count(opponents, dist(it - ball) < dist(r - ball))
 roles:
   goalie:
     move: toward(goalie_spot)
@@ -52,4 +54,4 @@ roles:
 assign:
   - goalie: {player: 0}
   - offender: {player: 3}
-  - marker: {match: opponents}
+  - marker: {match: opponents where nearer_to_ball(it) < 3}

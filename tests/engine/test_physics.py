@@ -174,8 +174,8 @@ class _BodyCheck:
 
 
 def test_physics_bodies_stay_exactly_where_the_kinematics_put_them():
-    """The engine skips unchanged velocity updates and the position reset of still robots; the
-    bodies pymunk pushes the ball with must still match the robots bit for bit."""
+    """The engine skips the position update of still robots and gives no body a velocity; the
+    bodies the ball bounces off must still match the robots bit for bit."""
     check = _BodyCheck()
     Match(chasers("a"), still("b"), rules=Rules(duration=30), seed=3, recorder=check).run()
     assert check.steps == Rules(duration=30).steps

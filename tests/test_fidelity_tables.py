@@ -1,0 +1,66 @@
+"""The TeamBots cross table on this engine beside the original program's (docs/fidelity.md).
+
+tests/fixtures/fidelity/original_cross_table.json was played by TeamBots 2.0e itself;
+cross_table.json is ours, written by `python benchmarks/cross_table.py --out ...` (the slow,
+real check: it plays all 336 matches again). Here: that our table is of the same matches, that
+it is still what the engine plays, and what it says against the acceptance of docs/fidelity.md.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from teamplay import Match, compile_file
+from tests.fidelity import ORIGINAL, OURS, compare
+
+ORIGINAL_TABLE = json.loads(ORIGINAL.read_text())
+OUR_TABLE = json.loads(OURS.read_text())
+
+
+def _fixtures(table):
+    return {
+        frozenset(p["teams"]): sorted((m["seed"], m["west"], m["east"]) for m in p["matches"])
+        for p in table["pairings"]
+    }
+
+
+def test_our_table_plays_the_original_tables_matches():
+    """Every pairing of the seven teams, seeds 1-8, from both ends, on both engines."""
+    theirs, ours = _fixtures(ORIGINAL_TABLE), _fixtures(OUR_TABLE)
+    assert len(theirs) == 21
+    assert ours == theirs
+    assert all(len(matches) == 16 for matches in theirs.values())
+
+
+@pytest.mark.parametrize(
+    "pairing, match", [(0, 0), (5, 3), (15, 10), (20, 15)], ids=lambda v: str(v)
+)
+def test_our_table_is_what_the_engine_plays_now(pairing, match):
+    """A few of its matches played again give its scores: the table is not stale."""
+    played = OUR_TABLE["pairings"][pairing]["matches"][match]
+    result = Match(
+        compile_file(played["west"]), compile_file(played["east"]), seed=played["seed"]
+    ).run()
+    assert [result.home_goals, result.away_goals] == played["score"]
+
+
+def test_aik_homog_beats_both_schema_teams_as_in_the_original():
+    """The issue this table was made for: AIKHomoG drew SchemaNewHetero here and lost to
+    SchemaDemo, where the original beats both."""
+    rows, _, _ = compare(ORIGINAL_TABLE, OUR_TABLE)
+    for row in rows:
+        if row["a"] == "aik-homog" and row["b"] in ("schema-new-hetero", "schema-demo"):
+            assert row["same_winner"], row["b"]
+            assert row["ours"]["wins"] > row["ours"]["losses"]
+
+
+def test_docs_report_the_tables_agreement():
+    """docs/fidelity.md states how many pairings agree with the original, as the table gives
+    them (the acceptance asks for 19 and 17 of 21)."""
+    _, same_winner, close = compare(ORIGINAL_TABLE, OUR_TABLE)
+    text = (Path(__file__).parents[1] / "docs" / "fidelity.md").read_text()
+    assert f"the same better team in **{same_winner} of 21** pairings" in text
+    assert f"within 3 goals of the original's in **{close} of 21**" in text
