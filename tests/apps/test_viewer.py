@@ -9,6 +9,7 @@ import pytest
 from teamplay.cli.main import main
 from teamplay.engine.replay import read_replay
 from tests.browser import browser
+from tests.matches import seed_with_a_goal
 
 BALL = (255, 150, 0)  # the viewer's ball colour
 
@@ -20,11 +21,12 @@ def _played(folder, seed):
     return page, read_replay(folder / f"m{seed}.jsonl.gz")
 
 
-@pytest.fixture(scope="module", params=[3, 1], ids=["seed3", "seed1"])
+@pytest.fixture(scope="module", params=["goal", 1], ids=["a-goal", "seed1"])
 def match(request, tmp_path_factory):
-    """market v riy, a minute, through `match --view`: seed 3 has a goal, seed 1 is the
-    match the docs point at."""
-    return _played(tmp_path_factory.mktemp("viewer"), request.param)
+    """market v riy, a minute, through `match --view`: the first seed with a goal, and seed
+    1, the match the docs point at."""
+    seed = seed_with_a_goal("market", "riy", 60.0) if request.param == "goal" else 1
+    return _played(tmp_path_factory.mktemp("viewer"), seed)
 
 
 @pytest.fixture(scope="module")
@@ -110,7 +112,7 @@ def test_jumping_to_the_first_goal_shows_the_ball_in_the_goal_mouth(viewer, matc
         if e["kind"] == "goal"
     ]
     if not goals:
-        assert replay.header["seed"] == 1  # (seed 1 has none: nothing to jump to)
+        assert replay.header["seed"] != seed_with_a_goal("market", "riy", 60.0)
         assert page.locator("#events li.kind-goal, #events li.kind-own_goal").count() == 0
         return
     frame, goal = goals[0]

@@ -201,9 +201,9 @@ def test_set_plays_a_team_with_a_param_changed(capsys):
     argv = ["match", "market", "go-to-ball", "--duration", "30", "--seed", "3", "--json"]
     assert main(argv) == 0
     plain = json.loads(capsys.readouterr().out)
-    assert main([*argv, "--set", "mu1=5"]) == 0
+    assert main([*argv, "--set", "mu1=0"]) == 0
     changed = json.loads(capsys.readouterr().out)
-    assert main([*argv, "--set", "home.mu1=5"]) == 0
+    assert main([*argv, "--set", "home.mu1=0"]) == 0
     assert json.loads(capsys.readouterr().out) == changed
     assert changed["events"] != plain["events"]
     for bad, message in [

@@ -8,6 +8,7 @@ import pytest
 
 from teamplay.cli.main import main
 from teamplay.engine.replay import read_replay
+from tests.matches import seed_with_a_goal
 
 
 @pytest.fixture(scope="module")
@@ -121,7 +122,8 @@ def test_render_draws_roles_and_the_goal_banner(tmp_path):
     from PIL import Image
 
     path = tmp_path / "g.jsonl.gz"
-    argv = ["match", "market", "riy", "--seed", "3", "--duration", "60", "--quiet"]
+    seed = str(seed_with_a_goal("market", "riy", 60.0))
+    argv = ["match", "market", "riy", "--seed", seed, "--duration", "60", "--quiet"]
     assert main([*argv, "--replay", str(path)]) == 0
     replay = read_replay(path)
     goal = next(

@@ -99,10 +99,11 @@ def test_motors_mode_moves_the_robots_as_told():
     env = soccer_v0.parallel_env(**MODES["motors"] | {"message_size": 2})
     observations, _ = env.reset(seed=2)
     assert observations["west_3"].shape == (32 + 2 * 4,)
-    start = env.match.world.x[3]
+    start = env.match.world.x[0]
     for _ in range(40):  # everyone drives toward the opponents' goal, sending (0.5, -0.5)
         observations, *_ = env.step({a: np.array([0.0, 1.0, 0.0, 0.5, -0.5]) for a in env.agents})
-    assert env.match.world.x[3] - start > 0.5  # 0.3 m/s for 2 s
+    # 0.3 m/s for 2 s, for the goalie, whom nobody stands in front of
+    assert env.match.world.x[0] - start > 0.55
     # teammates' messages arrive by the radio: west_3 hears each of the four
     assert observations["west_3"][32:].tolist() == [0.5, -0.5] * 4
 
