@@ -19,6 +19,7 @@ import os
 import queue
 import tempfile
 import threading
+import zlib
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,19 +27,20 @@ from typing import IO, Any, cast
 
 import orjson
 
-from teamplay.util.errors import Place, ReplayError
+from teamplay.util.errors import MatchFileError, Place, ReplayError
 from teamplay.util.files import ordinary_mode
 from teamplay.util.numbers import milli
 
 from .match import MatchResult, Note
 from .protocol import Event
+from .rules import Rules, validate_rules
 from .world import World
 
 FORMAT = "teamplay-replay"
 VERSION = 2
 READS = (1, 2)
 _DIGITS = 5  # 10 micrometres and 10 microradians: far below anything a robot can sense
-MAX_BYTES = 1 << 30  # what a replay may hold, uncompressed: a full traced match is ~20 MB
+MAX_BYTES = 128 << 20  # what a replay may hold, uncompressed: a traced 10-minute match is ~20 MB
 MAX_LINE = 4 << 20  # one frame
 COMPRESSION = 3  # gzip level: a fifth of level 9's time for a tenth more bytes
 BATCH = 256  # lines written to the file at a time
@@ -301,35 +303,114 @@ def read_replay(path: str | Path) -> Replay:
     """Read a replay file (version 1 or 2), with a clear error for anything that is not one."""
     path = Path(path)
     name = str(path)
-    records = []
+    records: list[Any] = []
+    shape = (0, 0)  # robots a frame has, and how many frames the match's rules make at most
     try:
         for number, line in enumerate(_lines(path), start=1):
             try:
-                records.append(orjson.loads(line))
+                record = orjson.loads(line)
             except orjson.JSONDecodeError as exc:
                 raise ReplayError(f"not JSON: {exc.msg}", Place(name, number, exc.colno)) from None
+            if number == 1:
+                shape = _header(record, Place(name, 1, 1))
+            else:
+                _check_frame(record, number, shape, name)
+            records.append(record)
     except FileNotFoundError:
         raise ReplayError("no such file", Place(name)) from None
-    except (OSError, UnicodeDecodeError, EOFError, gzip.BadGzipFile) as exc:
+    except (OSError, UnicodeDecodeError, EOFError, gzip.BadGzipFile, zlib.error) as exc:
         raise ReplayError(f"cannot read replay: {exc}", Place(name)) from None
     if not records:
         raise ReplayError("empty file, not a replay", Place(name))
     header = records[0]
-    if not isinstance(header, dict) or header.get("format") != FORMAT:
+    result = None
+    if len(records) > 1 and isinstance(records[-1], dict) and "result" in records[-1]:
+        result = records.pop()["result"]
+        if not isinstance(result, dict):
+            raise ReplayError("the result is not a mapping", Place(name, len(records) + 1, 1))
+    frames = records[1:]
+    return Replay(header=header, frames=frames, result=result)
+
+
+def _check_frame(record: Any, number: int, shape: tuple[int, int], name: str) -> None:
+    """A frame as it is read, against the header (so that a hostile file stops at the first
+    record that is not what the writer writes, and at most the rules' steps are read)."""
+    if isinstance(record, dict) and "result" in record and len(record) == 1:
+        return  # (the last line; anything after it is a frame, and fails)
+    robots, frames = shape
+    if number - 1 > frames:
         raise ReplayError(
-            f"not a {FORMAT} file (line 1 has no matching `format`)", Place(name, 1, 1)
+            f"more frames than the match's {frames - 1} steps", Place(name, number, 1)
         )
+    problem = _frame_problem(record, robots)
+    if problem is not None:
+        raise ReplayError(f"a frame {problem}", Place(name, number, 1))
+
+
+def _header(header: Any, place: Place) -> tuple[int, int]:
+    """(robots a frame has, frames the match makes at most) of a valid header."""
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
+        raise ReplayError(f"not a {FORMAT} file (line 1 has no matching `format`)", place)
     if header.get("version") not in READS:
         raise ReplayError(
             f"replay version {header.get('version')!r}; this teamplay reads versions "
             f"{', '.join(map(str, READS))}",
-            Place(name, 1, 1),
+            place,
         )
-    result = None
-    if len(records) > 1 and isinstance(records[-1], dict) and "result" in records[-1]:
-        result = records.pop()["result"]
-    frames = records[1:]
-    for number, frame in enumerate(frames, start=2):
-        if not isinstance(frame, dict) or not {"t", "ball", "robots"} <= frame.keys():
-            raise ReplayError("a frame needs `t`, `ball` and `robots`", Place(name, number, 1))
-    return Replay(header=header, frames=frames, result=result)
+    rules = header.get("rules")
+    if not isinstance(rules, dict):
+        raise ReplayError("the header has no `rules`", place)
+    known = {k: v for k, v in rules.items() if k in Rules.__dataclass_fields__}
+    for key, value in known.items():
+        kind = type(getattr(Rules(), key))
+        plain = not isinstance(value, bool) and isinstance(value, int | float | str | list)
+        if not plain or (kind is float and not isinstance(value, int | float)):
+            raise ReplayError(f"the header's rule `{key}` is {value!r}", place)
+    try:
+        made = Rules(**{k: _tupled(v) for k, v in known.items()})
+        validate_rules(made)
+    except (MatchFileError, TypeError, ValueError) as exc:
+        raise ReplayError(f"the header's rules: {exc}", place) from None
+    robots = header.get("robots")
+    if not isinstance(robots, list) or len(robots) != 2 * made.team_size:
+        raise ReplayError(f"the header needs `robots`: {2 * made.team_size} of them", place)
+    if not all(isinstance(r, dict) for r in robots):
+        raise ReplayError("each of the header's `robots` is a mapping", place)
+    return len(robots), made.steps + 1
+
+
+def _tupled(value: Any) -> Any:
+    return tuple(_tupled(v) for v in value) if isinstance(value, list) else value
+
+
+def _finite(value: Any, limit: float = 1e6) -> bool:
+    return (
+        isinstance(value, int | float)
+        and not isinstance(value, bool)
+        and -limit <= value <= limit  # (False for nan)
+    )
+
+
+def _frame_problem(frame: Any, robots: int) -> str | None:
+    """What is wrong with a frame, or None."""
+    if not isinstance(frame, dict) or not {"t", "ball", "robots"} <= frame.keys():
+        return "needs `t`, `ball` and `robots`"
+    if not _finite(frame["t"]) or frame["t"] < 0:
+        return "needs `t`, a time in seconds"
+    ball = frame["ball"]
+    if not (isinstance(ball, list) and len(ball) == 2 and all(_finite(v, 1e3) for v in ball)):
+        return "needs `ball` as [x, y], each within 1000 m"
+    placed = frame["robots"]
+    if not isinstance(placed, list) or len(placed) != robots:
+        return f"needs `robots`: {robots} of them"
+    for pose in placed:
+        if not (isinstance(pose, list) and len(pose) == 3 and all(_finite(v, 1e3) for v in pose)):
+            return "needs each robot as [x, y, heading], each within 1000"
+    score = frame.get("score", [0, 0])
+    if not (isinstance(score, list) and len(score) == 2 and all(_finite(v) for v in score)):
+        return "has a `score` that is not [home, away]"
+    if not isinstance(frame.get("events", []), list) or not isinstance(
+        frame.get("trace", {}), dict
+    ):
+        return "has `events` that are not a list or a `trace` that is not a mapping"
+    return None

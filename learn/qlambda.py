@@ -14,7 +14,6 @@ Everything is seeded: same seed and same experience, same weights to the bit.
 from __future__ import annotations
 
 import json
-import zipfile
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -25,6 +24,7 @@ import numpy as np
 from teamplay.util.errors import ModelError, Place
 from teamplay.util.files import atomic_output
 
+from .modelfile import check_header, read_model
 from .tiles import Feature, IndexTable, Tabular, TileCoder
 
 __all__ = ["Agent", "QLambda", "Settings", "Transition"]
@@ -210,17 +210,8 @@ class QLambda:
     @classmethod
     def load(cls, path: str | Path, seed: int = 0) -> QLambda:
         path = Path(path)
-        try:
-            # the file opened here, so that it is closed even when numpy cannot read it
-            with open(path, "rb") as handle, np.load(handle, allow_pickle=False) as data:
-                meta = json.loads(str(data["meta"]))
-                weights = data["weights"]
-                table = data["index"]
-        except FileNotFoundError:
-            raise ModelError("no such model file", Place(str(path))) from None
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-            raise ModelError(f"not a teamplay model: {exc}", Place(str(path))) from None
-        if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        meta, weights, table = read_model(path)  # structure and sizes, before allocating
+        if meta.get("format") != FORMAT:
             raise ModelError(f"not a {FORMAT} file", Place(str(path)))
         if meta.get("version") != VERSION:
             raise ModelError(
@@ -228,6 +219,7 @@ class QLambda:
                 f"{VERSION}",
                 Place(str(path)),
             )
+        check_header(meta, Place(str(path)))
         try:
             learner = cls(
                 Settings(**meta["settings"]),
@@ -241,6 +233,10 @@ class QLambda:
                 raise ValueError("more weights than the table holds")
         except (KeyError, TypeError, ValueError) as exc:
             raise ModelError(f"damaged model file: {exc}", Place(str(path))) from None
+        if meta["tiles_used"] > learner.table.size:
+            raise ModelError(
+                "damaged model file: more tiles than its table holds", Place(str(path))
+            )
         learner.table.indices = {tuple(row): i for i, row in enumerate(table.tolist())}
         learner.table.overflowed = bool(meta["overflowed"])
         learner.weights[: weights.size] = weights
@@ -284,6 +280,10 @@ class Agent:
             values = self.learner.values(state)
         best = max(values)
         ties = [a for a, v in enumerate(values) if v == best]
+        if not ties:  # every value nan: what was learned overflowed
+            raise ValueError(
+                "every action's learned value is nan (the rewards were too large for floats)"
+            )
         return ties[0] if len(ties) == 1 else int(ties[self.rng.integers(len(ties))])
 
     def _choose(self, state, values: Sequence[float] | None = None) -> tuple[int, bool]:

@@ -28,8 +28,11 @@ class Feature:
     tiles: int = 8
 
     def __post_init__(self):
-        if not self.high > self.low or self.tiles < 1:
-            raise ValueError(f"feature needs high > low and tiles >= 1, got {self}")
+        finite = math.isfinite(self.low) and math.isfinite(self.high)
+        if not (finite and self.high > self.low) or not 1 <= self.tiles <= 1000:
+            raise ValueError(
+                f"feature needs finite high > low and tiles from 1 to 1000, got {self}"
+            )
 
 
 class IndexTable:
