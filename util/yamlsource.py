@@ -8,6 +8,8 @@ loader hang or exhaust memory.
 
 from __future__ import annotations
 
+import os
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -77,16 +79,44 @@ def place_of(path: str, mark: Any) -> Place:
 
 def read_text(path: str | Path) -> str:
     """Read a user's file as UTF-8 text, with a clear error for missing, binary or huge files."""
+    return decode(read_limited(path), str(path))
+
+
+def read_limited(path: str | Path, limit: int = MAX_BYTES) -> bytes:
+    """A regular file's bytes, never more than `limit` read (the size is checked first, and
+    the read stops past it); a folder, a device, a pipe or a socket is refused without blocking
+    (opened without waiting for a writer, and never read)."""
     name = str(path)
     try:
-        raw = Path(path).read_bytes()
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:
         raise SourceError("no such file", Place(name)) from None
     except IsADirectoryError:
         raise SourceError("is a folder, not a file", Place(name)) from None
     except OSError as exc:
         raise SourceError(f"cannot read: {exc.strerror}", Place(name)) from None
-    return decode(raw, name)
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise SourceError("is a folder, not a file", Place(name))
+        if not stat.S_ISREG(info.st_mode):
+            raise SourceError(
+                "not a regular file (a device, a pipe or a socket): give a file", Place(name)
+            )
+        if info.st_size > limit:
+            raise SourceError(f"file is {info.st_size} bytes; the limit is {limit}", Place(name))
+        chunks, total = [], 0
+        while total <= limit:  # (a file that grows while it is read stops here too)
+            chunk = os.read(fd, min(1 << 20, limit + 1 - total))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+    except OSError as exc:
+        raise SourceError(f"cannot read: {exc.strerror}", Place(name)) from None
+    finally:
+        os.close(fd)
+    return b"".join(chunks)
 
 
 def decode(raw: bytes, name: str) -> str:

@@ -59,12 +59,25 @@ class Draft:
         )
 
 
+def shipped_base(name: str) -> Path | None:
+    """A shipped strategy file by name: `market`, `market.yaml` or `base/paper-roles.yaml`."""
+    from importlib import resources
+
+    folder = Path(str(resources.files("teamplay.strategies"))).resolve()
+    for candidate in (name, f"{name}.yaml"):
+        path = (folder / candidate).resolve()
+        if path.suffix == ".yaml" and path.is_relative_to(folder) and path.is_file():
+            return path
+    return None
+
+
 class Loader(Reader):
     """Reads files depth first, bases before the file that extends them."""
 
     def __init__(self) -> None:
         super().__init__()
         self.sources: dict[str, str] = {}
+        self.tree: Path | None = None  # the folder of the file loaded first: bases stay in it
 
     def read(self, path: Path, chain: tuple[str, ...], at: Place | None) -> YamlMap | None:
         name = str(path)
@@ -104,6 +117,8 @@ class Loader(Reader):
     def load(
         self, path: Path, draft: Draft, chain: tuple[str, ...] = (), at: Place | None = None
     ) -> None:
+        if self.tree is None:
+            self.tree = path.resolve().parent
         data = self.read(path, chain, at)
         if data is None:
             return
@@ -121,8 +136,34 @@ class Loader(Reader):
                 if not isinstance(base, str) or not base or "\x00" in base:
                     self.report("TP002", "`extends` takes a file name or a list of them", place)
                     continue
-                self.load(path.parent / base, draft, chain, place)
+                found = self.base(path, base, place)
+                if found is not None:
+                    self.load(found, draft, chain, place)
         self.merge(data, draft, is_root=not chain[:-1])
+
+    def base(self, path: Path, base: str, place: Place) -> Path | None:
+        """The file `extends: base` names: a file in the first file's folder tree (relative to
+        the file that names it), or a shipped one by name (`market`, `base/paper-roles.yaml`);
+        anything else is TP003, and nothing outside is opened."""
+        assert self.tree is not None
+        local = path.parent / base
+        inside = local.resolve().is_relative_to(self.tree)
+        if inside and local.exists():
+            return local
+        shipped = shipped_base(base)
+        if shipped is not None:
+            return shipped
+        if inside:
+            return local  # (does not exist: TP003 when it is read)
+        self.report(
+            "TP003",
+            f"`extends` names {base!r}, outside this strategy's folder ({self.tree}); a base "
+            "is a file in that folder or below it, or a shipped file by name (such as "
+            "`market` or `base/paper-roles.yaml`)",
+            place,
+            len(base),
+        )
+        return None
 
     def merge(self, data: YamlMap, draft: Draft, is_root: bool) -> None:
         """This file's sections over what its bases gave: same names replaced; `broadcast` and
