@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow bench lint typecheck browser docs reproduce clean
+.PHONY: demo test test-slow fuzz bench lint typecheck browser docs reproduce clean
 
 # setuptools notes every editable install ("be careful with folders named like the package");
 # no folder here is named `teamplay`, so the note is filtered out, nothing else
@@ -31,6 +31,13 @@ test: lint typecheck browser
 
 test-slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
+
+# the long fuzz (docs/reliability.md): 10,000 inputs per target, each target in a process of
+# its own; prints inputs, tracebacks, hangs (over 5 s) and memory blow-ups (over 500 MB) per
+# target and fails unless all are 0. FUZZ_INPUTS=N for another count.
+FUZZ_INPUTS ?= 10000
+fuzz: $(STAMP)
+	nice -n 10 $(BIN)/python -m tests.fuzz --inputs $(FUZZ_INPUTS)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/engine_speed.py

@@ -23,7 +23,11 @@ def shipped_teams() -> dict[str, Path]:
 
 def find_strategy(spec: str) -> Path:
     """A path to a strategy file, or the name of a shipped team."""
-    return find_file(spec, shipped_teams(), "strategy", "team")
+    try:
+        return find_file(spec, shipped_teams(), "strategy", "team")
+    except OSError as exc:  # a name the system cannot look up (too long, say)
+        shown = spec if len(spec) <= 40 else f"{spec[:30]}… ({len(spec)} characters)"
+        raise TeamplayError(f"no strategy file or shipped team named {shown!r}: {exc.strerror}")
 
 
 def split_spec(spec: str) -> tuple[str, str | None]:

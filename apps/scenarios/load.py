@@ -61,8 +61,11 @@ def team_spec(value: str, folder: Path) -> str:
     """A scenario's team: a file relative to the scenario's folder, `idle`, or a shipped
     name (left to the team finder)."""
     local = folder / value
-    if local.is_file():
-        return str(local)
+    try:
+        if local.is_file():
+            return str(local)
+    except OSError:  # a name the system cannot look up (too long, say): not a file here
+        pass
     return str(IDLE) if value == IDLE.stem else value
 
 

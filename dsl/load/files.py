@@ -60,14 +60,18 @@ class Draft:
 
 
 def shipped_base(name: str) -> Path | None:
-    """A shipped strategy file by name: `market`, `market.yaml` or `base/paper-roles.yaml`."""
+    """A shipped strategy file by name: a shipped team's name (with or without `.yaml`) or a
+    path inside the shipped folder (`base/paper-roles.yaml`)."""
     from importlib import resources
 
     folder = Path(str(resources.files("teamplay.strategies"))).resolve()
     for candidate in (name, f"{name}.yaml"):
-        path = (folder / candidate).resolve()
-        if path.suffix == ".yaml" and path.is_relative_to(folder) and path.is_file():
-            return path
+        try:
+            path = (folder / candidate).resolve()
+            if path.suffix == ".yaml" and path.is_relative_to(folder) and path.is_file():
+                return path
+        except OSError:
+            return None
     return None
 
 
@@ -147,9 +151,18 @@ class Loader(Reader):
         anything else is TP003, and nothing outside is opened."""
         assert self.tree is not None
         local = path.parent / base
-        inside = local.resolve().is_relative_to(self.tree)
-        if inside and local.exists():
-            return local
+        try:
+            inside = local.resolve().is_relative_to(self.tree)
+            if inside and local.exists():
+                return local
+        except OSError:  # a name the system cannot look up (too long, say)
+            self.report(
+                "TP003",
+                f"`extends` names a file that cannot be looked up: {base!r}",
+                place,
+                len(base),
+            )
+            return None
         shipped = shipped_base(base)
         if shipped is not None:
             return shipped

@@ -87,3 +87,24 @@ def test_a_huge_file_is_refused_before_it_is_read(tmp_path, capsys):
         handle.truncate(2 << 30)
     assert main(["lint", str(big)]) == 2
     assert f"{big}: TP001 file is {2 << 30} bytes; the limit is 1048576" in capsys.readouterr().out
+
+
+def test_a_base_name_too_long_for_the_system_is_one_diagnostic(tmp_path, capsys):
+    team = tmp_path / "t.yaml"
+    name = "a" * 300 + ".yaml"
+    team.write_text(f"team: T\nextends: {name}\n{TAIL}")
+    assert main(["lint", str(team)]) == 1
+    assert f"{team}:2:10: TP003 `extends` names a file that cannot be looked up" in (
+        capsys.readouterr().out
+    )
+
+
+def test_a_scenario_team_name_too_long_for_the_system_is_one_diagnostic(tmp_path, capsys):
+    path = tmp_path / "s.scenario.yaml"
+    path.write_text(
+        f"scenarios:\n  - name: n\n    team: {'x' * 300}\n    expect:\n"
+        "      - eventually: dist(robot(1) - ball) < 0.1\n"
+    )
+    assert main(["lint", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert f"{path}:3:11: TP124" in out and "Traceback" not in out

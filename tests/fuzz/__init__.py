@@ -1,0 +1,1 @@
+"""The fuzzer: generated and mutated inputs of every kind teamplay reads (docs/reliability.md)."""
