@@ -27,7 +27,9 @@ def find_strategy(spec: str) -> Path:
         return find_file(spec, shipped_teams(), "strategy", "team")
     except OSError as exc:  # a name the system cannot look up (too long, say)
         shown = spec if len(spec) <= 40 else f"{spec[:30]}… ({len(spec)} characters)"
-        raise TeamplayError(f"no strategy file or shipped team named {shown!r}: {exc.strerror}")
+        raise TeamplayError(
+            f"no strategy file or shipped team named {shown!r}: {exc.strerror}"
+        ) from None
 
 
 def split_spec(spec: str) -> tuple[str, str | None]:
