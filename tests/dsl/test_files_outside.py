@@ -108,3 +108,12 @@ def test_a_scenario_team_name_too_long_for_the_system_is_one_diagnostic(tmp_path
     assert main(["lint", str(path)]) == 1
     out = capsys.readouterr().out
     assert f"{path}:3:11: TP124" in out and "Traceback" not in out
+
+
+def test_a_team_name_too_long_for_the_system_is_one_line(capsys):
+    assert main(["match", "x" * 300, "static", "--duration", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [
+        "teamplay: error: no strategy file or shipped team named "
+        "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxx… (300 characters)': File name too long"
+    ]
