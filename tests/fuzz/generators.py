@@ -280,12 +280,14 @@ def model_files(draw) -> bytes:
     for _ in range(draw(st.integers(1, 3))):
         part = draw(st.integers(0, 5))
         if part == 0:
+            if not meta:
+                continue
             key = draw(st.sampled_from(sorted(meta)))
             if draw(st.booleans()):
                 del meta[key]
             else:
                 meta[key] = draw(_edge_json())
-        elif part == 1:
+        elif part == 1 and isinstance(meta.get("settings"), dict) and meta["settings"]:
             key = draw(st.sampled_from(sorted(meta["settings"])))
             meta["settings"][key] = draw(
                 st.one_of(_edge_json(), st.sampled_from([10**12, 0, 1.5, -3, "cmac"]))
