@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from .ast import Span
 
 ERROR, WARNING = "error", "warning"
+SHOWN = 160  # characters of a source line shown under a diagnostic
 
 
 @dataclass(frozen=True, slots=True)
@@ -384,8 +385,16 @@ def render(diag: Diagnostic, sources: Mapping[str, str]) -> str:
             if s.end_line == s.line and s.end_column > s.column:
                 width = s.end_column - s.column
             width = max(1, min(width, len(line) - s.column + 1))
+            column = s.column
+            if len(line) > SHOWN:  # a long line: the part around the place, not all of it
+                start = max(0, s.column - 1 - SHOWN // 4)
+                end = start + SHOWN
+                before, after = ("…" if start else ""), ("…" if end < len(line) else "")
+                column = s.column - start + len(before)
+                width = max(1, min(width, end - s.column + 1))
+                line = before + line[start:end] + after
             lines.append(f"    {line}")
-            lines.append("    " + " " * (s.column - 1) + "^" * width)
+            lines.append("    " + " " * (column - 1) + "^" * width)
     if diag.hint:
         lines.append(f"    hint: {diag.hint}")
     return "\n".join(lines)

@@ -116,3 +116,11 @@ def test_a_role_that_runs_itself_is_found_by_lint_and_refused_by_match(tmp_path,
     path = tmp_path / "t.yaml"
     path.write_text(text)
     _refused(path, capsys, f"{path}:{line}")
+
+
+def test_a_long_line_is_shown_around_the_place(tmp_path, capsys):
+    path = _team(tmp_path, "-" * 490 + "1")
+    main(["lint", str(path)])
+    shown, caret = capsys.readouterr().out.splitlines()[1:3]
+    assert len(shown) < 200 and shown.startswith("    …") and shown.endswith("…")
+    assert shown[caret.index("^")] == "-"
