@@ -372,8 +372,10 @@ def _header(header: Any, place: Place) -> tuple[int, int]:
     except (MatchFileError, TypeError, ValueError) as exc:
         raise ReplayError(f"the header's rules: {exc}", place) from None
     robots = header.get("robots")
-    if not isinstance(robots, list) or len(robots) != 2 * made.team_size:
-        raise ReplayError(f"the header needs `robots`: {2 * made.team_size} of them", place)
+    if not isinstance(robots, list) or not 1 <= len(robots) <= 2 * made.team_size:
+        raise ReplayError(
+            f"the header needs `robots`: a list of up to {2 * made.team_size} robots", place
+        )
     if not all(isinstance(r, dict) for r in robots):
         raise ReplayError("each of the header's `robots` is a mapping", place)
     return len(robots), made.steps + 1

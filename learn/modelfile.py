@@ -9,6 +9,7 @@ import math
 import os
 import stat
 import zipfile
+import zlib
 from pathlib import Path
 from typing import Any
 
@@ -43,6 +44,8 @@ def read_model(path: Path) -> tuple[dict[str, Any], np.ndarray, np.ndarray]:
             arrays = _members(archive, place)
     except (OSError, EOFError, zipfile.BadZipFile, zipfile.LargeZipFile) as exc:
         raise ModelError(f"not a teamplay model: {exc}", place) from None
+    except zlib.error as exc:  # a deflate body that does not unpack
+        raise ModelError(f"damaged model file: {exc}", place) from None
     except (ValueError, SyntaxError, RuntimeError, NotImplementedError) as exc:  # npy, zip
         raise ModelError(f"damaged model file: {exc}", place) from None
     return _header(arrays["meta.npy"], place), *_tables(arrays, place)
@@ -69,7 +72,7 @@ def _members(archive: zipfile.ZipFile, place: Place) -> dict[str, np.ndarray]:
                 shape, _, dtype = (npy.read_array_header_1_0 if one else npy.read_array_header_2_0)(
                     member
                 )
-            except (OSError, EOFError, zipfile.BadZipFile):
+            except (OSError, EOFError, zipfile.BadZipFile, zlib.error):
                 raise
             except Exception:  # numpy parses the header as Python: any error it may raise
                 raise ModelError(

@@ -7,13 +7,23 @@ import subprocess
 import sys
 
 _CHILD = """
-import resource, sys
+import sys
 from teamplay.cli.main import main
+from tests.bounded import peak_mb
 code = main(sys.argv[1:])
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024
-print(f"PEAK {peak}", file=sys.stderr)
+print(f"PEAK {peak_mb()}", file=sys.stderr)
 sys.exit(code)
 """
+
+
+def peak_mb() -> int:
+    """This process's peak resident memory in MB since it started its program (VmHWM: unlike
+    getrusage's, it does not count what the parent had when it forked)."""
+    with open("/proc/self/status", encoding="ascii") as status:
+        for line in status:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) // 1024
+    raise AssertionError("no VmHWM in /proc/self/status")
 
 
 def run_bounded(argv: list[str]) -> tuple[int, list[str], int]:

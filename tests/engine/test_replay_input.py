@@ -64,7 +64,7 @@ CASES = {
     ),
     "a huge field": (lambda ls: _rule(ls, field_width=1e300), 1, "rule `field_width`"),
     "a string rule": (lambda ls: _rule(ls, step="fast"), 1, "the header's rule `step` is 'fast'"),
-    "no robots": (lambda ls: _header(ls, robots=None), 1, "the header needs `robots`: 10"),
+    "no robots": (lambda ls: _header(ls, robots=None), 1, "the header needs `robots`: a list"),
     "a string time": (lambda ls: _frame(ls, 3, t="soon"), 3, "a frame needs `t`"),
     "a string robot": (
         lambda ls: _frame(ls, 4, robots=[["x", 0, 0]] * 10),

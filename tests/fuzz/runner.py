@@ -4,7 +4,6 @@ peak memory of the process."""
 
 from __future__ import annotations
 
-import resource
 import signal
 import tempfile
 import time
@@ -12,6 +11,8 @@ import traceback
 from pathlib import Path
 
 from hypothesis import HealthCheck, Phase, given, settings
+
+from tests.bounded import peak_mb
 
 from .targets import TARGETS
 
@@ -71,7 +72,7 @@ def fuzz(name: str, inputs: int, derandomize: bool = False) -> dict:
     finally:
         signal.signal(signal.SIGALRM, previous)
     found["slowest_s"] = round(slowest, 2)
-    found["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024
+    found["peak_mb"] = peak_mb()
     return found
 
 

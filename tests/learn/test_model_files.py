@@ -59,6 +59,13 @@ def _damaged(tmp_path: Path, kind: str) -> Path:
         raw[200:400] = bytes(200)
         path.write_bytes(bytes(raw))
         return path
+    elif kind == "corrupt deflate":
+        shutil.copy(SHIPPED, path)
+        raw = bytearray(path.read_bytes())
+        middle = len(raw) // 2
+        raw[middle : middle + 64] = bytes(range(64))
+        path.write_bytes(bytes(raw))
+        return path
     elif kind == "not a zip":
         path.write_bytes(b"\x93NUMPY junk")
         return path
@@ -83,6 +90,7 @@ KINDS = {
     "header a list": "its header is not a mapping",
     "deep header": "its header is not JSON",
     "corrupt body": "",
+    "corrupt deflate": "",
     "not a zip": "not a teamplay model",
     "pickled": "holds object",
 }
