@@ -131,19 +131,20 @@ class MatchSetup:
 
 _RULE_FIELDS = {f.name: f for f in dataclasses.fields(Rules)}
 # The numbers each rule takes (docs/engine.md lists them): wide enough for any field a robot
-# team plays on, narrow enough that no match overflows, runs for days or never finishes.
+# team plays on, narrow enough that no match overflows, runs for days or never finishes (and no
+# size so small that the physics' mass or moment of inertia underflows to 0).
 RANGES = {
     "field_length": Range(0.5, 100.0, "m"),
     "field_width": Range(0.5, 100.0, "m"),
-    "goal_width": Range(0.0, 100.0, "m", low_open=True),
+    "goal_width": Range(0.001, 100.0, "m"),
     "goal_depth": Range(0.0, 10.0, "m"),
-    "corner_radius": Range(0.0, 100.0, "m", low_open=True),
-    "robot_radius": Range(0.0, 1.0, "m", low_open=True),
-    "ball_radius": Range(0.0, 1.0, "m", low_open=True),
-    "robot_speed": Range(0.0, 100.0, "m/s", low_open=True),
-    "robot_turn_rate": Range(0.0, 1000.0, "rad/s", low_open=True),
-    "kick_speed": Range(0.0, 100.0, "m/s", low_open=True),
-    "kick_spot_radius": Range(0.0, 1.0, "m", low_open=True),
+    "corner_radius": Range(0.001, 100.0, "m"),
+    "robot_radius": Range(0.001, 1.0, "m"),
+    "ball_radius": Range(0.001, 1.0, "m"),
+    "robot_speed": Range(0.001, 100.0, "m/s"),
+    "robot_turn_rate": Range(0.001, 1000.0, "rad/s"),
+    "kick_speed": Range(0.001, 100.0, "m/s"),
+    "kick_spot_radius": Range(0.001, 1.0, "m"),
     "kick_noise": Range(0.0, math.pi, "rad"),
     "ball_braking": Range(0.0, 100.0, "m/s²"),
     "step": Range(0.001, 1.0, "s"),
@@ -151,7 +152,7 @@ RANGES = {
     "noise": Range(0.0, 10.0, "m"),
     "message_loss": Range(0.0, 1.0),
     "free_ball_time": Range(0.0, 86_400.0, "s", low_open=True),
-    "free_ball_distance": Range(0.0, 100.0, "m", low_open=True),
+    "free_ball_distance": Range(0.001, 100.0, "m"),
     "free_ball_clearance": Range(0.0, 100.0, "m"),
     "shot_clock": Range(0.0, 86_400.0, "s"),
 }
