@@ -33,7 +33,7 @@ from teamplay.util.numbers import milli
 
 from .match import MatchResult, Note
 from .protocol import Event
-from .rules import Rules, validate_rules
+from .rules import SIDES, Rules, validate_rules
 from .world import World
 
 FORMAT = "teamplay-replay"
@@ -304,7 +304,7 @@ def read_replay(path: str | Path) -> Replay:
     path = Path(path)
     name = str(path)
     records: list[Any] = []
-    shape = (0, 0)  # robots a frame has, and how many frames the match's rules make at most
+    shape: tuple = (0, 0, ())  # robots a frame has, frames at most, roles and branches a robot has
     try:
         for number, line in enumerate(_lines(path), start=1):
             try:
@@ -332,23 +332,24 @@ def read_replay(path: str | Path) -> Replay:
     return Replay(header=header, frames=frames, result=result)
 
 
-def _check_frame(record: Any, number: int, shape: tuple[int, int], name: str) -> None:
+def _check_frame(record: Any, number: int, shape: tuple, name: str) -> None:
     """A frame as it is read, against the header (so that a hostile file stops at the first
     record that is not what the writer writes, and at most the rules' steps are read)."""
     if isinstance(record, dict) and "result" in record and len(record) == 1:
         return  # (the last line; anything after it is a frame, and fails)
-    robots, frames = shape
+    robots, frames, limits = shape
     if number - 1 > frames:
         raise ReplayError(
             f"more frames than the match's {frames - 1} steps", Place(name, number, 1)
         )
-    problem = _frame_problem(record, robots)
+    problem = _frame_problem(record, robots) or _trace_problem(record.get("trace", {}), limits)
     if problem is not None:
         raise ReplayError(f"a frame {problem}", Place(name, number, 1))
 
 
-def _header(header: Any, place: Place) -> tuple[int, int]:
-    """(robots a frame has, frames the match makes at most) of a valid header."""
+def _header(header: Any, place: Place) -> tuple:
+    """(robots a frame has, frames the match makes at most, (roles, branches) of each robot's
+    team) of a valid header."""
     if not isinstance(header, dict) or header.get("format") != FORMAT:
         raise ReplayError(f"not a {FORMAT} file (line 1 has no matching `format`)", place)
     if header.get("version") not in READS:
@@ -376,9 +377,38 @@ def _header(header: Any, place: Place) -> tuple[int, int]:
         raise ReplayError(
             f"the header needs `robots`: a list of up to {2 * made.team_size} robots", place
         )
-    if not all(isinstance(r, dict) for r in robots):
-        raise ReplayError("each of the header's `robots` is a mapping", place)
-    return len(robots), made.steps + 1
+    if not all(
+        isinstance(r, dict) and r.get("side") in SIDES and _whole(r.get("player")) for r in robots
+    ):
+        raise ReplayError("each of the header's `robots` is {side, player, ...}", place)
+    teams = header.get("teams", [None, None])
+    if not (isinstance(teams, list) and len(teams) == 2 and all(map(_team_ok, teams))):
+        raise ReplayError("the header's `teams` is not two team descriptions", place)
+    described = [teams[SIDES.index(r["side"])] or {} for r in robots]
+    limits = tuple(
+        (len(t.get("roles", [])), len(t.get("branches", [])), bool(t)) for t in described
+    )
+    return len(robots), made.steps + 1, limits
+
+
+def _whole(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
+
+
+def _team_ok(team: Any) -> bool:
+    """A team's description in the header, as the trace reads it (None: no strategy file)."""
+    if team is None:
+        return True
+    if not isinstance(team, dict):
+        return False
+    roles, branches = team.get("roles", []), team.get("branches", [])
+    return (
+        isinstance(roles, list)
+        and all(isinstance(r, str) for r in roles)
+        and isinstance(branches, list)
+        and isinstance(team.get("steps", []), list)
+        and isinstance(team.get("learn") or [], list)
+    )
 
 
 def _tupled(value: Any) -> Any:
@@ -411,8 +441,27 @@ def _frame_problem(frame: Any, robots: int) -> str | None:
     score = frame.get("score", [0, 0])
     if not (isinstance(score, list) and len(score) == 2 and all(_finite(v) for v in score)):
         return "has a `score` that is not [home, away]"
-    if not isinstance(frame.get("events", []), list) or not isinstance(
-        frame.get("trace", {}), dict
-    ):
-        return "has `events` that are not a list or a `trace` that is not a mapping"
+    if not isinstance(frame.get("events", []), list):
+        return "has `events` that are not a list"
+    return None
+
+
+def _trace_problem(trace: Any, limits: tuple) -> str | None:
+    """What is wrong with a frame's decision records, or None: a mapping of robot numbers to
+    records whose role and branch are whole numbers (-1: no branch) and whose lists are lists."""
+    if not isinstance(trace, dict):
+        return "has a `trace` that is not a mapping"
+    for key, change in trace.items():
+        if not (key.isdigit() and int(key) < len(limits) and isinstance(change, dict)):
+            return f"has a `trace` record for robot {key!r}, which the header does not list"
+        roles, branches, described = limits[int(key)]
+        role, branch = change.get("role", 0), change.get("branch", 0)
+        if not (_whole(role) and isinstance(branch, int) and not isinstance(branch, bool)):
+            return "has a `trace` record whose role or branch is not a whole number"
+        if described and (
+            "role" in change and role >= roles or "branch" in change and branch >= branches
+        ):
+            return "has a `trace` record naming a role or branch its team does not have"
+        if branch < -1 or not all(isinstance(change.get(k, []), list) for k in ("why", "values")):
+            return "has a `trace` record that is not what the match writes"
     return None

@@ -64,6 +64,21 @@ CASES = {
     ),
     "a huge field": (lambda ls: _rule(ls, field_width=1e300), 1, "rule `field_width`"),
     "a string rule": (lambda ls: _rule(ls, step="fast"), 1, "the header's rule `step` is 'fast'"),
+    "teams a number": (
+        lambda ls: _header(ls, teams=1e308),
+        1,
+        "the header's `teams` is not two team descriptions",
+    ),
+    "a role its team lacks": (
+        lambda ls: _frame(ls, 2, trace={"0": {"role": 99}}),
+        2,
+        "naming a role or branch",
+    ),
+    "a trace for robot 12": (
+        lambda ls: _frame(ls, 2, trace={"12": {"role": 0}}),
+        2,
+        "for robot '12', which the header",
+    ),
     "no robots": (lambda ls: _header(ls, robots=None), 1, "the header needs `robots`: a list"),
     "a string time": (lambda ls: _frame(ls, 3, t="soon"), 3, "a frame needs `t`"),
     "a string robot": (
