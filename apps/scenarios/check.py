@@ -42,15 +42,20 @@ def check_file(path: str | Path) -> CheckedScenarios:
     """Read and check a scenario file; every diagnostic, sorted by place."""
     scenarios, diagnostics, text = read_scenarios(path)
     out = []
+    teams: dict = {}  # (spec, overrides) -> its compiled team, or why it is not one
     for scenario in scenarios:
-        scenario, found = _check(scenario)
+        scenario, found = _check(scenario, teams)
         diagnostics += found
         out.append(scenario)
     diagnostics.sort(key=Diagnostic.sort_key)
     return CheckedScenarios(str(path), out, diagnostics, {str(path): text})
 
 
-def _check(scenario: Scenario) -> tuple[Scenario, list[Diagnostic]]:
+def _check(scenario: Scenario, teams: dict) -> tuple[Scenario, list[Diagnostic]]:
+    """One scenario's diagnostics; `teams` holds the teams compiled for the file's earlier
+    scenarios, which often name the same ones."""
+    from teamplay.dsl.teams import resolve_team
+
     found: list[Diagnostic] = []
     roles: tuple[str, ...] = ()
     for key, spec, sets in (
@@ -59,11 +64,14 @@ def _check(scenario: Scenario) -> tuple[Scenario, list[Diagnostic]]:
     ):
         if not spec:
             continue
-        try:
-            from teamplay.dsl.teams import resolve_team
-
-            compiled = resolve_team(spec, sets)
-        except TeamplayError as exc:
+        if (spec, sets) not in teams:
+            try:
+                teams[spec, sets] = resolve_team(spec, sets)
+            except TeamplayError as exc:
+                teams[spec, sets] = exc
+        compiled = teams[spec, sets]
+        if isinstance(compiled, TeamplayError):
+            exc = compiled
             message = exc.message.splitlines()[0].partition(" (shipped:")[0]
             at = dict(scenario.places).get(key, scenario.span)
             folder = Path(scenario.path).parent
