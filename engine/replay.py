@@ -332,6 +332,9 @@ def read_replay(path: str | Path) -> Replay:
         if not isinstance(result, dict):
             raise ReplayError("the result is not a mapping", Place(name, len(records) + 1, 1))
     frames = records[1:]
+    for number, frame in enumerate(frames, start=2):
+        if "result" in frame and len(frame) == 1:  # (one `_check_frame` let by as the last)
+            raise ReplayError("a result line that is not the last line", Place(name, number, 1))
     return Replay(header=header, frames=frames, result=result)
 
 

@@ -104,6 +104,7 @@ CASES = {
         "not JSON",
     ),
     "a list for a frame": (lambda ls: [*ls[:2], "[1, 2]", *ls[2:]], 3, "a frame needs `t`"),
+    "the result line twice": (lambda ls: [*ls, ls[-1]], 24, "a result line that is not the last"),
     "more frames than steps": (
         lambda ls: [*ls[:-1], *[ls[2]] * 30, ls[-1]],
         24,

@@ -4,13 +4,14 @@ peak memory of the process."""
 
 from __future__ import annotations
 
+import random
 import signal
 import tempfile
 import time
 import traceback
 from pathlib import Path
 
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, given, seed, settings
 
 from tests.bounded import peak_mb
 
@@ -18,6 +19,7 @@ from .targets import TARGETS
 
 HANG = 5.0  # seconds: an input that takes longer is a hang
 STOP = 60.0  # seconds: an input still running is interrupted (and counted as a hang)
+BATCH = 500  # inputs a hypothesis run generates
 
 
 class _Stopped(Exception):
@@ -36,39 +38,46 @@ def fuzz(name: str, inputs: int, derandomize: bool = False) -> dict:
     slowest = 0.0
     previous = signal.signal(signal.SIGALRM, _alarm)
 
-    @settings(
-        max_examples=inputs,
-        database=None,
-        deadline=None,
-        derandomize=derandomize,
-        phases=[Phase.generate],
-        suppress_health_check=list(HealthCheck),
-    )
-    @given(target.inputs())
-    def one(data):
-        nonlocal slowest
-        found["inputs"] += 1
-        with tempfile.TemporaryDirectory(prefix="teamplay-fuzz-") as work:
-            started = time.perf_counter()
-            signal.setitimer(signal.ITIMER_REAL, STOP)
-            try:
-                target.check(data, Path(work))
-            except _Stopped:
-                found["hangs"] += 1
-                _keep(found, data, f"still running after {STOP:g} s")
-            except Exception:  # an exception out of a command, or unclear output
-                found["tracebacks"] += 1
-                _keep(found, data, traceback.format_exc(limit=-6))
-            finally:
-                signal.setitimer(signal.ITIMER_REAL, 0)
-            took = time.perf_counter() - started
-            slowest = max(slowest, took)
-            if HANG < took < STOP:
-                found["hangs"] += 1
-                _keep(found, data, f"took {took:.1f} s")
+    def batch(number: int, size: int):
+        @settings(
+            max_examples=size,
+            database=None,
+            deadline=None,
+            derandomize=False,
+            phases=[Phase.generate],
+            suppress_health_check=list(HealthCheck),
+        )
+        @seed(number if derandomize else random.getrandbits(64))
+        @given(target.inputs())
+        def one(data):
+            nonlocal slowest
+            found["inputs"] += 1
+            with tempfile.TemporaryDirectory(prefix="teamplay-fuzz-") as work:
+                started = time.perf_counter()
+                signal.setitimer(signal.ITIMER_REAL, STOP)
+                try:
+                    target.check(data, Path(work))
+                except _Stopped:
+                    found["hangs"] += 1
+                    _keep(found, data, f"still running after {STOP:g} s")
+                except Exception:  # an exception out of a command, or unclear output
+                    found["tracebacks"] += 1
+                    _keep(found, data, traceback.format_exc(limit=-6))
+                finally:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
+                took = time.perf_counter() - started
+                slowest = max(slowest, took)
+                if HANG < took < STOP:
+                    found["hangs"] += 1
+                    _keep(found, data, f"took {took:.1f} s")
+
+        return one
 
     try:
-        one()
+        # in batches: hypothesis remembers every input of a run (to avoid repeats), which grows
+        # a long run's memory by tens of kilobytes an input; each batch starts afresh
+        for number, start in enumerate(range(0, inputs, BATCH)):
+            batch(number, min(BATCH, inputs - start))()
     finally:
         signal.signal(signal.SIGALRM, previous)
     found["slowest_s"] = round(slowest, 2)
