@@ -71,8 +71,7 @@ def _check(scenario: Scenario, teams: dict) -> tuple[Scenario, list[Diagnostic]]
                 teams[spec, sets] = exc
         compiled = teams[spec, sets]
         if isinstance(compiled, TeamplayError):
-            exc = compiled
-            message = exc.message.splitlines()[0].partition(" (shipped:")[0]
+            message = compiled.message.splitlines()[0].partition(" (shipped:")[0]
             at = dict(scenario.places).get(key, scenario.span)
             folder = Path(scenario.path).parent
             nearby = [p.name for p in folder.glob("*.y*ml") if not is_scenario_file(p)]
