@@ -1,10 +1,12 @@
 """The TeamBots cross table: the seven TeamBots teams on this engine beside the original program.
 
-    python benchmarks/cross_table.py [--seeds 8] [--workers 1] [--out FILE.json]
+    python benchmarks/cross_table.py [--seeds 8] [--workers 1] [--rules FILE] [--out FILE.json]
 
 Every pairing of aik-homog, schema-new-hetero, schema-demo, basic-team, go-to-ball, dteam and
 dave-hetero-g, full ten-minute matches over seeds 1..N from both ends (the same fixtures the
-original's table in tests/fixtures/fidelity/original_cross_table.json was played with). Prints
+original's table in tests/fixtures/fidelity/original_cross_table.json was played with), by
+default with the original's rules (examples/teambots.rules.yaml: no sensing noise, SoccerBots'
+push turn; `--rules` another match file, an empty one for teamplay's defaults). Prints
 each pairing's wins, draws, losses and goals on both engines, and the two acceptance counts of
 docs/fidelity.md: the pairings whose better team (more wins) is the same on both, and those whose
 mean goal difference per match is within 3 goals of the original's. `--out` writes our table in
@@ -24,11 +26,16 @@ sys.path.insert(0, str(ROOT))
 
 from teamplay.apps import tournament  # noqa: E402
 from teamplay.dsl.teams import shipped_teams  # noqa: E402
+from teamplay.engine.rules import Rules, load_match_file  # noqa: E402
 from tests.fidelity import ORIGINAL, compare, summary  # noqa: E402
 
+TEAMBOTS_RULES = ROOT / "examples" / "teambots.rules.yaml"
 
-def play(seeds: int, workers: int) -> dict:
-    """Our table, in the fixture's form: every pairing of the original's, both ends."""
+
+def play(seeds: int, workers: int, rules: Rules | None = None) -> dict:
+    """Our table, in the fixture's form: every pairing of the original's, both ends, and the
+    rules that differ from the defaults."""
+    rules = rules or Rules()
     original = json.loads(ORIGINAL.read_text())
     paths = shipped_teams()
     fixtures = []
@@ -37,7 +44,9 @@ def play(seeds: int, workers: int) -> dict:
         for seed in range(1, seeds + 1):
             for west, east in ((a, b), (b, a)):
                 fixtures.append(
-                    tournament.Fixture(len(fixtures), str(paths[west]), str(paths[east]), seed)
+                    tournament.Fixture(
+                        len(fixtures), str(paths[west]), str(paths[east]), seed, rules
+                    )
                 )
     results = tournament.run(fixtures, tournament.LocalPool(workers))
     names = {str(path): name for name, path in paths.items()}
@@ -55,6 +64,7 @@ def play(seeds: int, workers: int) -> dict:
         )
     return {
         "source": "teamplay, benchmarks/cross_table.py",
+        "rules": {k: v for k, v in rules.as_dict().items() if v != Rules().as_dict()[k]},
         "pairings": [{"teams": list(k), "matches": v} for k, v in pairings.items()],
     }
 
@@ -63,16 +73,23 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--seeds", type=int, default=8)
     parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument(
+        "--rules",
+        type=Path,
+        default=TEAMBOTS_RULES,
+        help="a match file (default: the original's rules, examples/teambots.rules.yaml)",
+    )
     parser.add_argument("--out", type=Path, help="write our table here (JSON)")
     args = parser.parse_args()
+    setup = load_match_file(args.rules)
     started = time.perf_counter()
-    ours = play(args.seeds, args.workers)
+    ours = play(args.seeds, args.workers, setup.rules)
     if args.out:
         args.out.write_text(json.dumps(ours, indent=1) + "\n")
     original = json.loads(ORIGINAL.read_text())
     rows, same_winner, close = compare(original, ours)
     played = sum(len(p["matches"]) for p in ours["pairings"])
-    print(f"{played} full matches ({time.perf_counter() - started:.0f} s)")
+    print(f"{played} full matches ({time.perf_counter() - started:.0f} s), rules {ours['rules']}")
     print(f"{'pairing':40} {'original':>18} {'ours':>18}   goal diff a match")
     for row in rows:
         a, b, theirs, mine = row["a"], row["b"], row["original"], row["ours"]

@@ -129,7 +129,7 @@ class Match:
         self.radio = Radio(rules.team_size, rules.message_loss, np.random.default_rng(streams[2]))
         self.referee = Referee(rules)
         n = rules.team_size
-        self.world = World(rules)
+        self.world = World(rules, self._physics_rng)
         self.controllers: list[Controller] = []
         for s, team in enumerate(self.teams):
             made = list(team.controllers(SIDES[s], rules, np.random.default_rng(streams[3 + s])))
@@ -337,7 +337,7 @@ class Match:
     def _kick(self, percepts: list[Percept | None], k: int, t: float, events: list[Event]) -> None:
         """A robot that asks to kick with the ball in its kick spot sends it off; when two do,
         the later one (west 0..n, then east) wins."""
-        kick_noise = self.rules.kick_noise
+        kick_noise, push_turn = self.rules.kick_noise, self.rules.push_turn
         n = self.rules.team_size
         hs = self.world.heading
         for i, percept in enumerate(percepts):
@@ -345,6 +345,8 @@ class Match:
                 direction = hs[i]
                 if kick_noise > 0.0:
                     direction += self._physics_rng.uniform(-kick_noise, kick_noise)
+                if push_turn > 0.0:
+                    direction += self._physics_rng.uniform(0.0, push_turn)
                 self.world.kick_ball(direction)
                 self.referee.kicked(i)
                 events.append(Event(k, t, "kick", SIDES[i // n], i % n))

@@ -43,6 +43,7 @@ class Rules:
     kick_speed: float = 0.50
     kick_spot_radius: float = 0.02
     kick_noise: float = 0.05
+    push_turn: float = 0.0
     ball_braking: float = 0.10
     step: float = 0.05
     duration: float = 600.0
@@ -146,6 +147,7 @@ RANGES = {
     "kick_speed": Range(0.001, 100.0, "m/s"),
     "kick_spot_radius": Range(0.001, 1.0, "m"),
     "kick_noise": Range(0.0, math.pi, "rad"),
+    "push_turn": Range(0.0, math.pi, "rad"),
     "ball_braking": Range(0.0, 100.0, "m/s²"),
     "step": Range(0.001, 1.0, "s"),
     "duration": Range(0.0, 86_400.0, "s", low_open=True),

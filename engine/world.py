@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
 import pymunk
 
 from teamplay.util.angles import TWO_PI, wrap_angle
@@ -98,8 +99,10 @@ _move_robots = None if _kinematics is None else _kinematics.move_robots
 class World:
     """Positions, headings and the ball; `advance` moves everything by one step."""
 
-    def __init__(self, rules: Rules):
+    def __init__(self, rules: Rules, rng: np.random.Generator | None = None):
         self.rules = rules
+        # draws the turn of each push (`push_turn`); a world that never turns one needs none
+        self._rng = rng if rng is not None else np.random.default_rng(0)
         self.team_size = rules.team_size
         self.count = 2 * self.team_size
         # Robot i is side SIDES[i // team_size], player i % team_size: west first.
@@ -376,6 +379,11 @@ class World:
             vx, vy = speed * ux, speed * uy
             pushed = True
         if pushed:
+            turn = self.rules.push_turn
+            if turn > 0.0:  # SoccerBots' noisy ball turns every push counter-clockwise
+                a = self._rng.uniform(0.0, turn)
+                c, s = math.cos(a), math.sin(a)
+                vx, vy = vx * c - vy * s, vx * s + vy * c
             self.ball.position = (bx, by)
             self.ball.velocity = (vx, vy)
         return bx, by, vx, vy

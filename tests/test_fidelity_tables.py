@@ -2,8 +2,10 @@
 
 tests/fixtures/fidelity/original_cross_table.json was played by TeamBots 2.0e itself;
 cross_table.json is ours, written by `python benchmarks/cross_table.py --out ...` (the slow,
-real check: it plays all 336 matches again). Here: that our table is of the same matches, that
-it is still what the engine plays, and what it says against the acceptance of docs/fidelity.md.
+real check: it plays all 336 matches again), with the original's rules
+(examples/teambots.rules.yaml). Here: that our table is of the same matches, played with those
+rules, that it is still what the engine plays, and what it says against the acceptance of
+docs/fidelity.md.
 """
 
 from __future__ import annotations
@@ -14,10 +16,12 @@ from pathlib import Path
 import pytest
 
 from teamplay import Match, compile_file
+from teamplay.engine.rules import Rules, load_match_file
 from tests.fidelity import ORIGINAL, OURS, compare
 
 ORIGINAL_TABLE = json.loads(ORIGINAL.read_text())
 OUR_TABLE = json.loads(OURS.read_text())
+ROOT = Path(__file__).parents[1]
 
 
 def _fixtures(table):
@@ -35,6 +39,14 @@ def test_our_table_plays_the_original_tables_matches():
     assert all(len(matches) == 16 for matches in theirs.values())
 
 
+def test_our_table_is_played_with_the_originals_rules():
+    """The original senses exactly and turns every push; the table says so, and so does the
+    rules file docs/fidelity.md gives for it."""
+    rules = load_match_file(ROOT / "examples" / "teambots.rules.yaml").rules
+    assert Rules().replace(**OUR_TABLE["rules"]) == rules
+    assert (rules.noise, rules.kick_noise, rules.push_turn) == (0.0, 0.0, 0.1)
+
+
 @pytest.mark.parametrize(
     "pairing, match", [(0, 0), (5, 3), (15, 10), (20, 15)], ids=lambda v: str(v)
 )
@@ -42,7 +54,10 @@ def test_our_table_is_what_the_engine_plays_now(pairing, match):
     """A few of its matches played again give its scores: the table is not stale."""
     played = OUR_TABLE["pairings"][pairing]["matches"][match]
     result = Match(
-        compile_file(played["west"]), compile_file(played["east"]), seed=played["seed"]
+        compile_file(played["west"]),
+        compile_file(played["east"]),
+        rules=Rules().replace(**OUR_TABLE["rules"]),
+        seed=played["seed"],
     ).run()
     assert [result.home_goals, result.away_goals] == played["score"]
 
@@ -61,6 +76,6 @@ def test_docs_report_the_tables_agreement():
     """docs/fidelity.md states how many pairings agree with the original, as the table gives
     them (the acceptance asks for 19 and 17 of 21)."""
     _, same_winner, close = compare(ORIGINAL_TABLE, OUR_TABLE)
-    text = (Path(__file__).parents[1] / "docs" / "fidelity.md").read_text()
+    text = (ROOT / "docs" / "fidelity.md").read_text()
     assert f"the same better team in **{same_winner} of 21** pairings" in text
     assert f"within 3 goals of the original's in **{close} of 21**" in text

@@ -222,3 +222,40 @@ def test_native_kinematics_move_robots_as_world_does(spots, crowd, headings, spe
         bodies = [tuple(b.velocity) for b in world.robot_bodies]
         worlds.append((world.x, world.y, world.heading, world.speed, world._velocity, bodies))
     assert repr(worlds[0]) == repr(worlds[1])
+
+
+def _driving_east():
+    """Player 3 (15 cm behind the ball at kick-off) drives due east at full speed."""
+    return scripted("east", lambda player, p, inbox: Command(0.0, 1.0 if player == 3 else 0.0))
+
+
+def test_push_turn_walks_a_carried_ball_round_to_the_robots_left():
+    def carry(push_turn):
+        log = FrameLog()
+        rules = Rules(duration=3, noise=0.0, kick_noise=0.0, push_turn=push_turn)
+        Match(_driving_east(), still(), rules=rules, seed=3, recorder=log).run()
+        return log.frames
+
+    straight = carry(0.0)
+    assert max(abs(f["ball"][1]) for f in straight) < 1e-9  # carried along y = 0
+    assert straight[-1]["ball"][0] > 0.5
+    turned = carry(0.1)
+    # every push turns the ball counter-clockwise: it slides round the robot's front to its
+    # left (north, driving east) and is left behind
+    assert all(f["ball"][1] >= -1e-9 for f in turned)
+    assert turned[-1]["ball"][1] > 0.03
+    assert turned[-1]["ball"][0] < turned[-1]["x"][3]
+
+
+def test_push_turn_turns_a_kick_counter_clockwise_by_at_most_its_bound():
+    rules = Rules(duration=3, noise=0.0, kick_noise=0.0, push_turn=0.1)
+    turns = []
+    for seed in range(1, 9):
+        log = FrameLog()
+        result = Match(_kicker_team(lambda p: True), still(), rules=rules, seed=seed, recorder=log)
+        for kick in [e for e in result.run().events if e.kind == "kick"]:
+            heading = log.frames[kick.step - 1]["heading"][3]
+            vx, vy = log.frames[kick.step]["ball_v"]
+            turns.append(wrap_angle(math.atan2(vy, vx) - heading))
+    assert turns and all(0.0 <= t < 0.1 for t in turns)
+    assert len(set(turns)) == len(turns)  # drawn afresh for each kick
