@@ -52,6 +52,7 @@ class Rules:
     free_ball_time: float = 2.0
     free_ball_distance: float = 0.05
     free_ball_clearance: float = 0.25
+    free_ball_spot: str = "quarter"
     shot_clock: float = 60.0
     first_kickoff: str = "west"
     kickoff_positions: tuple[tuple[float, float], ...] = KICKOFF_POSITIONS
@@ -84,7 +85,10 @@ class Rules:
         return (-self.half_length, 0.0) if side == "west" else (self.half_length, 0.0)
 
     def quarter_centre(self, x: float, y: float) -> tuple[float, float]:
-        """The centre of the field quarter that holds (x, y): where a free ball is placed."""
+        """The centre of the field quarter that holds (x, y): where a free ball is placed (with
+        `free_ball_spot: centre`, the centre spot)."""
+        if self.free_ball_spot == "centre":
+            return (0.0, 0.0)
         return (
             math.copysign(self.field_length / 4, x or 1.0),
             math.copysign(self.field_width / 4, y or 1.0),
@@ -158,6 +162,7 @@ RANGES = {
     "free_ball_clearance": Range(0.0, 100.0, "m"),
     "shot_clock": Range(0.0, 86_400.0, "s"),
 }
+FREE_BALL_SPOTS = ("quarter", "centre")  # the centre of the ball's quarter, or the centre spot
 MAX_STEPS = 1_728_000  # a day of play at the default 50 ms step
 MAX_COORDINATE = 1000.0  # metres from the centre spot, for any point a match file gives
 FAULT_KINDS = ("stop", "mute")
@@ -190,6 +195,8 @@ def validate_rules(
         fail(name, problem)
     if rules.first_kickoff not in SIDES:
         fail("first_kickoff", f"must be `west` or `east`, got {rules.first_kickoff!r}")
+    if rules.free_ball_spot not in FREE_BALL_SPOTS:
+        fail("free_ball_spot", f"must be `quarter` or `centre`, got {rules.free_ball_spot!r}")
     if len(rules.kickoff_positions) != len(rules.receiving_positions):
         fail("receiving_positions", "must list as many robots as `kickoff_positions`")
     if not 1 <= rules.team_size <= 11:

@@ -40,11 +40,12 @@ def test_our_table_plays_the_original_tables_matches():
 
 
 def test_our_table_is_played_with_the_originals_rules():
-    """The original senses exactly and turns every push; the table says so, and so does the
-    rules file docs/fidelity.md gives for it."""
+    """The original senses exactly, turns every push and puts a stuck ball on the centre
+    spot; the table was played so, with the rules file docs/fidelity.md gives for it."""
     rules = load_match_file(ROOT / "examples" / "teambots.rules.yaml").rules
     assert Rules().replace(**OUR_TABLE["rules"]) == rules
     assert (rules.noise, rules.kick_noise, rules.push_turn) == (0.0, 0.0, 0.1)
+    assert (rules.free_ball_spot, rules.free_ball_clearance) == ("centre", 0.0)
 
 
 @pytest.mark.parametrize(
@@ -70,6 +71,14 @@ def test_aik_homog_beats_both_schema_teams_as_in_the_original():
         if row["a"] == "aik-homog" and row["b"] in ("schema-new-hetero", "schema-demo"):
             assert row["same_winner"], row["b"]
             assert row["ours"]["wins"] > row["ours"]["losses"]
+
+
+def test_the_tables_agree_as_the_acceptance_asks():
+    """Of the 21 pairings, the same better team in at least 19 and the mean goal difference a
+    match within 3 goals of the original's in at least 17."""
+    _, same_winner, close = compare(ORIGINAL_TABLE, OUR_TABLE)
+    assert same_winner >= 19
+    assert close >= 17
 
 
 def test_docs_report_the_tables_agreement():

@@ -100,6 +100,21 @@ def test_a_stopped_ball_is_freed_to_the_centre_of_its_quarter(x, y, quarter):
     assert free[0].data["to"] == pytest.approx(list(quarter))
 
 
+def test_with_free_ball_spot_centre_a_stopped_ball_goes_to_the_centre_spot_robots_unmoved():
+    """SoccerBots' own rule (examples/teambots.rules.yaml): the centre spot, nobody cleared."""
+    rules = QUIET.replace(duration=5, free_ball_spot="centre", free_ball_clearance=0.0)
+
+    def scenario(world):
+        _roll(-0.9, -0.45, 0.0, 0.0)(world)
+        world.place_robot("east", 3, 0.15, 0.0, 0.0)  # within the default clearance: stays
+
+    log = FrameLog()
+    result = Match(still("w"), still("e"), rules=rules, scenario=scenario, recorder=log).run()
+    free = [e for e in result.events if e.kind == "free_ball"]
+    assert free and free[0].data["to"] == [0.0, 0.0] and "cleared" not in free[0].data
+    assert log.frames[free[0].step]["x"][8] == pytest.approx(0.15)
+
+
 def test_a_ball_pinned_against_the_wall_is_freed():
     """West player 2 drives north into the ball on the north wall and keeps pushing."""
 

@@ -40,6 +40,7 @@ def test_match_file_overrides_rules_and_adds_faults(tmp_path):
         ),
         ("noise: fast\n", "rule `noise` takes a number", 1, 8),
         ("message_loss: 1.5\n", "is a probability", 1, 15),
+        ("free_ball_spot: middle\n", "must be `quarter` or `centre`, got 'middle'", 1, 17),
         ("faults:\n  - {team: home, player: 9, at: 1}\n", "players are 0 to 4", 2, 26),
         ("faults:\n  - {team: us, player: 1}\n", "`home` or `away`", 2, 12),
         ("step: 0.05\nstep: 0.1\n", "duplicate key 'step'", 2, 1),

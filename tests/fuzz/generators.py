@@ -192,7 +192,13 @@ scenario_files = st.sampled_from(_texts(SHIPPED_SCENARIOS)).flatmap(mutated_text
 
 # ------------------------------------------------------------------ rules files
 
-_rule_names = sorted(RANGES) + ["first_kickoff", "corner_centre", "kickoff_positions", "bogus"]
+_rule_names = sorted(RANGES) + [
+    "first_kickoff",
+    "free_ball_spot",
+    "corner_centre",
+    "kickoff_positions",
+    "bogus",
+]
 _values = st.one_of(
     st.sampled_from(EDGE_TEXT),
     st.floats(allow_nan=False, allow_infinity=False).map(repr),
