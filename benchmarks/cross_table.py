@@ -6,7 +6,8 @@ Every pairing of aik-homog, schema-new-hetero, schema-demo, basic-team, go-to-ba
 dave-hetero-g, full ten-minute matches over seeds 1..N from both ends (the same fixtures the
 original's table in tests/fixtures/fidelity/original_cross_table.json was played with), by
 default with the original's rules (examples/teambots.rules.yaml: no sensing noise, SoccerBots'
-push turn; `--rules` another match file, an empty one for teamplay's defaults). Prints
+push turn and stuck ball; `--rules` another match file, an empty one for teamplay's defaults).
+Prints
 each pairing's wins, draws, losses and goals on both engines, and the two acceptance counts of
 docs/fidelity.md: the pairings whose better team (more wins) is the same on both, and those whose
 mean goal difference per match is within 3 goals of the original's. `--out` writes our table in

@@ -67,10 +67,10 @@ class Referee:
         return scored
 
     def _free_ball(self, world: World, k: int, t: float, events: list[Event]) -> None:
-        """The ball to the centre of its quarter, robots cleared from around it; no other free
-        ball until a robot has touched this one (docs/engine.md)."""
+        """The ball to the centre of its quarter (or the centre spot), robots cleared from around
+        it; no other free ball until a robot has touched this one (docs/engine.md)."""
         bx, by = world.ball_x, world.ball_y
-        qx, qy = self.rules.quarter_centre(bx, by)
+        qx, qy = self.rules.free_ball_point(bx, by)
         world.place_ball(qx, qy)
         cleared = self._clear(world, qx, qy)
         data: dict[str, Any] = {"from": [round(bx, 5), round(by, 5)], "to": [qx, qy]}

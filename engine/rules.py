@@ -84,9 +84,9 @@ class Rules:
         """The centre of the goal mouth that `side` defends."""
         return (-self.half_length, 0.0) if side == "west" else (self.half_length, 0.0)
 
-    def quarter_centre(self, x: float, y: float) -> tuple[float, float]:
-        """The centre of the field quarter that holds (x, y): where a free ball is placed (with
-        `free_ball_spot: centre`, the centre spot)."""
+    def free_ball_point(self, x: float, y: float) -> tuple[float, float]:
+        """Where a ball stuck at (x, y) is put: the centre of its field quarter, or with
+        `free_ball_spot: centre` the centre spot."""
         if self.free_ball_spot == "centre":
             return (0.0, 0.0)
         return (
