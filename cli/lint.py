@@ -1,5 +1,5 @@
-"""`teamplay lint PATH...`: check strategy files (and scenario files, `*.scenario.yaml`) and
-report every problem."""
+"""`teamplay lint PATH...`: check strategy files (and scenario files, `*.scenario.yaml`, and
+match files, `*.rules.yaml`) and report every problem."""
 
 from __future__ import annotations
 
@@ -8,17 +8,20 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
-from teamplay.util.errors import TeamplayError
+from teamplay.util.errors import MatchFileError, Place, SourceError, TeamplayError
 
 from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, count
 
 
 def register(commands) -> None:
     lint = commands.add_parser(
-        "lint", help="check strategy and scenario files and report every problem"
+        "lint", help="check strategy, scenario and match files and report every problem"
     )
     lint.add_argument(
-        "paths", nargs="+", metavar="PATH", help="strategy or scenario files, or folders"
+        "paths",
+        nargs="+",
+        metavar="PATH",
+        help="strategy, scenario (*.scenario.yaml) or match (*.rules.yaml) files, or folders",
     )
     lint.add_argument("--format", choices=("text", "json"), default="text")
     lint.add_argument("--no-warnings", action="store_true", help="report errors only")
@@ -106,5 +109,39 @@ def _check(path: Path, check_strategy) -> _Checked:
     if is_scenario_file(path):
         checked = check_scenarios(path)
         return _Checked(checked.diagnostics, checked.sources)
+    if path.name.endswith(MATCH_SUFFIXES):
+        return _check_match_file(path)
     strategy = check_strategy(path)
     return _Checked(strategy.diagnostics, strategy.strategy.sources)
+
+
+MATCH_SUFFIXES = (".rules.yaml", ".rules.yml")  # match files: rules and faults (`--rules`)
+
+
+def _check_match_file(path: Path) -> _Checked:
+    """A match file checked as `match --rules` reads it: TP001 when it cannot be read, TP002
+    when it is not a mapping, and TP113 at each rule or fault it cannot take."""
+    from teamplay.dsl.ast import Span
+    from teamplay.dsl.diagnostics import diagnostic
+    from teamplay.engine.rules import match_setup
+    from teamplay.util.yamlsource import YamlMap, load_yaml, read_text
+
+    name = str(path)
+    start = Place(name, 1, 1)
+    try:
+        text = read_text(path)
+        data = load_yaml(text, name)
+    except SourceError as exc:
+        at = Span.at(exc.place or Place(name))
+        return _Checked([diagnostic("TP001", exc.message, at, getattr(exc, "hint", None))], {})
+    found = []
+    if data is not None and not isinstance(data, YamlMap):
+        message = "a match file is a mapping of rule names to values (and `faults`)"
+        found.append(diagnostic("TP002", message, Span.at(start)))
+    elif data is not None:
+        try:
+            match_setup(data)
+        except MatchFileError as exc:
+            for problem in exc.problems:
+                found.append(diagnostic("TP113", problem.message, Span.at(problem.place or start)))
+    return _Checked(found, {name: text})

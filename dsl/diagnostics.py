@@ -218,7 +218,8 @@ _rule(
     "bad-value",
     ERROR,
     "A setting has a value it cannot take: a negative count, a player number outside the "
-    "team, a param range that does not hold its value.",
+    "team, a param range that does not hold its value; in a scenario's `rules` or a match "
+    "file (`*.rules.yaml`), a rule that does not exist or a value outside its range.",
     "Such a setting cannot mean anything sensible at run time.",
     _HEAD + "roles:\n  keeper: {move: toward(own_goal)}\n  chase: {move: toward(ball)}\n"
     "assign:\n  - keeper: {player: 7}\n  - chase: {rest: true}\n",

@@ -156,6 +156,26 @@ def test_lint_json(tmp_path, capsys):
     )
 
 
+def test_lint_checks_match_files_as_match_reads_them(tmp_path, capsys):
+    """`*.rules.yaml` is a match file: lint reports each problem `match --rules` would, at its
+    place, and a folder of examples (strategies, scenarios, a match file) lints clean."""
+    assert main(["lint", "examples"]) == 0
+    assert "no problems" in capsys.readouterr().out
+    bad = tmp_path / "bad.rules.yaml"
+    bad.write_text("noise: fast\nduraton: 5\nfree_ball_spot: middle\n")
+    assert main(["lint", str(bad), "--format", "json"]) == 1
+    found = json.loads(capsys.readouterr().out)["diagnostics"]
+    assert [(d["code"], d["line"], d["column"]) for d in found] == [
+        ("TP113", 1, 8),
+        ("TP113", 2, 1),
+        ("TP113", 3, 17),
+    ]
+    assert "did you mean `duration`?" in found[1]["message"]
+    (tmp_path / "list.rules.yaml").write_text("- 1\n")
+    assert main(["lint", str(tmp_path / "list.rules.yaml")]) == 1
+    assert "TP002 a match file is a mapping" in capsys.readouterr().out
+
+
 def test_schema_is_json(capsys):
     assert main(["schema"]) == 0
     schema = json.loads(capsys.readouterr().out)
