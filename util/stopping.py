@@ -92,10 +92,8 @@ def sigterm_finishes_work() -> Iterator[None]:
     """In a worker whose work keeps what it did when stopped (training: a checkpoint): within
     the block SIGTERM raises `Terminated`, which that work handles; the worker then leaves
     quietly (SystemExit, no traceback). Outside the block SIGTERM ends it at once."""
-    previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
-        yield
+        with sigterm_raises():
+            yield
     except KeyboardInterrupt:
         raise SystemExit(EXIT_TERMINATED) from None
-    finally:
-        signal.signal(signal.SIGTERM, previous)
