@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from teamplay.util.errors import TeamplayError
+from teamplay.util.files import os_reason
 from teamplay.util.stopping import exit_status, sigterm_raises, stop_word
 
 from . import (
@@ -109,7 +110,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         _drop_stdout()
         return 1
     except OSError as exc:  # a file no command foresaw, or stdout on a full disk
-        reason = (exc.strerror or str(exc)).rstrip(".")
+        reason = os_reason(exc)
         if exc.filename is None and exc.errno in _FULL:  # stdout, redirected to a full disk
             _drop_stdout()
             print(f"teamplay: error: the output: cannot write: {reason}", file=sys.stderr)

@@ -53,20 +53,30 @@ def _temporary_pattern(path: Path) -> re.Pattern[str]:
     return re.compile(re.escape(f".{path.name}.") + r"(\d+)\.[A-Za-z0-9_]{8}(\.[A-Za-z0-9.]*)?")
 
 
+def _temporaries(path: Path) -> dict[Path, int]:
+    """The temporary files `temporary_beside` made for `path` that are there now, each with
+    its writer's process id."""
+    pattern = _temporary_pattern(path)
+    found = {}
+    for sibling in path.parent.glob(glob.escape(f".{path.name}.") + "*"):
+        named = pattern.fullmatch(sibling.name)
+        if named:
+            found[sibling] = int(named.group(1))
+    return found
+
+
 def _remove_stale_temporaries(path: Path) -> None:
     """Remove the temporary files of `path` whose writer (process PID) is gone."""
     if os.name != "posix":  # (elsewhere there is no harmless way to ask about a process)
         return
-    pattern = _temporary_pattern(path)
     try:
-        siblings = list(path.parent.glob(glob.escape(f".{path.name}.") + "*"))
+        temporaries = _temporaries(path)
     except OSError:
         return
-    for sibling in siblings:
-        found = pattern.fullmatch(sibling.name)
-        if found and not _alive(int(found.group(1))):
+    for temporary, pid in temporaries.items():
+        if not _alive(pid):
             with suppress(OSError):  # (not ours to remove after all: leave it)
-                sibling.unlink(missing_ok=True)
+                temporary.unlink(missing_ok=True)
 
 
 def _alive(pid: int) -> bool:
@@ -84,14 +94,15 @@ NAME_MAX = 255  # bytes in one file name, on every common file system
 TEMPORARY_EXTRA = 1 + 1 + 7 + 1 + 8 + 8
 
 
-def _reason(exc: OSError) -> str:
+def os_reason(exc: OSError) -> str:
+    """What went wrong, in the system's words: "No space left on device"."""
     return (exc.strerror or str(exc)).rstrip(".")
 
 
 def cannot_write(path: str | Path, what: str, exc: OSError, kept: str = "") -> OutputError:
     """The one line for an output that failed: where, what, why, and what was kept."""
     more = f"; {kept}" if kept else ""
-    return OutputError(f"{path}: cannot write {what}: {_reason(exc)}{more}")
+    return OutputError(f"{path}: cannot write {what}: {os_reason(exc)}{more}")
 
 
 def _probe(folder: Path, path: Path, what: str) -> None:
@@ -171,16 +182,13 @@ def no_temporaries_left(path: str | Path) -> Iterator[None]:
     """On a failure in the block, remove the temporary files a writer of `path` left beside
     it (named `.NAME.*`, as `atomic_output` and the replay writer name theirs)."""
     path = Path(path)
-    pattern = glob.escape(f".{path.name}.") + "*"
-    names = _temporary_pattern(path)
-    before = set(path.parent.glob(pattern)) if path.parent.is_dir() else set()
+    before = set(_temporaries(path)) if path.parent.is_dir() else set()
     try:
         yield
     except BaseException:
         if path.parent.is_dir():
-            for left in set(path.parent.glob(pattern)) - before:
-                if names.fullmatch(left.name):
-                    left.unlink(missing_ok=True)
+            for left in set(_temporaries(path)) - before:
+                left.unlink(missing_ok=True)
         raise
 
 
