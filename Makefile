@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed-stamp
 # no folder here is named `teamplay`, so the note is filtered out, nothing else
 QUIET_EDITABLE := PYTHONWARNINGS="ignore:Editable installation"
 
-$(STAMP): pyproject.toml setup.py engine/_kinematics.c dsl/_kernels.c
+$(STAMP): pyproject.toml setup.py engine/_kinematics.c dsl/_kernels.c engine/_strict.h
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(QUIET_EDITABLE) $(BIN)/python -m pip install --quiet -e '.[dev]'

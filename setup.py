@@ -12,6 +12,7 @@ setup(
         Extension(
             name,
             sources=[source],
+            depends=["engine/_strict.h"],  # the strict flag both modules share
             optional=True,
             extra_compile_args=["-ffp-contract=off"],
         )

@@ -19,12 +19,13 @@
 #include <errno.h>
 #include <math.h>
 
+#include "../engine/_strict.h"
+
 enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, CLAIMS, KERNELS };
 static const char *const kernel_names[KERNELS] = {
     "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign", "claims",
 };
 static PyObject *fallbacks[KERNELS];
-static int strict = 0;
 
 static PyObject *
 fall_back(int kernel, PyObject *const *args, Py_ssize_t nargs)
@@ -857,17 +858,6 @@ k_claims(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
         Py_DECREF(tuple);
     }
     return out;
-}
-
-/* set_strict(flag): whether an input without a kernel's interface is an error */
-static PyObject *
-k_set_strict(PyObject *self, PyObject *flag)
-{
-    int on = PyObject_IsTrue(flag);
-    if (on < 0)
-        return NULL;
-    strict = on;
-    Py_RETURN_NONE;
 }
 
 /* register(name, function): the Python reference to hand the inputs a fast path does not

@@ -14,6 +14,8 @@
 #include <Python.h>
 #include <math.h>
 
+#include "_strict.h"
+
 static inline int
 get_float(PyObject *o, double *out)
 {
@@ -24,7 +26,6 @@ get_float(PyObject *o, double *out)
 }
 
 static PyObject *math_hypot; /* Python's own hypot, which is not the C library's */
-static int strict = 0;
 
 /* inputs without the interface: World's own code takes them, or, when strict, an error */
 static PyObject *
@@ -62,36 +63,34 @@ set_float(PyObject *list, Py_ssize_t i, double value)
     return 0;
 }
 
-/* move_robots(xs, ys, hs, moved, velocity, handles, headings, speeds, constants,
-   set_velocity): World.move_robots, natively. Returns True when it moved the robots, False
+/* move_robots(xs, ys, hs, moved, velocity, headings, speeds, constants): World.move_robots,
+   natively. Returns True when it moved the robots, False
    (having changed nothing) when an input is not what it handles: then World runs its own. */
 static PyObject *
 k_move_robots(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs != 10)
+    if (nargs != 8)
         return decline();
     PyObject *xs = args[0], *ys = args[1], *hs = args[2], *moved = args[3];
-    PyObject *velocity = args[4], *handles = args[5], *constants = args[8];
-    PyObject *set_velocity = args[9];
+    PyObject *velocity = args[4], *constants = args[7];
     /* the interface: lists of the world's state, and the Motion named tuple of constants */
     if (!PyList_CheckExact(xs) || !PyList_CheckExact(ys) || !PyList_CheckExact(hs) ||
-        !PyList_CheckExact(velocity) || !PyList_CheckExact(handles) ||
-        !PyList_CheckExact(moved) || !PyList_CheckExact(args[6]) ||
-        !PyList_CheckExact(args[7]) || !PyTuple_Check(constants) ||
+        !PyList_CheckExact(velocity) || !PyList_CheckExact(moved) ||
+        !PyList_CheckExact(args[5]) || !PyList_CheckExact(args[6]) || !PyTuple_Check(constants) ||
         PyTuple_GET_SIZE(constants) != 10)
         return decline();
     Py_ssize_t count = PyList_GET_SIZE(xs);
     double x[MAX_ROBOTS], y[MAX_ROBOTS], h[MAX_ROBOTS], want[MAX_ROBOTS], speed[MAX_ROBOTS];
     double c[10];
     if (count > MAX_ROBOTS || PyList_GET_SIZE(moved) < count ||
-        PyList_GET_SIZE(velocity) < count || PyList_GET_SIZE(handles) < count)
+        PyList_GET_SIZE(velocity) < count)
         return decline();
     for (int k = 0; k < 10; k++)
         if (!PyFloat_CheckExact(PyTuple_GET_ITEM(constants, k)))
             return decline();
     /* the values: finite floats, or World's own code runs */
     if (!list_floats(xs, count, x) || !list_floats(ys, count, y) || !list_floats(hs, count, h) ||
-        !list_floats(args[6], count, want) || !list_floats(args[7], count, speed))
+        !list_floats(args[5], count, want) || !list_floats(args[6], count, speed))
         Py_RETURN_FALSE;
     for (int k = 0; k < 10; k++)
         if (!get_float(PyTuple_GET_ITEM(constants, k), &c[k]))
@@ -185,36 +184,18 @@ k_move_robots(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
             PyObject *v = Py_BuildValue("(dd)", vx, vy);
             if (v == NULL)
                 return NULL;
-            PyObject *call[2] = {PyList_GET_ITEM(handles, i), v};
-            PyObject *done = PyObject_Vectorcall(set_velocity, call, 2, NULL);
-            if (done == NULL) {
-                Py_DECREF(v);
-                return NULL;
-            }
-            Py_DECREF(done);
             PyList_SetItem(velocity, i, v); /* steals v */
         }
     }
     Py_RETURN_TRUE;
 }
 
-/* set_strict(flag): whether inputs without the interface are an error */
-static PyObject *
-k_set_strict(PyObject *self, PyObject *flag)
-{
-    int on = PyObject_IsTrue(flag);
-    if (on < 0)
-        return NULL;
-    strict = on;
-    Py_RETURN_NONE;
-}
-
 static PyMethodDef methods[] = {
     {"set_strict", (PyCFunction)k_set_strict, METH_O,
      "set_strict(flag): whether inputs without the interface are an error."},
     {"move_robots", (PyCFunction)(void (*)(void))k_move_robots, METH_FASTCALL,
-     "move_robots(xs, ys, hs, moved, velocity, handles, headings, speeds, constants, "
-     "set_velocity): World.move_robots, natively; False when it leaves the step to World."},
+     "move_robots(xs, ys, hs, moved, velocity, headings, speeds, constants): "
+     "World.move_robots, natively; False when it leaves the step to World."},
     {NULL, NULL, 0, NULL},
 };
 

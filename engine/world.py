@@ -87,11 +87,6 @@ class Motion(NamedTuple):
 _bodies = _Bodies()
 
 
-def _still_body(handle, velocity) -> None:
-    """The robots' bodies are given no velocity: they stand where they were during the ball's
-    roll and are moved after it (World.advance)."""
-
-
 _kinematics = load("teamplay.engine._kinematics")
 _move_robots = None if _kinematics is None else _kinematics.move_robots
 
@@ -260,11 +255,9 @@ class World:
             self.heading,
             self.speed,
             self._velocity,
-            self._handles,
             headings,
             speeds,
             self._motion,
-            _still_body,
         ):
             return
         self._move_robots(headings, speeds)
@@ -273,7 +266,7 @@ class World:
         """World's own kinematics, which the native kernel does operation for operation."""
         motion = self._motion
         xs, ys, hs, moved = self.x, self.y, self.heading, self.speed
-        set_velocity, handles, velocity = _still_body, self._handles, self._velocity
+        velocity = self._velocity
         still = (0.0, 0.0)
         for i in range(self.count):
             h0 = hs[i]
@@ -289,16 +282,12 @@ class World:
             to = self._destination(i, h, speeds[i] * motion.step_length)
             if to is None:
                 moved[i] = 0.0
-                if velocity[i] != still:
-                    velocity[i] = still
-                    set_velocity(handles[i], still)
+                velocity[i] = still
                 continue
             xs[i], ys[i] = nx, ny = to
             moved[i] = math.hypot(nx - x0, ny - y0) / motion.dt
             v = ((nx - x0) / motion.dt, (ny - y0) / motion.dt)
-            if v != velocity[i]:
-                velocity[i] = v
-                set_velocity(handles[i], v)
+            velocity[i] = v
 
     def _destination(self, i: int, h: float, length: float) -> tuple[float, float] | None:
         """Where robot i goes moving `length` along `h`, walls clamping each axis; None when it
