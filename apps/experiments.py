@@ -10,14 +10,14 @@ counts and the seed, and optionally the published figures to print beside ours. 
    on a local pool of processes, counting the opponents' cells if asked;
 3. write `report.md` (`apps/report.py`) with the table, the learning curve and the cells.
 
-Every step is seeded; the same command writes the same numbers.
+The experiment as data (`Experiment`, `Options`, `Plan`) is `plans.py`, which the report reads
+too. Every step is seeded; the same command writes the same numbers.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -33,52 +33,29 @@ from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml_file
 from . import tournament as t
 from .cells import OpponentCells
 from .curve import curve_path
+from .plans import Experiment, Options, Plan, Published, spec_with_model
 from .pool import worker_pool
+from .report import write_report
 from .training import Trainer, TrainingMatch
 
+__all__ = [
+    "Experiment",
+    "ExperimentProgress",
+    "Options",
+    "Plan",
+    "Published",
+    "evaluation_fixtures",
+    "evaluation_journal",
+    "find_experiment",
+    "load_experiment",
+    "run",
+    "shipped_models",
+    "spec_with_model",
+    "train_models",
+    "training_history",
+]
+
 ExperimentProgress = Callable[[int, int], None]
-
-
-@dataclass(frozen=True)
-class Published:
-    """Figures from the publication an experiment reproduces, printed beside ours."""
-
-    source: str = ""
-    table: dict[str, tuple[int, ...]] = field(default_factory=dict)  # P W D L GF GA by opponent
-    cells: tuple[tuple[float, ...], ...] = ()
-    labels: dict[str, str] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Experiment:
-    """What an experiment file says (see the module docstring)."""
-
-    path: str
-    name: str
-    description: str
-    seed: int
-    train: tuple[str, ...]  # teams to train
-    train_against: tuple[str, ...]
-    train_matches: int
-    team: str  # the team evaluated
-    against: tuple[str, ...]
-    matches: int  # per opponent
-    cells: bool
-    published: Published
-
-
-@dataclass(frozen=True)
-class Options:
-    """How to run an experiment; None keeps the experiment file's value."""
-
-    out: Path
-    spec: str = "paper"  # the experiment as the command named it, for the report
-    train_matches: int | None = None
-    matches: int | None = None
-    seed: int | None = None
-    workers: int = 2
-    duration: float | None = None
-    shipped_models: bool = False
 
 
 # ---------------------------------------------------------------------- experiment files
@@ -225,30 +202,6 @@ def _published(read: _Reader, data: YamlMap) -> Published:
 # ---------------------------------------------------------------------- running
 
 
-@dataclass(frozen=True)
-class Plan:
-    """An experiment with the command line's overrides applied."""
-
-    experiment: Experiment
-    options: Options
-    seed: int
-    train_matches: int
-    matches: int
-    rules: Rules
-
-    @classmethod
-    def of(cls, experiment: Experiment, options: Options) -> Plan:
-        rules = Rules() if options.duration is None else Rules(duration=options.duration)
-        return cls(
-            experiment,
-            options,
-            experiment.seed if options.seed is None else options.seed,
-            options.train_matches or experiment.train_matches,
-            options.matches or experiment.matches,
-            rules,
-        )
-
-
 def _train_in_worker(job: tuple[str, str, tuple[str, ...], int, int, Rules]) -> None:
     """`_train_one` in a worker process: stopped (SIGTERM from the parent), it writes its
     checkpoint before it ends."""
@@ -331,11 +284,6 @@ def shipped_models(experiment: Experiment) -> dict[str, Path]:
     return out
 
 
-def spec_with_model(name: str, models: dict[str, Path]) -> str:
-    path = str(find_strategy(name))
-    return f"{path}={models[name]}" if name in models else path
-
-
 def evaluation_fixtures(plan: Plan, models: dict[str, Path]) -> list[t.Fixture]:
     """The evaluated team against each opponent: each seed from both ends, seeds counted from
     seed·1000 + 1; with `cells`, the opponents' cells are counted from the team's end."""
@@ -370,8 +318,6 @@ def run(
     """Train (or take the shipped models), evaluate, and write the report; returns its path.
     `evaluating(kept, total)` is called as the evaluation starts: `kept` of its `total` matches
     were finished by an earlier, interrupted run."""
-    from .report import write_report
-
     plan = Plan.of(experiment, options)
     options.out.mkdir(parents=True, exist_ok=True)
     minutes: dict[str, float] = {}
@@ -414,8 +360,6 @@ def _report_elsewhere(
     minutes: dict[str, float],
     exc: OSError,
 ) -> Path:
-    from .report import write_report
-
     out = plan.options.out
     try:
         folder = kept_elsewhere("report")

@@ -12,7 +12,7 @@ from teamplay.util.files import write_text_atomically
 from . import tournament as t
 from .cells import cell_grid, cell_shares
 from .curve import EPOCH, epochs, write_curve
-from .experiments import Plan, spec_with_model
+from .plans import Plan, spec_with_model
 from .plots import pyplot, save_png
 from .results import Record, csv_text, markdown_table, standings
 from .training import TrainingMatch
