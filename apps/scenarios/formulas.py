@@ -2,53 +2,36 @@
 
 A scenario's formula sees the whole field as the team under test sees it attacking east (turned
 180° when it plays from the east end), exactly, not one robot's noisy view: `ball`, `robot(n)`,
-`role(n)`, the score and the events so far. The checker is the language's own (types, units,
-did-you-mean) with these names in place of a robot's percept; the evaluator walks the AST (no
-code is generated, nothing reaches eval).
+`role(n)`, the score and the events so far (`vocabulary.py`). A formula means what the same
+formula in a strategy means: the checker is the language's own (types, units, did-you-mean)
+with these names in place of a robot's percept, and the compiler is the language's own too
+(its operators, the built-ins as their entries say, the same totality: `inf % 2` is nan, `x/0`
+±inf), lowering a formula to a Python syntax tree (never text) that is compiled once and then
+called at each step.
 """
 
 from __future__ import annotations
 
-import math
+import ast as py
+import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any, cast
 
 from teamplay.dsl import ast
-from teamplay.dsl.check.expressions import ExpressionChecker
+from teamplay.dsl.check.expressions import Checked, ExpressionChecker
 from teamplay.dsl.check.kinds import ANY, Env, Typed
+from teamplay.dsl.compile import namespace
+from teamplay.dsl.compile.expressions import ExpressionCompiler
 from teamplay.dsl.strategy import Strategy
-from teamplay.dsl.vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROLE, VALUES, VECTOR
+from teamplay.dsl.vocabulary import FUNCTIONS, NUMBER, ROLE, VALUES, VECTOR
+from teamplay.engine.rules import Rules
 from teamplay.util.names import did_you_mean
 
-# name -> (type, unit, what it is)
-NAMES: dict[str, tuple[str, str | None, str]] = {
-    "time": (NUMBER, "s", "seconds since the start"),
-    "ball": (VECTOR, "m", "where the ball is"),
-    "ball_velocity": (VECTOR, "m", "the ball's velocity (m/s)"),
-    "ball_speed": (NUMBER, "m/s", "the ball's speed"),
-    "own_goal": (VECTOR, "m", "the centre of the goal the team under test defends"),
-    "opp_goal": (VECTOR, "m", "the centre of the goal it attacks"),
-    "goals_for": (NUMBER, None, "goals the team under test has scored"),
-    "goals_against": (NUMBER, None, "goals scored against it"),
-    "kicks": (NUMBER, None, "kicks by the team under test so far"),
-    "passes": (NUMBER, None, "passes by the team under test so far"),
-    "opponent_kicks": (NUMBER, None, "kicks by the opponent so far"),
-    "opponent_passes": (NUMBER, None, "passes by the opponent so far"),
-    "free_balls": (NUMBER, None, "free balls so far"),
-}
-# name -> (parameter types, result type, unit, what it is)
-CALLS: dict[str, tuple[tuple[str, ...], str, str | None, str]] = {
-    "robot": ((NUMBER,), VECTOR, "m", "where robot n of the team under test is"),
-    "opponent": ((NUMBER,), VECTOR, "m", "where the opponent's robot n is"),
-    "heading": ((NUMBER,), NUMBER, "rad", "robot n's heading (0: toward the opponents' goal)"),
-    "speed": ((NUMBER,), NUMBER, "m/s", "robot n's speed over the last step"),
-    "role": ((NUMBER,), ROLE, None, "robot n's role, from its decision trace (none: stopped)"),
-    "holders": ((ROLE,), NUMBER, None, "how many robots of the team under test hold a role"),
-    "stopped": ((NUMBER,), BOOLEAN, None, "whether robot n has stopped (a fault)"),
-    "closest_robot": ((VECTOR,), NUMBER, None, "the player of the team under test nearest a point"),
-    "closest_opponent": ((VECTOR,), NUMBER, None, "the opponent's player nearest a point"),
-}
+from . import vocabulary as scenario
+from .vocabulary import FIELD, FieldState
+
+__all__ = ["Evaluator", "FieldState", "ScenarioChecker"]
+
 _KEPT = {"inf", "pi"}  # built-in values a scenario formula may use as they are
 
 
@@ -64,33 +47,38 @@ def _pure(name: str) -> bool:
     )
 
 
+def _strategy(path: str, roles: tuple[str, ...]) -> Strategy:
+    """The strategy a scenario's formulas are typed and compiled in: the team's role names."""
+    return Strategy(path=path, roles=cast(Any, {r: None for r in roles}))
+
+
 class ScenarioChecker(ExpressionChecker):
     """Types an expectation's formula; role names are the team under test's."""
 
     def __init__(self, path: str, roles: tuple[str, ...]):
-        super().__init__(Strategy(path=path, roles=cast(Any, {r: None for r in roles})))
+        super().__init__(_strategy(path, roles))
 
     def _name(self, node: ast.Name, env: Env) -> Typed:
         name = node.name
-        if name in NAMES:
-            kind, unit, _ = NAMES[name]
-            return kind, unit
+        if name in scenario.VALUES:
+            known = scenario.VALUES[name]
+            return known.type, known.unit
         if name in self.s.roles:
             return ROLE, None
         value = VALUES.get(name)
         if value is not None and (name in _KEPT or value.source.kind == "rule"):
             return value.type, value.unit
-        if name in CALLS or _pure(name):
+        if name in scenario.FUNCTIONS or _pure(name):
             self.report("TP101", f"`{name}` is a function: call it, as in {name}(...)", node.span)
             return ANY, None
-        hint = did_you_mean(name, [*NAMES, *self.s.roles, *_KEPT])
+        hint = did_you_mean(name, [*scenario.VALUES, *self.s.roles, *_KEPT])
         if value is not None and hint is None:
             hint = "scenario formulas see the whole field: ball, robot(n), role(n), time, ..."
         self.report("TP101", f"unknown name `{name}` in a scenario's formula", node.span, hint)
         return ANY, None
 
     def _call(self, node: ast.Call, env: Env) -> Typed:
-        if node.function in CALLS:
+        if node.function in scenario.FUNCTIONS:
             return self._scenario_call(node, env)
         if _pure(node.function):
             return super()._call(node, env)
@@ -102,12 +90,15 @@ class ScenarioChecker(ExpressionChecker):
             for arg in [*node.args, *(k.value for k in node.keywords)]:
                 self.expr(arg, env)
             message = f"unknown function `{node.function}` in a scenario's formula"
-            hint = did_you_mean(node.function, [*CALLS, *(f for f in FUNCTIONS if _pure(f))])
+            hint = did_you_mean(
+                node.function, [*scenario.FUNCTIONS, *(f for f in FUNCTIONS if _pure(f))]
+            )
         self.report("TP102", message, node.function_span, hint)
         return ANY, None
 
     def _scenario_call(self, node: ast.Call, env: Env) -> Typed:
-        params, result, unit, _ = CALLS[node.function]
+        fn = scenario.FUNCTIONS[node.function]
+        params = [p.type for p in fn.params]
         if node.keywords or len(node.args) != len(params):
             self.report(
                 "TP103",
@@ -120,112 +111,122 @@ class ScenarioChecker(ExpressionChecker):
             if t not in (want, ANY) and not (want == VECTOR and t == "robot"):
                 self.report("TP105", f"{node.function}() takes a {want}, not a {t}", arg.span)
                 return ANY, None
-        return result, unit
+        return fn.returns, fn.unit
 
 
-# ------------------------------------------------------------------ the state and its values
+# ------------------------------------------------------------------ compiling and evaluating
 
 
-@dataclass
-class FieldState:
-    """The field at one step, as the team under test sees it attacking east."""
+class _Compiler(ExpressionCompiler):
+    """The language's expression compiler, with the scenario's names read from the field's
+    state (`p`, the generated function's one argument) and the rules' values as given; with
+    `noting`, each name and call's value also goes through `_note` (for a failure's message)."""
 
-    time: float
-    ball: complex
-    ball_velocity: complex
-    robots: list[complex]
-    opponents: list[complex]
-    headings: list[float]
-    speeds: list[float]
-    roles: list[int | None]  # role index of each of the team under test's robots
-    stopped: list[bool]
-    counts: dict[str, float] = field(default_factory=dict)
-    own_goal: complex = 0j
-    opp_goal: complex = 0j
+    def __init__(
+        self, checked: Checked, rules_values: dict[str, float], noting: bool = False
+    ) -> None:
+        super().__init__(checked, Rules())
+        self.rules_values = rules_values
+        self.noting = noting
+
+    def expr(self, node: ast.Node) -> py.expr:
+        out = super().expr(node)
+        if self.noting and isinstance(node, ast.Name | ast.Call):
+            out = py.Call(
+                func=py.Name(id="_note", ctx=py.Load()),
+                args=[py.Constant(value=ast.unparse(node)), out],
+                keywords=[],
+            )
+        return out
+
+    def _name(self, node: ast.Name) -> py.expr:
+        if node.name in scenario.VALUES:
+            return self.value(node.name)
+        if node.name in self.s.roles:  # (the checker's order: a role's name before a built-in)
+            return py.Constant(value=self.roles.index(node.name))
+        return super()._name(node)
+
+    def value(self, name: str) -> py.expr:
+        state = py.Name(id="p", ctx=py.Load())
+        if name == FIELD:  # what a scenario function needs
+            return state
+        known = scenario.VALUES.get(name)
+        if known is not None and known.source.kind == "count":
+            counts = py.Attribute(value=state, attr="counts", ctx=py.Load())
+            return py.Subscript(value=counts, slice=py.Constant(value=name), ctx=py.Load())
+        if known is not None:
+            return py.Attribute(value=state, attr=known.source.detail, ctx=py.Load())
+        if VALUES[name].source.kind == "rule":
+            return py.Constant(value=self.rules_values[name])
+        return super().value(name)
+
+    def _call(self, node: ast.Call) -> py.expr:
+        fn = scenario.FUNCTIONS.get(node.function)
+        if fn is None:
+            return super()._call(node)
+        return self.lower(fn, dict(zip((p.name for p in fn.params), node.args)))
+
+
+Compiled = Callable[[FieldState], Any]
 
 
 class Evaluator:
     """Values of formulas at a state; `seen` collects (text, value) of the names and calls a
-    formula read, for a failure's message."""
+    formula read, for a failure's message. Each formula is compiled the first time it is asked
+    for (again, with its names and calls noted, the first time `seen` is set)."""
 
     def __init__(self, roles: tuple[str, ...], rules_values: dict[str, float]):
         self.roles = roles
         self.rules_values = rules_values
         self.seen: list[tuple[str, Any]] | None = None
+        self._checked = Checked(_strategy("", roles), [])
+        self._compiled: dict[tuple[int, bool], tuple[ast.Node, Compiled]] = {}
+        self._names: dict[str, Any] = {
+            **namespace(),
+            **{f"F_{name}": fn.impl for name, fn in scenario.FUNCTIONS.items()},
+            "_note": self._note,
+        }
 
     def value(self, node: ast.Node, s: FieldState) -> Any:
-        out = self._value(node, s)
-        if self.seen is not None and isinstance(node, ast.Name | ast.Call):
-            self.seen.append((ast.unparse(node), out))
-        return out
+        noting = self.seen is not None
+        kept = self._compiled.get((id(node), noting))
+        if kept is None or kept[0] is not node:
+            kept = self._compiled[id(node), noting] = (node, self._compile(node, noting))
+        return kept[1](s)
 
-    def _value(self, node: ast.Node, s: FieldState) -> Any:
-        if isinstance(node, ast.Number | ast.Boolean):
-            return node.value
-        if isinstance(node, ast.Name):
-            return self._name(node.name, s)
-        if isinstance(node, ast.Attribute):
-            target = self.value(node.target, s)
-            return target.real if node.name == "x" else target.imag
-        if isinstance(node, ast.Vector):
-            return complex(self.value(node.x, s), self.value(node.y, s))
-        if isinstance(node, ast.Unary):
-            operand = self.value(node.operand, s)
-            return (not operand) if node.op == "not" else -operand
-        if isinstance(node, ast.IfElse):
-            branch = node.then if self.value(node.condition, s) else node.otherwise
-            return self.value(branch, s)
-        if isinstance(node, ast.Binary):
-            return self._binary(node, s)
-        if isinstance(node, ast.Call):
-            return self._call(node, s)
-        raise TypeError(node)  # pragma: no cover - the checker let nothing else through
+    def _note(self, text: str, value: Any) -> Any:
+        if self.seen is not None:
+            self.seen.append((text, value))
+        return value
 
-    def _name(self, name: str, s: FieldState) -> Any:
-        if name in NAMES:
-            if name in s.counts:
-                return s.counts[name]
-            if name == "ball_speed":
-                return abs(s.ball_velocity)
-            return getattr(s, name)
-        if name in self.roles:
-            return self.roles.index(name)
-        if name == "inf":
-            return math.inf
-        if name == "pi":
-            return math.pi
-        return self.rules_values[name]
-
-    def _binary(self, node: ast.Binary, s: FieldState) -> Any:
-        op = node.op
-        if op == "and":
-            return bool(self.value(node.left, s)) and bool(self.value(node.right, s))
-        if op == "or":
-            return bool(self.value(node.left, s)) or bool(self.value(node.right, s))
-        a, b = self.value(node.left, s), self.value(node.right, s)
-        return _OPERATORS[op](a, b)
-
-    def _call(self, node: ast.Call, s: FieldState) -> Any:
-        args = [self.value(a, s) for a in node.args]
-        if node.function in CALLS:
-            return _scenario_call(node.function, args, s)
-        fn = FUNCTIONS[node.function]
-        bound = dict(zip((p.name for p in fn.params), args))
-        bound |= {k.name: self.value(k.value, s) for k in node.keywords}
-        values = []
-        for p in fn.params:
-            if p.name in bound:
-                values.append(bound[p.name])
-            elif p.default == "me":
-                values.append(0j)
-            elif p.default == "true":
-                values.append(True)
-            else:
-                values.append(float(p.default))  # type: ignore[arg-type]
-        try:
-            return fn.impl(*values)  # type: ignore[misc]
-        except (ArithmeticError, ValueError):
-            return math.nan
+    def _compile(self, node: ast.Node, noting: bool) -> Compiled:
+        compiler = _Compiler(self._checked, self.rules_values, noting)
+        before, value = compiler.capture(node)
+        since_312: dict[str, Any] = {"type_params": []} if sys.version_info >= (3, 12) else {}
+        function = py.FunctionDef(
+            name="formula",
+            args=py.arguments(
+                posonlyargs=[],
+                args=[py.arg(arg="p")],
+                kwonlyargs=[],
+                kw_defaults=[],
+                defaults=[],
+            ),
+            body=[*before, py.Return(value=value)],
+            decorator_list=[],
+            returns=None,
+            **since_312,
+        )
+        module = py.Module(body=[function], type_ignores=[])
+        for part in py.walk(module):  # one line: the formula's own place is in the scenario
+            if isinstance(part, py.stmt | py.expr):
+                part.lineno = part.end_lineno = 1
+                part.col_offset = part.end_col_offset = 0
+        py.fix_missing_locations(module)
+        code = compile(module, filename=node.span.path or "<scenario>", mode="exec")
+        names = dict(self._names)
+        exec(code, names)  # the code object was built from the language's AST, never from text
+        return cast(Compiled, names["formula"])
 
     def margin(self, node: ast.Node, s: FieldState) -> float:
         """How far a condition is from holding (> 0: it holds by that much; < 0: it fails by
@@ -233,71 +234,10 @@ class Evaluator:
         if isinstance(node, ast.Binary) and node.op in ("<", "<=", ">", ">="):
             a, b = self.value(node.left, s), self.value(node.right, s)
             d = (b - a) if node.op in ("<", "<=") else (a - b)
-            return d if d == d else -math.inf
+            return float(d) if d == d else -float("inf")
         if isinstance(node, ast.Binary) and node.op in ("and", "or"):
             left, right = self.margin(node.left, s), self.margin(node.right, s)
             return min(left, right) if node.op == "and" else max(left, right)
         if isinstance(node, ast.Unary) and node.op == "not":
             return -self.margin(node.operand, s)
         return 1.0 if self.value(node, s) else -1.0
-
-
-def _divide(a, b):
-    if b == 0:
-        return math.copysign(math.inf, a) if a else math.nan
-    return a / b
-
-
-_OPERATORS: dict[str, Callable[[Any, Any], Any]] = {
-    "<": lambda a, b: a < b,
-    "<=": lambda a, b: a <= b,
-    ">": lambda a, b: a > b,
-    ">=": lambda a, b: a >= b,
-    "==": lambda a, b: a == b,
-    "!=": lambda a, b: a != b,
-    "+": lambda a, b: a + b,
-    "-": lambda a, b: a - b,
-    "*": lambda a, b: a * b,
-    "/": _divide,
-    "%": lambda a, b: math.fmod(a, b) if b else math.nan,
-    "^": lambda a, b: _power(a, b),
-}
-
-
-def _power(a: float, b: float) -> float:
-    try:
-        return float(a**b) if not (a < 0 and b != int(b)) else math.nan
-    except (OverflowError, ZeroDivisionError):
-        return math.inf
-
-
-def _index(value: float, size: int) -> int | None:
-    if value != value or not 0 <= value < size or value != int(value):
-        return None
-    return int(value)
-
-
-def _scenario_call(name: str, args: list[Any], s: FieldState) -> Any:
-    if name in ("closest_robot", "closest_opponent"):
-        robots = s.robots if name == "closest_robot" else s.opponents
-        return float(min(range(len(robots)), key=lambda i: abs(robots[i] - args[0])))
-    if name == "holders":
-        return float(sum(1 for r in s.roles if r == args[0]))
-    size = len(s.opponents) if name == "opponent" else len(s.robots)
-    n = _index(args[0], size)
-    if n is None:  # no such robot: nothing holds of it
-        nowhere = complex(math.nan, math.nan)
-        return {"role": None, "stopped": False, "robot": nowhere, "opponent": nowhere}.get(
-            name, math.nan
-        )
-    if name == "robot":
-        return s.robots[n]
-    if name == "opponent":
-        return s.opponents[n]
-    if name == "heading":
-        return s.headings[n]
-    if name == "speed":
-        return s.speeds[n]
-    if name == "role":
-        return s.roles[n]
-    return s.stopped[n]
