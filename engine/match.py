@@ -19,7 +19,16 @@ import numpy as np
 
 from teamplay.util.errors import ControllerError, MatchFileError
 
-from .protocol import Command, Controller, Event, Percept, Team
+from .protocol import (
+    Command,
+    Controller,
+    Describing,
+    Event,
+    Explaining,
+    Inbox,
+    Percept,
+    Team,
+)
 from .radio import Radio
 from .referee import Referee
 from .rules import FAULT_AT, SIDES, Fault, Rules, validate_rules
@@ -150,7 +159,7 @@ class Match:
         self.k = 0  # the next step to play
         self._just_scored = [0, 0]
         self._percepts: list[Percept | None] | None = None
-        self._inboxes: list = []
+        self._inboxes: Sequence[Inbox] = []
         self._faulted = [False] * count
         self._muted = [False] * count
         self._headings = [0.0] * count
@@ -163,7 +172,7 @@ class Match:
 
     # ------------------------------------------------------------------ the whole match
 
-    def run(self, progress: Callable[[int, int], None] | None = None) -> MatchResult:
+    def run(self, progress: Callable[[int, int], object] | None = None) -> MatchResult:
         """Play the match; `progress(done, total)` is called about a hundred times."""
         try:
             self.start()
@@ -200,11 +209,11 @@ class Match:
             self.scenario(self.world)  # a test or tutorial sets up a situation instead
         self.referee.start(self.world)
         if self.tracing:
-            for controller in self.controllers:
-                tracing = getattr(controller, "tracing", None)
-                if tracing is not None:
-                    tracing(True)
-            self._explain = [getattr(c, "explain", None) for c in self.controllers]
+            explaining = [c if isinstance(c, Explaining) else None for c in self.controllers]
+            for controller in explaining:
+                if controller is not None:
+                    controller.tracing(True)
+            self._explain = [None if c is None else c.explain for c in explaining]
         if self.recorder is not None:
             self.recorder.start(self._header(), self.world)
 
@@ -222,7 +231,7 @@ class Match:
         return self._percepts
 
     @property
-    def inboxes(self) -> list:
+    def inboxes(self) -> Sequence[Inbox]:
         """What each robot receives at the step `sense` prepared (teammates' last messages)."""
         self.sense()
         return self._inboxes
@@ -293,7 +302,7 @@ class Match:
         headings, speeds, kicks = self._headings, self._speeds, self._kicks
         hs = self.world.heading
         inboxes = self._inboxes
-        sent: list[dict] = [{}, {}]
+        sent: list[dict[int, Mapping[str, Any]]] = [{}, {}]
         n = self.rules.team_size
         for i, percept in enumerate(percepts):
             if percept is None:  # stopped
@@ -355,7 +364,7 @@ class Match:
         """What a replay's header says of the match: seed, teams, rules, the robots in frame
         order, and each team's own description of its decisions (when it has `describe`)."""
         n = self.rules.team_size
-        describe = [getattr(team, "describe", None) for team in self.teams]
+        describe = [team.describe if isinstance(team, Describing) else None for team in self.teams]
         return {
             "seed": self.seed,
             "home": self.teams[0].name,

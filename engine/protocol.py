@@ -1,7 +1,8 @@
 """What a controller sees and returns, and what a team is, as far as the engine is concerned.
 
 A team is anything with a `name` and `controllers(side, rules, rng)` that returns one controller
-per robot; a controller is anything with `step(percept, inbox) -> Command`. Strategy files compile
+per robot; a controller is anything with `step(percept, inbox) -> Command`. For the decision
+trace a controller may also be `Explaining` and a team `Describing`. Strategy files compile
 to this protocol; tests and benchmarks may implement it in Python directly.
 """
 
@@ -9,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol, cast, runtime_checkable
 
 import numpy as np
 
@@ -130,10 +131,10 @@ def _complex(vector: Vector | complex) -> complex:
     return vector if isinstance(vector, complex) else complex(*vector)
 
 
-def _complex_list(vectors) -> list:
+def _complex_list(vectors: Sequence[Vector] | Sequence[complex]) -> list[complex]:
     if vectors and type(vectors[0]) is complex:
-        return vectors
-    return [complex(*v) for v in vectors]
+        return cast("list[complex]", vectors)  # (the engine's own list, as it is)
+    return [complex(*v) for v in cast("Sequence[Vector]", vectors)]
 
 
 Inbox = Mapping[int, Mapping[str, Any]]  # teammate's player number -> its last broadcast
@@ -141,6 +142,17 @@ Inbox = Mapping[int, Mapping[str, Any]]  # teammate's player number -> its last 
 
 class Controller(Protocol):
     def step(self, percept: Percept, inbox: Inbox) -> Command: ...
+
+
+@runtime_checkable
+class Explaining(Protocol):
+    """What a controller may also have, for the decision trace: `tracing(True)` switches on
+    recording its decisions (the match calls it when its recorder wants notes), and `explain()`
+    says what it decided at its last step, which the recorder writes as it is (JSON)."""
+
+    def tracing(self, on: bool) -> None: ...
+
+    def explain(self) -> Any: ...
 
 
 class Team(Protocol):
@@ -151,6 +163,14 @@ class Team(Protocol):
     ) -> Sequence[Controller]:
         """One controller per player number, 0 (the goalie slot) first."""
         ...
+
+
+@runtime_checkable
+class Describing(Protocol):
+    """What a team may also have: `describe(rules)`, what a reader of its decision trace needs
+    (its roles, steps and branches), which the replay's header holds."""
+
+    def describe(self, rules: Rules) -> dict[str, Any]: ...
 
 
 @dataclass(frozen=True, slots=True)
