@@ -6,6 +6,7 @@ The `play` fixture is `teamplay.testing.play`."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -35,7 +36,7 @@ class ScenarioFailure(Exception):
 
 
 class ScenarioFile(pytest.File):
-    def collect(self):
+    def collect(self) -> Iterator[pytest.Item]:
         from teamplay.apps.scenarios import check_file
         from teamplay.dsl.diagnostics import render
 

@@ -26,9 +26,10 @@ from teamplay.apps.scenarios.model import Placement, Scenario
 from teamplay.apps.scenarios.run import Watcher, _fault_for, place
 from teamplay.dsl.ast import Span
 from teamplay.dsl.teams import resolve_team
-from teamplay.engine.match import Match, MatchResult
+from teamplay.engine.match import Match, MatchResult, Note
 from teamplay.engine.protocol import Event
 from teamplay.engine.rules import Fault, Rules
+from teamplay.engine.world import World
 
 __all__ = ["Played", "State", "play"]
 
@@ -183,7 +184,15 @@ class _Keeper(Watcher):
         super().__init__(scenario, Evaluator(scenario.roles, {}))
         self.kept: list[State] = []
 
-    def frame(self, world, step, time, score, events, notes) -> None:
+    def frame(
+        self,
+        world: World,
+        step: int,
+        time: float,
+        score: Sequence[int],
+        events: list[Event],
+        notes: list[Note | None],
+    ) -> None:
         super().frame(world, step, time, score, events, notes)
         assert self.state is not None
         self.kept.append(State(self.state, self.s.roles))

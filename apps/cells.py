@@ -7,10 +7,15 @@ robots of one team in each cell, numbered as the other team sees the field (the 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from teamplay.dsl.vocabulary import FUNCTIONS
+from teamplay.engine.match import MatchResult, Note
+from teamplay.engine.protocol import Event
 from teamplay.engine.rules import SIDES, Rules
+from teamplay.engine.world import World
 
 CELLS = 12
 
@@ -26,15 +31,23 @@ class CellCounter:
         self._robots = range(first, first + rules.team_size)
         self._half = (rules.half_length, rules.half_width)
 
-    def start(self, header, world) -> None:
+    def start(self, header: dict[str, Any], world: World) -> None:
         pass
 
-    def frame(self, world, step, time, score, events, notes) -> None:
+    def frame(
+        self,
+        world: World,
+        step: int,
+        time: float,
+        score: Sequence[int],
+        events: list[Event],
+        notes: list[Note | None],
+    ) -> None:
         cell, attack, (hl, hw), counts = self._cell, self._attack, self._half, self.counts
         for i in self._robots:
             counts[int(cell(complex(world.x[i], world.y[i]), attack, hl, hw))] += 1
 
-    def finish(self, result) -> None:
+    def finish(self, result: MatchResult) -> None:
         pass
 
     def abort(self) -> None:

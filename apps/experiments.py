@@ -55,7 +55,7 @@ __all__ = [
     "training_history",
 ]
 
-ExperimentProgress = Callable[[int, int], None]
+ExperimentProgress = Callable[[int, int], object]  # (what it returns is not used)
 
 
 # ---------------------------------------------------------------------- experiment files
@@ -311,7 +311,7 @@ def run(
     experiment: Experiment,
     options: Options,
     say: Callable[[str], None],
-    progress: Callable[[t.FixtureResult], None] | None = None,
+    progress: Callable[[t.FixtureResult], object] | None = None,
     training_progress: ExperimentProgress | None = None,
     evaluating: ExperimentProgress | None = None,
 ) -> Path:

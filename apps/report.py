@@ -186,7 +186,9 @@ def _curve(label: str, team: str, history: Sequence[TrainingMatch]) -> list[str]
     ]
 
 
-def _cells(label: str, count: int, shares: Sequence[float], paper: Sequence[Sequence[float]]):
+def _cells(
+    label: str, count: int, shares: Sequence[float], paper: Sequence[Sequence[float]]
+) -> list[str]:
     grid = [["", *COLUMNS]] + [
         [name, *(f"{v:.2f}" for v in values)] for name, values in zip(ROWS, cell_grid(list(shares)))
     ]

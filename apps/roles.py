@@ -12,8 +12,11 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from teamplay.engine.match import MatchResult, Note
+from teamplay.engine.protocol import Event
 from teamplay.engine.replay import Replay
 from teamplay.engine.rules import Rules
+from teamplay.engine.world import World
 
 SINGLE = ("closest", "lowest", "optimal", "match")
 SIDES = ("west", "east")
@@ -33,7 +36,7 @@ class Doubled:
         return (self.end - self.start + 1) * step
 
 
-def single_roles(team: dict) -> set[str]:
+def single_roles(team: dict[str, Any]) -> set[str]:
     """The roles of a team (its replay description) that only one robot should hold."""
     given: dict[str, set[bool]] = {}
     for step in team.get("steps", []):
@@ -49,7 +52,7 @@ def single_roles(team: dict) -> set[str]:
 class Agreement:
     """Finds the stretches frame by frame: `feed` each frame's records, then `close`."""
 
-    def __init__(self, teams: Sequence[dict | None], robots: Sequence[dict[str, Any]]):
+    def __init__(self, teams: Sequence[dict[str, Any] | None], robots: Sequence[dict[str, Any]]):
         self.robots = robots
         self.names = [None if team is None else team["roles"] for team in teams]
         self.single = [set() if team is None else single_roles(team) for team in teams]
@@ -57,7 +60,7 @@ class Agreement:
         self.found: list[Doubled] = []
         self.frames = 0
 
-    def feed(self, index: int, records: Iterable[dict | None]) -> None:
+    def feed(self, index: int, records: Iterable[dict[str, Any] | None]) -> None:
         """Frame `index`: each robot's decision record (None: none), in roster order."""
         self.frames = index + 1
         now: dict[tuple[str, str], list[int]] = {}
@@ -118,16 +121,24 @@ class _Watcher:
         self.agreement: Agreement | None = None
         self.index = 0
 
-    def start(self, header: dict[str, Any], world) -> None:
+    def start(self, header: dict[str, Any], world: World) -> None:
         self.agreement = Agreement(header.get("teams") or [None, None], header["robots"])
 
-    def frame(self, world, step, time, score, events, notes) -> None:
+    def frame(
+        self,
+        world: World,
+        step: int,
+        time: float,
+        score: Sequence[int],
+        events: list[Event],
+        notes: list[Note | None],
+    ) -> None:
         assert self.agreement is not None
         records = [None if n is None or n[0] is None else {"role": n[0][0]} for n in notes]
         self.agreement.feed(self.index, records)
         self.index += 1
 
-    def finish(self, result) -> None:
+    def finish(self, result: MatchResult) -> None:
         pass
 
 

@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from teamplay.dsl.pipeline import Overrides
+from teamplay.dsl.runtime.team import CompiledTeam
 from teamplay.dsl.teams import find_strategy, resolve_team, split_spec
 from teamplay.engine.match import Match, Recorder
 from teamplay.engine.rules import Fault, Rules
@@ -75,7 +76,7 @@ class FixtureResult:
 
 
 @lru_cache(maxsize=32)
-def compiled(spec: str, overrides: Overrides = ()):
+def compiled(spec: str, overrides: Overrides = ()) -> CompiledTeam:
     """A strategy file (`PATH` or `PATH=MODEL.npz`, some params set to other values) compiled
     once per process (forked workers inherit the parent's)."""
     return resolve_team(spec, overrides)
@@ -355,7 +356,7 @@ class Journal:
 def run(
     fixture_list: Sequence[Fixture],
     backend: Backend,
-    progress: Callable[[FixtureResult], None] | None = None,
+    progress: Callable[[FixtureResult], object] | None = None,
     journal: Journal | None = None,
 ) -> list[FixtureResult]:
     """Every fixture's result, in fixture order; with a `journal`, the matches it already holds

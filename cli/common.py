@@ -5,11 +5,14 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 EXIT_OK, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 INF = float("inf")
 WORKERS = os.cpu_count() or 1
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 
 class UsageError(Exception):
@@ -66,7 +69,7 @@ def say(text: str) -> None:
     print(text, file=sys.stderr)
 
 
-def progress_bar(**options: Any):
+def progress_bar(**options: Any) -> tqdm[NoReturn]:
     """A tqdm progress bar on stderr."""
     from tqdm import tqdm
 

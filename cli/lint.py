@@ -5,15 +5,20 @@ from __future__ import annotations
 
 import argparse
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from teamplay.util.errors import MatchFileError, Place, SourceError, TeamplayError
 
 from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, count
 
+if TYPE_CHECKING:
+    from teamplay.dsl.check import Checked
+    from teamplay.dsl.diagnostics import Diagnostic
 
-def register(commands) -> None:
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     lint = commands.add_parser(
         "lint", help="check strategy, scenario and match files and report every problem"
     )
@@ -52,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     if not files:
         raise TeamplayError(f"no strategy files (*.yaml) under {' '.join(args.paths)}")
     results = []
-    seen: set = set()
+    seen: set[Diagnostic] = set()
     unreadable = False
     for path in files:
         checked = _check(path, check_file)
@@ -97,12 +102,12 @@ def run(args: argparse.Namespace) -> int:
 class _Checked:
     """A checked file of either kind: its diagnostics and the sources to quote."""
 
-    def __init__(self, diagnostics, sources):
+    def __init__(self, diagnostics: list[Diagnostic], sources: Mapping[str, str]) -> None:
         self.diagnostics = diagnostics
         self.sources = sources
 
 
-def _check(path: Path, check_strategy) -> _Checked:
+def _check(path: Path, check_strategy: Callable[[Path], Checked]) -> _Checked:
     from teamplay.apps.scenarios import check_file as check_scenarios
     from teamplay.apps.scenarios import is_scenario_file
 

@@ -95,7 +95,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     try:
         with sigterm_raises():
-            code = COMMANDS[args.command].run(args)
+            code: int = COMMANDS[args.command].run(args)
             sys.stdout.flush()  # (a full disk under a redirected stdout shows here, not at exit)
         return code
     except TeamplayError as exc:

@@ -7,13 +7,18 @@ import json
 import time
 from contextlib import nullcontext
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from teamplay.util.files import cannot_write, check_output, no_temporaries_left
 
 from .common import EXIT_OK, add_set_option, count, overrides, progress_bar, seconds, seed
 
+if TYPE_CHECKING:
+    from teamplay.engine.match import Match, MatchResult
+    from teamplay.engine.rules import Rules
 
-def register(commands) -> None:
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     match = commands.add_parser("match", help="play one match and print the score")
     match.add_argument(
         "home",
@@ -35,7 +40,7 @@ def register(commands) -> None:
     match.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _play(match, args: argparse.Namespace, rules, title: str):
+def _play(match: Match, args: argparse.Namespace, rules: Rules, title: str) -> MatchResult:
     if args.quiet or args.json:
         return match.run()
     with progress_bar(total=rules.steps, unit="step", desc=title, leave=False) as bar:

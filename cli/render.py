@@ -6,6 +6,7 @@ import argparse
 import errno
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn
 
 from teamplay.util.files import (
     atomic_output,
@@ -17,8 +18,11 @@ from teamplay.util.files import (
 
 from .common import EXIT_OK, count, positive_int, progress_bar
 
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
-def register(commands) -> None:
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     render = commands.add_parser(
         "render",
         help="draw a replay as an animated GIF, PNG frames or an MP4 video",
@@ -72,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
         check_output(target, what)
     replay = read_replay(args.replay)
     options = dict(every=args.every, fps=args.fps, scale=args.scale, start=args.start, end=args.end)
-    bars: list = []
+    bars: list[tqdm[NoReturn]] = []
 
     def progress(done: int, total: int) -> None:
         if not bars:  # (made at the first frame: a range with none is an error, not a bar)

@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn
 
 from teamplay.util.files import check_output_folder
 from teamplay.util.stopping import exit_status, stop_word
 
 from .common import EXIT_OK, WORKERS, positive_int, progress_bar, say, seconds, seed
 
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
-def register(commands) -> None:
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     rep = commands.add_parser(
         "reproduce",
         help="run an experiment (the paper's by default): train, evaluate, write a report",
@@ -55,9 +59,9 @@ def run(args: argparse.Namespace) -> int:
         shipped_models=args.shipped_models,
     )
     out = check_output_folder(args.out, "the report")
-    bars: dict = {}
+    bars: dict[str, tqdm[NoReturn]] = {}
 
-    def bar(name: str, total: int, initial: int = 0):
+    def bar(name: str, total: int, initial: int = 0) -> tqdm[NoReturn]:
         if name not in bars:  # (begun where an interrupted run stopped: its rate is of new work)
             for other in bars.values():
                 other.close()

@@ -9,7 +9,7 @@ import json
 from .common import EXIT_OK
 
 
-def register(commands) -> None:
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     schema = commands.add_parser("schema", help="print the JSON Schema of strategy files")
     schema.add_argument(
         "--scenario", action="store_true", help="the schema of scenario files instead"

@@ -9,7 +9,7 @@ import textwrap
 from .common import EXIT_OK
 
 
-def register(commands) -> None:
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     commands.add_parser("teams", help="list the shipped teams and what each is")
 
 

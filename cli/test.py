@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from teamplay.util.errors import OutputError, TeamplayError
 from teamplay.util.files import check_output_folder
@@ -12,8 +13,11 @@ from teamplay.util.stopping import exit_status, stop_word
 
 from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, WORKERS, count, positive_int, say
 
+if TYPE_CHECKING:
+    from teamplay.apps.scenarios.runner import Outcome
 
-def register(commands) -> None:
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     test = commands.add_parser(
         "test",
         help="play scenario files (*.scenario.yaml) and check their expectations",
@@ -102,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_FINDINGS if failed else EXIT_OK
 
 
-def _as_dict(outcome) -> dict:
+def _as_dict(outcome: Outcome) -> dict[str, Any]:
     s = outcome.scenario
     return {
         "file": s.path,

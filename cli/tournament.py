@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import cannot_write, check_output_folder
@@ -24,8 +25,11 @@ from .common import (
     seconds,
 )
 
+if TYPE_CHECKING:
+    from teamplay.apps.tournament import Fixture, FixtureResult, Journal
 
-def register(commands) -> None:
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     tour = commands.add_parser("tournament", help="play every pairing; print standings")
     tour.add_argument("teams", nargs="+", metavar="TEAM", help="strategy files or shipped names")
     tour.add_argument("--seeds", type=positive_int, default=3, help="seeds 1..N per pairing")
@@ -105,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _journal(args: argparse.Namespace, fixture_list: list) -> Any:
+def _journal(args: argparse.Namespace, fixture_list: list[Fixture]) -> Journal | None:
     """The results folder as the tournament's checkpoint (None without --out)."""
     from teamplay.apps import tournament as t
 
@@ -125,7 +129,12 @@ def _journal(args: argparse.Namespace, fixture_list: list) -> Any:
     return journal
 
 
-def _play(args: argparse.Namespace, fixture_list: list, journal: Any, played: Any) -> list:
+def _play(
+    args: argparse.Namespace,
+    fixture_list: list[Fixture],
+    journal: Journal | None,
+    played: Callable[[FixtureResult], None],
+) -> list[FixtureResult]:
     from teamplay.apps import tournament as t
 
     backend = t.LocalPool(args.workers)
@@ -134,7 +143,7 @@ def _play(args: argparse.Namespace, fixture_list: list, journal: Any, played: An
         return t.run(fixture_list, backend, played, journal)
     with progress_bar(total=len(fixture_list), initial=done, unit="match", leave=False) as bar:
 
-        def progress(result):
+        def progress(result: FixtureResult) -> None:
             played(result)
             bar.set_postfix_str(
                 f"{result.home_team} {result.home_goals}:{result.away_goals} {result.away_team}"

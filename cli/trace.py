@@ -11,7 +11,7 @@ from teamplay.util.errors import TeamplayError
 from .common import EXIT_OK
 
 
-def register(commands) -> None:
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     trace = commands.add_parser(
         "trace",
         help="print a replay's decisions (roles, auctions, branches) as a table or JSON",

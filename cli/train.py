@@ -6,6 +6,7 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import check_output
@@ -24,8 +25,11 @@ from .common import (
 
 RECENT = 50  # the progress bar shows the points of the last this many matches
 
+if TYPE_CHECKING:
+    from teamplay.apps.training import TrainingMatch
 
-def register(commands) -> None:
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     train = commands.add_parser(
         "train",
         help="train a team's `learn` step against opponents; checkpointed, resumable",
@@ -94,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         bar = progress_bar(total=args.matches, initial=done, unit="match", desc=team.name)
 
-    def progress(played):
+    def progress(played: TrainingMatch) -> None:
         if bar is None:
             return
         recent = trainer.history[-RECENT:]

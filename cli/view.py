@@ -11,7 +11,7 @@ from teamplay.util.files import cannot_write, check_output
 from .common import EXIT_OK
 
 
-def register(commands) -> None:
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     view = commands.add_parser(
         "view",
         help="write a replay's match viewer: one HTML page, no network needed",

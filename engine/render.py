@@ -11,12 +11,18 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import atomic_output
 
 from .replay import Replay
+
+if TYPE_CHECKING:
+    from PIL.Image import Image as PilImage
+
+Record = dict[str, Any]  # a robot's decision record in a frame
 
 # the palette every frame is drawn in, by name
 COLOURS = {
@@ -36,7 +42,7 @@ INK = {name: index for index, name in enumerate(COLOURS)}
 BANNER_SECONDS = 1.5  # a goal's banner stays this long
 
 
-def _pillow():
+def _pillow() -> tuple[ModuleType, ModuleType, ModuleType, ModuleType]:
     try:
         from PIL import GifImagePlugin, Image, ImageDraw, ImageFont
     except ImportError:
@@ -82,8 +88,8 @@ class FieldPainter:
             (self.width / 2 + self.margin - y) * s + self.banner,
         )
 
-    def _background(self):
-        image = self.Image.new("P", self.size, INK["grass"])
+    def _background(self) -> PilImage:
+        image: PilImage = self.Image.new("P", self.size, INK["grass"])
         image.putpalette(_palette())
         draw = self.ImageDraw.Draw(image)
         hl, hw, hg = self.length / 2, self.width / 2, self.goal / 2
@@ -102,7 +108,12 @@ class FieldPainter:
         draw.rectangle([0, 0, self.size[0], self.banner], fill=INK["banner"])
         return image
 
-    def paint(self, frame: dict, decisions: list | None = None, goal: dict | None = None):
+    def paint(
+        self,
+        frame: dict[str, Any],
+        decisions: list[Record | None] | None = None,
+        goal: dict[str, Any] | None = None,
+    ) -> PilImage:
         """The frame; `decisions` (each robot's record) labels roles, `goal` shows a banner."""
         image = self._field.copy()
         draw = self.ImageDraw.Draw(image)
@@ -122,13 +133,13 @@ class FieldPainter:
         self._banner(draw, frame, goal)
         return image
 
-    def _role(self, side: str, record: dict | None) -> str:
+    def _role(self, side: str, record: Record | None) -> str:
         roles = self.roles.get(side) or []
         if not record or "role" not in record or not 0 <= record["role"] < len(roles):
             return ""
-        return roles[record["role"]]
+        return str(roles[record["role"]])
 
-    def _banner(self, draw, frame: dict, goal: dict | None) -> None:
+    def _banner(self, draw: Any, frame: dict[str, Any], goal: dict[str, Any] | None) -> None:
         west, east = frame.get("score", [0, 0])
         t = frame.get("t", 0.0)
         text = (
@@ -150,7 +161,7 @@ class FieldPainter:
             )
 
 
-def goal_label(goal: dict, names: dict[str, str]) -> str:
+def goal_label(goal: dict[str, Any], names: dict[str, str]) -> str:
     """ "GOAL Team (#3)", or for an own goal "OWN GOAL (Other #2) for Team"."""
     scorer, by = names[goal["side"]], goal.get("by")
     if goal.get("own_goal"):
@@ -159,7 +170,7 @@ def goal_label(goal: dict, names: dict[str, str]) -> str:
     return f"GOAL {scorer}" + ("" if by is None else f" (#{by})")
 
 
-def _font(ImageFont, size: int):
+def _font(ImageFont: ModuleType, size: int) -> Any:
     """Pillow's own font at `size` pixels (its bitmap font where FreeType is missing)."""
     try:
         return ImageFont.load_default(size=size)
@@ -169,7 +180,7 @@ def _font(ImageFont, size: int):
 
 def chosen_frames(
     replay: Replay, every: int = 10, start: float = 0.0, end: float | None = None
-) -> Iterator[tuple[int, dict, list | None, dict | None]]:
+) -> Iterator[tuple[int, dict[str, Any], list[Record | None] | None, dict[str, Any] | None]]:
     """(index, frame, decisions, goal on show) for every `every`-th frame between start and
     end."""
     goal = None

@@ -259,11 +259,11 @@ class Replay:
 
     @property
     def robots(self) -> list[dict[str, Any]]:
-        return self.header["robots"]
+        return cast("list[dict[str, Any]]", self.header["robots"])
 
     @property
     def rules(self) -> dict[str, Any]:
-        return self.header["rules"]
+        return cast("dict[str, Any]", self.header["rules"])
 
     @property
     def traced(self) -> bool:
@@ -307,7 +307,11 @@ def read_replay(path: str | Path) -> Replay:
     path = Path(path)
     name = str(path)
     records: list[Any] = []
-    shape: tuple = (0, 0, ())  # robots a frame has, frames at most, roles and branches a robot has
+    shape: tuple[Any, ...] = (
+        0,
+        0,
+        (),
+    )  # robots a frame has, frames at most, roles and branches a robot has
     try:
         for number, line in enumerate(_lines(path), start=1):
             try:
@@ -338,7 +342,7 @@ def read_replay(path: str | Path) -> Replay:
     return Replay(header=header, frames=frames, result=result)
 
 
-def _check_frame(record: Any, number: int, shape: tuple, name: str) -> None:
+def _check_frame(record: Any, number: int, shape: tuple[Any, ...], name: str) -> None:
     """A frame as it is read, against the header (so that a hostile file stops at the first
     record that is not what the writer writes, and at most the rules' steps are read)."""
     if isinstance(record, dict) and "result" in record and len(record) == 1:
@@ -353,7 +357,7 @@ def _check_frame(record: Any, number: int, shape: tuple, name: str) -> None:
         raise ReplayError(f"a frame {problem}", Place(name, number, 1))
 
 
-def _header(header: Any, place: Place) -> tuple:
+def _header(header: Any, place: Place) -> tuple[Any, ...]:
     """(robots a frame has, frames the match makes at most, (roles, branches) of each robot's
     team) of a valid header."""
     if not isinstance(header, dict) or header.get("format") != FORMAT:
@@ -452,7 +456,7 @@ def _frame_problem(frame: Any, robots: int) -> str | None:
     return None
 
 
-def _trace_problem(trace: Any, limits: tuple) -> str | None:
+def _trace_problem(trace: Any, limits: tuple[Any, ...]) -> str | None:
     """What is wrong with a frame's decision records, or None: a mapping of robot numbers to
     records whose role and branch are whole numbers (-1: no branch) and whose lists are lists."""
     if not isinstance(trace, dict):

@@ -170,7 +170,9 @@ FAULT_AT = Range(0.0, RANGES["duration"].high, "s")  # when a fault strikes
 
 
 def validate_rules(
-    rules: Rules, where: dict[str, Place] | None = None, problems: list | None = None
+    rules: Rules,
+    where: dict[str, Place] | None = None,
+    problems: list[MatchFileError] | None = None,
 ) -> None:
     """Refuse rule values that cannot make a match (each number in its range, `RANGES`); `where`
     gives the place of each value. With `problems`, every one is added to it instead of raising
@@ -292,7 +294,7 @@ def _point(name: str, value: Any, place: Place) -> tuple[float, float]:
     raise MatchFileError(f"rule `{name}` takes [x, y] points, got {value!r}", place)
 
 
-def _faults(value: Any, place: Place, problems: list) -> list[tuple[Fault, Place]]:
+def _faults(value: Any, place: Place, problems: list[MatchFileError]) -> list[tuple[Fault, Place]]:
     """The faults, each one that has a problem added to `problems` instead."""
     if not isinstance(value, YamlList):
         raise MatchFileError("`faults` takes a list of {team, player, at, kind}", place)

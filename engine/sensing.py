@@ -49,7 +49,7 @@ class Senses:
             for i in range(self.count)
         ]
 
-    def noise(self):
+    def noise(self) -> np.ndarray:
         """This step's noise: one complex number per (robot, other robot or ball)."""
         if not self.sigma > 0.0:
             return self._zero
@@ -58,7 +58,7 @@ class Senses:
             drawn = self.rng.normal(0.0, self.sigma, shape)
             self._block = drawn[..., 0] + 1j * drawn[..., 1]
             self._at = 0
-        noise = self._block[self._at]
+        noise: np.ndarray = self._block[self._at]
         self._at += 1
         return noise
 

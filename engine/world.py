@@ -46,7 +46,7 @@ class _Bodies:
             self.raw_set_velocity = _fallback_set_velocity
             self.raw_set_position = _fallback_set_position
 
-    def handle(self, body: pymunk.Body):
+    def handle(self, body: pymunk.Body) -> object:
         return body._body if self.lib is not None else body
 
     def set_velocity(self, body: pymunk.Body, vx: float, vy: float) -> None:
@@ -333,7 +333,9 @@ class World:
         bx, by, vx, vy = self._keep_ball_inside(bx, by, vx, vy)
         self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = bx, by, vx, vy
 
-    def _push(self, bx: float, by: float, vx: float, vy: float):
+    def _push(
+        self, bx: float, by: float, vx: float, vy: float
+    ) -> tuple[float, float, float, float]:
         """SoccerBots' push: each robot driving this step (west 0..n, then east; a later push
         wins) whose spot overlaps the ball puts it at contact distance along the line from that
         spot, with the robot's speed along that line: a ball it carries moves with it. The spot
@@ -377,7 +379,9 @@ class World:
             self.ball.velocity = (vx, vy)
         return bx, by, vx, vy
 
-    def _keep_ball_inside(self, bx: float, by: float, vx: float, vy: float):
+    def _keep_ball_inside(
+        self, bx: float, by: float, vx: float, vy: float
+    ) -> tuple[float, float, float, float]:
         """A ball squeezed between a robot and a wall can be forced through it: put it back."""
         r = self.rules
         limit_y = r.half_width - r.ball_radius

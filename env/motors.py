@@ -28,10 +28,12 @@ losses).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
-from teamplay.engine.protocol import Command, Percept
+from teamplay.engine.protocol import Command, Inbox, Percept
+from teamplay.engine.rules import Rules
 
 
 def size(team_size: int, message_size: int) -> int:
@@ -39,7 +41,7 @@ def size(team_size: int, message_size: int) -> int:
     return 10 + 2 * (team_size - 1) + 2 * team_size + 4 + message_size * (team_size - 1)
 
 
-def bounds(rules, team_size: int, message_size: int) -> tuple[np.ndarray, np.ndarray]:
+def bounds(rules: Rules, team_size: int, message_size: int) -> tuple[np.ndarray, np.ndarray]:
     n = size(team_size, message_size)
     reach = math.hypot(rules.field_length, rules.field_width)
     low, high = np.full(n, -reach), np.full(n, reach)
@@ -51,7 +53,9 @@ def bounds(rules, team_size: int, message_size: int) -> tuple[np.ndarray, np.nda
     return low, high
 
 
-def observe(p: Percept, inbox: dict, rules, message_size: int, duration: float) -> np.ndarray:
+def observe(
+    p: Percept, inbox: Inbox, rules: Rules, message_size: int, duration: float
+) -> np.ndarray:
     """A robot's observation (the layout above), from its percept and inbox (one array built
     from a list of floats: five robots call it at every step)."""
     n = rules.team_size
@@ -83,7 +87,7 @@ def observe(p: Percept, inbox: dict, rules, message_size: int, duration: float) 
     return np.array(values)
 
 
-def command(action, side: str, message_size: int) -> Command:
+def command(action: np.ndarray | Sequence[float], side: str, message_size: int) -> Command:
     a = action.tolist() if isinstance(action, np.ndarray) else [float(x) for x in action]
     heading = a[0] + (0.0 if side == "west" else math.pi)
     heading = math.remainder(heading, 2 * math.pi)

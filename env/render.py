@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import os
 from types import SimpleNamespace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from teamplay.engine.match import Match
+    from teamplay.engine.render import FieldPainter
+    from teamplay.engine.rules import Rules
 
 _window: Any = None
 
 
-def painter(match) -> Any:
+def painter(match: Match) -> FieldPainter:
     """A field painter for this match (the replay's drawing, on the live match)."""
     from teamplay.engine.render import FieldPainter
 
@@ -23,13 +28,13 @@ def painter(match) -> Any:
     return FieldPainter(replay, scale=150)  # type: ignore[arg-type]
 
 
-def vars_of(rules) -> dict[str, Any]:
+def vars_of(rules: Rules) -> dict[str, Any]:
     from dataclasses import asdict
 
     return asdict(rules)
 
 
-def frame(match, field_painter) -> np.ndarray:
+def frame(match: Match, field_painter: FieldPainter) -> np.ndarray:
     """The match now, as an RGB image (height, width, 3) of bytes."""
     world = match.world
     data = {

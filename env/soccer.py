@@ -12,7 +12,7 @@ acting with a heading, a speed, a kick and optionally a message (`motors.py` has
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from gymnasium import spaces
@@ -25,6 +25,18 @@ from teamplay.engine.rules import SIDES, Fault, Rules
 from teamplay.util.errors import TeamplayError
 
 from . import motors
+
+if TYPE_CHECKING:
+    from teamplay.engine.render import FieldPainter
+
+# observations, rewards, terminations, truncations and infos, by agent
+StepResult = tuple[
+    dict[str, np.ndarray],
+    dict[str, float],
+    dict[str, bool],
+    dict[str, bool],
+    dict[str, dict[str, Any]],
+]
 
 CONTROLS = ("roles", "motors")
 SHAPING = ("ball_progress", "ball_distance", "kick")  # motors: shaping terms by name
@@ -45,11 +57,11 @@ class Steered:
         self.active = False
         self.reward = 0.0  # goal rewards since the last decision
 
-    def start(self, state) -> int:
+    def start(self, state: Sequence[float]) -> int:
         self.active = True
         return self.action
 
-    def step(self, reward: float, state) -> int | None:
+    def step(self, reward: float, state: Sequence[float] | None) -> int | None:
         if state is None:  # a goal ends the learner's episode: its reward, no decision
             self.active = False
             self.reward += reward
@@ -57,7 +69,7 @@ class Steered:
         return self.action
 
 
-class SoccerEnv(ParallelEnv):
+class SoccerEnv(ParallelEnv):  # type: ignore[misc]  # (PettingZoo ships no types)
     """A teamplay match as a PettingZoo parallel environment (see `teamplay.env.soccer_v0`)."""
 
     metadata: dict[str, Any] = {
@@ -93,7 +105,15 @@ class SoccerEnv(ParallelEnv):
         self.match: Match | None = None
 
     def _options(
-        self, control, side, rules, faults, max_cycles, message_size, shaping, render_mode
+        self,
+        control: str,
+        side: str,
+        rules: Rules | Mapping[str, Any] | None,
+        faults: Sequence[Fault],
+        max_cycles: int | None,
+        message_size: int,
+        shaping: Mapping[str, float] | None,
+        render_mode: str | None,
     ) -> None:
         """Check and keep the options that are not teams (OptionError names a bad one)."""
         self.control = _choice("control", control, CONTROLS)
@@ -136,7 +156,7 @@ class SoccerEnv(ParallelEnv):
             low = np.array([f.low for f in features], dtype=np.float64)
             high = np.array([f.high for f in features], dtype=np.float64)
             self._observation = spaces.Box(low, high, dtype=np.float64)
-            self._action: spaces.Space = spaces.Discrete(len(step.actions))
+            self._action: spaces.Space[Any] = spaces.Discrete(len(step.actions))
         else:
             self.possible_agents = [f"{self.side}_{p}" for p in range(n)]
             low, high = motors.bounds(self.rules, n, self.message_size)
@@ -154,7 +174,7 @@ class SoccerEnv(ParallelEnv):
             a: spaces.Box(self._observation.low, self._observation.high, dtype=np.float64)
             for a in self.possible_agents
         }
-        self._action_spaces: dict[str, spaces.Space] = {
+        self._action_spaces: dict[str, spaces.Space[Any]] = {
             a: (
                 spaces.Discrete(self._action.n)
                 if isinstance(self._action, spaces.Discrete)
@@ -165,15 +185,17 @@ class SoccerEnv(ParallelEnv):
 
     # -------------------------------------------------------------- spaces
 
-    def observation_space(self, agent: str) -> spaces.Space:
+    def observation_space(self, agent: str) -> spaces.Space[Any]:
         return self._observation_spaces[agent]
 
-    def action_space(self, agent: str) -> spaces.Space:
+    def action_space(self, agent: str) -> spaces.Space[Any]:
         return self._action_spaces[agent]
 
     # -------------------------------------------------------------- the episode
 
-    def reset(self, seed: int | None = None, options: dict | None = None):
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
         if seed is not None:
             for i, agent in enumerate(self.possible_agents):
                 self.action_space(agent).seed(seed + i)
@@ -217,7 +239,7 @@ class SoccerEnv(ParallelEnv):
             self.render()
         return {a: self._obs[a].copy() for a in self.agents}, infos
 
-    def step(self, actions: Mapping[str, Any]):
+    def step(self, actions: Mapping[str, Any]) -> StepResult:
         if self.match is None or not self.agents:
             raise OptionError("step() before reset(), or after the episode ended: call reset()")
         self._check(actions)
@@ -251,7 +273,7 @@ class SoccerEnv(ParallelEnv):
             self.render()
         return observations, rewards, terminations, truncations, infos
 
-    def render(self):
+    def render(self) -> np.ndarray | None:
         if self.render_mode is None or self.match is None:
             return None
         from .render import frame, show
@@ -354,7 +376,7 @@ class SoccerEnv(ParallelEnv):
             steered.reward = 0.0
             self._deciding[agent] = False
 
-    def greedy(self, agent: str, observation) -> int:
+    def greedy(self, agent: str, observation: np.ndarray) -> int:
         """The action the team's trained model would choose (its own tie-breaking): what a
         `teamplay match` of the team plays."""
         steered = self._steered[agent]
@@ -418,10 +440,11 @@ class SoccerEnv(ParallelEnv):
             info["starts"] = self._starts[agent]
         return info
 
-    def _painter(self):
+    def _painter(self) -> FieldPainter:
         if getattr(self, "_field_painter", None) is None:
             from .render import painter
 
+            assert self.match is not None
             self._field_painter = painter(self.match)
         return self._field_painter
 
@@ -429,7 +452,7 @@ class SoccerEnv(ParallelEnv):
 def _choice(option: str, value: Any, allowed: Sequence[str]) -> str:
     if value not in allowed:
         raise OptionError(f"{option}: one of {', '.join(allowed)}, not {value!r}")
-    return value
+    return str(value)
 
 
 def _rules(rules: Rules | Mapping[str, Any] | None) -> Rules:

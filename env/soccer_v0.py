@@ -14,6 +14,9 @@
 
 from __future__ import annotations
 
+from typing import Any
+
+from pettingzoo import AECEnv
 from pettingzoo.utils import conversions, wrappers
 
 from .soccer import SoccerEnv
@@ -21,17 +24,17 @@ from .soccer import SoccerEnv
 metadata = SoccerEnv.metadata
 
 
-def parallel_env(**options) -> SoccerEnv:
+def parallel_env(**options: Any) -> SoccerEnv:
     """The parallel environment (see `SoccerEnv` for the options)."""
     return SoccerEnv(**options)
 
 
-def raw_env(**options):
+def raw_env(**options: Any) -> AECEnv:
     """The AEC environment, unwrapped."""
     return conversions.parallel_to_aec(SoccerEnv(**options))
 
 
-def env(**options):
+def env(**options: Any) -> AECEnv:
     """The AEC environment with PettingZoo's order and output checks."""
     aec = raw_env(**options)
     return wrappers.OrderEnforcingWrapper(wrappers.AssertOutOfBoundsWrapper(aec))

@@ -38,6 +38,8 @@ _NO_TRACE = np.zeros(0)
 
 MAX_TILINGS = 256
 MAX_TABLE_SIZE = 1 << 24  # weights of 128 MB, the largest table a model file may hold
+# what has been learned, to restore: (weights, tile coordinates -> index, overflowed)
+Snapshot = tuple[np.ndarray, dict[tuple[int, ...], int], bool]
 
 
 @dataclass(frozen=True)
@@ -54,7 +56,7 @@ class Settings:
     table_size: int = 1 << 16
     coding: str = "joint"  # CMAC: "joint" tiles the whole state, "separate" each value alone
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, low, high in (("alpha", 0, 1), ("gamma", 0, 1), ("lam", 0, 1), ("epsilon", 0, 1)):
             value = getattr(self, name)
             if not low <= value <= high:
@@ -106,7 +108,9 @@ class QLambda:
         else:
             self.coder = Tabular(self.table)
         self.weights = np.zeros(settings.table_size)
-        self._stacks: dict[tuple, np.ndarray] = {}  # state -> its tiles, a row per action
+        self._stacks: dict[
+            tuple[float, ...], np.ndarray
+        ] = {}  # state -> its tiles, a row per action
         self._marks = np.zeros(settings.table_size, dtype=bool)  # scratch for Agent._replace
         self.default = Agent(self, np.random.default_rng(seed))
         self.extra: dict[str, Any] = {}  # saved with the model: how it was trained
@@ -126,7 +130,8 @@ class QLambda:
             if len(self._stacks) >= 16:
                 self._stacks.clear()
             self._stacks[key] = stack
-        return self.weights.take(stack).sum(axis=1).tolist()
+        values: list[float] = self.weights.take(stack).sum(axis=1).tolist()
+        return values
 
     def agent(self, rng: np.random.Generator, learning: bool = True) -> Agent:
         """A decision maker with its own traces; `learning=False` plays greedily and learns
@@ -177,11 +182,11 @@ class QLambda:
             "extra": self.extra,
         }
 
-    def snapshot(self) -> tuple:
+    def snapshot(self) -> Snapshot:
         """A copy of what has been learned, to `restore` later (a cancelled match is undone)."""
         return (self.weights.copy(), dict(self.table.indices), self.table.overflowed)
 
-    def restore(self, snapshot: tuple) -> None:
+    def restore(self, snapshot: Snapshot) -> None:
         weights, indices, overflowed = snapshot
         self.weights[:] = weights
         self.table.indices = dict(indices)
@@ -286,7 +291,9 @@ class Agent:
             )
         return ties[0] if len(ties) == 1 else int(ties[self.rng.integers(len(ties))])
 
-    def _choose(self, state, values: Sequence[float] | None = None) -> tuple[int, bool]:
+    def _choose(
+        self, state: Sequence[float], values: Sequence[float] | None = None
+    ) -> tuple[int, bool]:
         greedy = self.greedy(state, values)
         epsilon = self.learner.settings.epsilon if self.learning else 0.0
         if epsilon and self.rng.random() < epsilon:

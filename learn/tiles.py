@@ -27,7 +27,7 @@ class Feature:
     high: float
     tiles: int = 8
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         finite = math.isfinite(self.low) and math.isfinite(self.high)
         if not (finite and self.high > self.low) or not 1 <= self.tiles <= 1000:
             raise ValueError(
@@ -94,8 +94,8 @@ class TileCoder:
         self._top = [f.tiles for f in self.features]
         count = len(self.features)
         self._offsets = [[t * (2 * k + 1) / tilings for k in range(count)] for t in range(tilings)]
-        self._memo: dict[tuple, np.ndarray] = {}  # (action, *state) -> indices
-        self._coords: dict[tuple, Any] = {}  # state -> its tiles (see _coordinates)
+        self._memo: dict[tuple[float, ...], np.ndarray] = {}  # (action, *state) -> indices
+        self._coords: dict[tuple[float, ...], Any] = {}  # state -> its tiles (see _coordinates)
         # separate coding: the feature and the tiling of each of a state's tiles, in order
         self._tile_feature = [k for k in range(count) for _ in range(tilings)]
         self._tile_tiling = list(range(tilings)) * count
@@ -160,7 +160,7 @@ class TileCoder:
         self._memo.clear()
         self._found.clear()
 
-    def _coordinates(self, state: Sequence[float]):
+    def _coordinates(self, state: Sequence[float]) -> Any:
         """A state's tiles: separate, an integer array of each feature's tile in each tiling
         (what `(value - low)·scale + t/tilings` rounds down to, the value clamped to its range,
         nan as the low end); joint, each tiling's tuple of tiles."""

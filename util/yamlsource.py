@@ -40,7 +40,7 @@ class _Loader(yaml.SafeLoader):
 _Loader.add_implicit_resolver("tag:yaml.org,2002:float", EXPONENT_FLOAT, list("-+0123456789."))
 
 
-class YamlMap(dict):
+class YamlMap(dict[Any, Any]):
     """A YAML mapping that remembers where it, each key and each value stand in the file.
 
     `text_origins[key]` is (place of the first character of a string value's text, exact): exact
@@ -59,7 +59,7 @@ class YamlMap(dict):
         return self.value_places.get(key, self.place)
 
 
-class YamlList(list):
+class YamlList(list[Any]):
     """A YAML sequence that remembers where it and each item stand in the file."""
 
     place: Place

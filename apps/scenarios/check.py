@@ -10,6 +10,8 @@ from pathlib import Path
 
 from teamplay.dsl.ast import Span
 from teamplay.dsl.diagnostics import ERROR, Diagnostic, diagnostic
+from teamplay.dsl.pipeline import Overrides
+from teamplay.dsl.runtime.team import CompiledTeam
 from teamplay.dsl.vocabulary import BOOLEAN
 from teamplay.engine.rules import SIDES
 from teamplay.util.errors import TeamplayError
@@ -18,6 +20,9 @@ from teamplay.util.names import did_you_mean
 from .formulas import ScenarioChecker
 from .load import read_scenarios
 from .model import Scenario
+
+# (spec, overrides) -> its compiled team, or why it is not one
+Teams = dict[tuple[str, Overrides], CompiledTeam | TeamplayError]
 
 SUFFIX = ".scenario.yaml"
 
@@ -42,7 +47,7 @@ def check_file(path: str | Path) -> CheckedScenarios:
     """Read and check a scenario file; every diagnostic, sorted by place."""
     scenarios, diagnostics, text = read_scenarios(path)
     out = []
-    teams: dict = {}  # (spec, overrides) -> its compiled team, or why it is not one
+    teams: Teams = {}  # (spec, overrides) -> its compiled team, or why it is not one
     for scenario in scenarios:
         scenario, found = _check(scenario, teams)
         diagnostics += found
@@ -51,7 +56,7 @@ def check_file(path: str | Path) -> CheckedScenarios:
     return CheckedScenarios(str(path), out, diagnostics, {str(path): text})
 
 
-def _check(scenario: Scenario, teams: dict) -> tuple[Scenario, list[Diagnostic]]:
+def _check(scenario: Scenario, teams: Teams) -> tuple[Scenario, list[Diagnostic]]:
     """One scenario's diagnostics; `teams` holds the teams compiled for the file's earlier
     scenarios, which often name the same ones."""
     from teamplay.dsl.teams import resolve_team

@@ -27,8 +27,9 @@ from teamplay.dsl.vocabulary import FUNCTIONS, NUMBER, ROLE, VALUES, VECTOR
 from teamplay.engine.rules import Rules
 from teamplay.util.names import did_you_mean
 
-from . import vocabulary as scenario
 from .vocabulary import FIELD, FieldState
+from .vocabulary import FUNCTIONS as SCENARIO_FUNCTIONS
+from .vocabulary import VALUES as SCENARIO_VALUES
 
 __all__ = ["Evaluator", "FieldState", "ScenarioChecker"]
 
@@ -60,25 +61,25 @@ class ScenarioChecker(ExpressionChecker):
 
     def _name(self, node: ast.Name, env: Env) -> Typed:
         name = node.name
-        if name in scenario.VALUES:
-            known = scenario.VALUES[name]
+        if name in SCENARIO_VALUES:
+            known = SCENARIO_VALUES[name]
             return known.type, known.unit
         if name in self.s.roles:
             return ROLE, None
         value = VALUES.get(name)
         if value is not None and (name in _KEPT or value.source.kind == "rule"):
             return value.type, value.unit
-        if name in scenario.FUNCTIONS or _pure(name):
+        if name in SCENARIO_FUNCTIONS or _pure(name):
             self.report("TP101", f"`{name}` is a function: call it, as in {name}(...)", node.span)
             return ANY, None
-        hint = did_you_mean(name, [*scenario.VALUES, *self.s.roles, *_KEPT])
+        hint = did_you_mean(name, [*SCENARIO_VALUES, *self.s.roles, *_KEPT])
         if value is not None and hint is None:
             hint = "scenario formulas see the whole field: ball, robot(n), role(n), time, ..."
         self.report("TP101", f"unknown name `{name}` in a scenario's formula", node.span, hint)
         return ANY, None
 
     def _call(self, node: ast.Call, env: Env) -> Typed:
-        if node.function in scenario.FUNCTIONS:
+        if node.function in SCENARIO_FUNCTIONS:
             return self._scenario_call(node, env)
         if _pure(node.function):
             return super()._call(node, env)
@@ -91,13 +92,13 @@ class ScenarioChecker(ExpressionChecker):
                 self.expr(arg, env)
             message = f"unknown function `{node.function}` in a scenario's formula"
             hint = did_you_mean(
-                node.function, [*scenario.FUNCTIONS, *(f for f in FUNCTIONS if _pure(f))]
+                node.function, [*SCENARIO_FUNCTIONS, *(f for f in FUNCTIONS if _pure(f))]
             )
         self.report("TP102", message, node.function_span, hint)
         return ANY, None
 
     def _scenario_call(self, node: ast.Call, env: Env) -> Typed:
-        fn = scenario.FUNCTIONS[node.function]
+        fn = SCENARIO_FUNCTIONS[node.function]
         params = [p.type for p in fn.params]
         if node.keywords or len(node.args) != len(params):
             self.report(
@@ -140,7 +141,7 @@ class _Compiler(ExpressionCompiler):
         return out
 
     def _name(self, node: ast.Name) -> py.expr:
-        if node.name in scenario.VALUES:
+        if node.name in SCENARIO_VALUES:
             return self.value(node.name)
         if node.name in self.s.roles:  # (the checker's order: a role's name before a built-in)
             return py.Constant(value=self.roles.index(node.name))
@@ -150,7 +151,7 @@ class _Compiler(ExpressionCompiler):
         state = py.Name(id="p", ctx=py.Load())
         if name == FIELD:  # what a scenario function needs
             return state
-        known = scenario.VALUES.get(name)
+        known = SCENARIO_VALUES.get(name)
         if known is not None and known.source.kind == "count":
             counts = py.Attribute(value=state, attr="counts", ctx=py.Load())
             return py.Subscript(value=counts, slice=py.Constant(value=name), ctx=py.Load())
@@ -161,7 +162,7 @@ class _Compiler(ExpressionCompiler):
         return super().value(name)
 
     def _call(self, node: ast.Call) -> py.expr:
-        fn = scenario.FUNCTIONS.get(node.function)
+        fn = SCENARIO_FUNCTIONS.get(node.function)
         if fn is None:
             return super()._call(node)
         return self.lower(fn, dict(zip((p.name for p in fn.params), node.args)))
@@ -183,7 +184,7 @@ class Evaluator:
         self._compiled: dict[tuple[int, bool], tuple[ast.Node, Compiled]] = {}
         self._names: dict[str, Any] = {
             **namespace(),
-            **{f"F_{name}": fn.impl for name, fn in scenario.FUNCTIONS.items()},
+            **{f"F_{name}": fn.impl for name, fn in SCENARIO_FUNCTIONS.items()},
             "_note": self._note,
         }
 

@@ -12,7 +12,7 @@ from typing import Any
 from teamplay.dsl.ast import Span
 from teamplay.dsl.diagnostics import Diagnostic
 from teamplay.dsl.load.reader import Reader, is_number, is_whole
-from teamplay.engine.rules import Rules, match_setup
+from teamplay.engine.rules import Fault, Rules, match_setup
 from teamplay.util.errors import MatchFileError, Place, SourceError
 from teamplay.util.names import closest_name
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text
@@ -198,7 +198,7 @@ class ScenarioReader(Reader):
             return ()
         return tuple((k, float(v)) for k, v in value.items())
 
-    def rules(self, item: YamlMap) -> tuple[Rules, tuple]:
+    def rules(self, item: YamlMap) -> tuple[Rules, tuple[Fault, ...]]:
         data = YamlMap()
         data.place, data.key_places, data.value_places, data.text_origins = item.place, {}, {}, {}
         given = item.get("rules")

@@ -5,13 +5,16 @@ page) for the author to look at. A seed's outcome depends on the seed alone."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from teamplay.dsl.teams import resolve_team
-from teamplay.engine.match import Match
-from teamplay.engine.rules import SIDES
+from teamplay.dsl.vocabulary import Value
+from teamplay.engine.match import Match, MatchResult, Note, Recorder
+from teamplay.engine.protocol import Event
+from teamplay.engine.rules import SIDES, Fault
 from teamplay.engine.world import World
 
 from .formulas import Evaluator, FieldState
@@ -102,10 +105,18 @@ class Watcher:
         self.state: FieldState | None = None
         self.stopped = [False] * n
 
-    def start(self, header, world: World) -> None:
+    def start(self, header: dict[str, Any], world: World) -> None:
         self.last = (list(world.x), list(world.y))
 
-    def frame(self, world: World, step, time, score, events, notes) -> None:
+    def frame(
+        self,
+        world: World,
+        step: int,
+        time: float,
+        score: Sequence[int],
+        events: list[Event],
+        notes: list[Note | None],
+    ) -> None:
         self._count(events, score)
         state = self._state(world, (step + 1) * world.rules.step, notes)
         self.state = state
@@ -113,7 +124,7 @@ class Watcher:
             if not verdict.decided:
                 self._judge(verdict, state)
 
-    def finish(self, result) -> None:
+    def finish(self, result: MatchResult) -> None:
         state = self.state
         for verdict in self.verdicts:
             e = verdict.expectation
@@ -132,7 +143,7 @@ class Watcher:
         """Every expectation decided already: the rest of the match cannot change them."""
         return all(v.decided for v in self.verdicts)
 
-    def _count(self, events, score) -> None:
+    def _count(self, events: list[Event], score: Sequence[int]) -> None:
         side = self.s.side
         for e in events:
             if e.kind in ("kick", "pass"):
@@ -146,7 +157,7 @@ class Watcher:
         self.counts["goals_for"] = float(score[mine])
         self.counts["goals_against"] = float(score[1 - mine])
 
-    def _state(self, world: World, t: float, notes) -> FieldState:
+    def _state(self, world: World, t: float, notes: list[Note | None]) -> FieldState:
         side, n = self.s.side, self.s.rules.team_size
         turn = 0.0 if side == "west" else math.pi
 
@@ -226,23 +237,31 @@ class Watcher:
 class Tee:
     """Two recorders as one (the watcher and a replay writer)."""
 
-    def __init__(self, *recorders):
+    def __init__(self, *recorders: Recorder):
         self.recorders = recorders
         self.wants_notes = any(getattr(r, "wants_notes", False) for r in recorders)
 
-    def start(self, header, world):
+    def start(self, header: dict[str, Any], world: World) -> None:
         for r in self.recorders:
             r.start(header, world)
 
-    def frame(self, *args):
+    def frame(
+        self,
+        world: World,
+        step: int,
+        time: float,
+        score: Sequence[int],
+        events: list[Event],
+        notes: list[Note | None],
+    ) -> None:
         for r in self.recorders:
-            r.frame(*args)
+            r.frame(world, step, time, score, events, notes)
 
-    def finish(self, result):
+    def finish(self, result: MatchResult) -> None:
         for r in self.recorders:
             r.finish(result)
 
-    def abort(self):
+    def abort(self) -> None:
         for r in self.recorders:
             abort = getattr(r, "abort", None)
             if abort is not None:
@@ -286,7 +305,7 @@ def play_seed(scenario: Scenario, seed: int, replay: Path | None = None) -> Seed
     return SeedOutcome(seed, watcher.verdicts, (goals[mine], goals[1 - mine]))
 
 
-def _fault_for(fault, side: str):
+def _fault_for(fault: Fault, side: str) -> Fault:
     """A scenario's fault names `home` (the team under test) and `away` (its opponent); the
     match names its west team home."""
     from dataclasses import replace
@@ -296,7 +315,7 @@ def _fault_for(fault, side: str):
     return replace(fault, team="away" if fault.team == "home" else "home")
 
 
-def _rule_values():
+def _rule_values() -> dict[str, Value]:
     from teamplay.dsl.vocabulary import VALUES
 
     return {n: v for n, v in VALUES.items() if v.source.kind == "rule"}
