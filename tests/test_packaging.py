@@ -30,7 +30,7 @@ def test_every_data_file_a_package_reads_is_declared():
     data = SETUP["package-data"]
     for name, folder in _folders().items():
         for path in folder.iterdir():
-            if path.is_dir() or path.suffix in {".py", ".c", ".so", ".pyc"}:
+            if path.is_dir() or path.suffix in {".py", ".c", ".h", ".so", ".pyc"}:
                 continue
             patterns = data.get(name, [])
             assert any(path.match(p) for p in patterns), f"{path} is not in {name}'s package-data"
