@@ -30,6 +30,32 @@ def pytest_collect_file(file_path: Path, parent: Any) -> Any:
     return None
 
 
+def pytest_collection_modifyitems(session: Any, config: Any, items: list[Any]) -> None:
+    """Before anything is played: the folder for the replays of failing runs takes files (one
+    line and a usage error if not), when a scenario is to be played."""
+    from teamplay.util.errors import OutputError
+    from teamplay.util.files import check_output_folder
+    from teamplay.util.terminal import printable
+
+    if not any(isinstance(item, ScenarioItem) for item in items):
+        return
+    try:
+        check_output_folder(config.option.teamplay_failures, "the replays of failing runs")
+    except OutputError as exc:
+        raise pytest.UsageError(f"--teamplay-failures: {printable(exc)}") from None
+
+
+def item_name(name: str) -> str:
+    """A scenario's name as its test's name: shown escaped (`printable`), and with no `::`,
+    which would split the test's node id (`a::b` is `a: :b`, selected by that id)."""
+    from teamplay.util.terminal import printable
+
+    shown = printable(name)
+    while "::" in shown:
+        shown = shown.replace("::", ": :")
+    return shown
+
+
 class ScenarioFailure(Exception):
     """A scenario did not hold; its message is the report."""
 
@@ -38,22 +64,24 @@ class ScenarioFile(pytest.File):
     def collect(self):
         from teamplay.apps.scenarios import check_file
         from teamplay.dsl.diagnostics import render
+        from teamplay.util.terminal import printable
 
         checked = check_file(self.path)
         if not checked.ok:
             text = "\n".join(render(d, checked.sources) for d in checked.diagnostics)
+            text = printable(text, lines=True)
             yield BadFile.from_parent(self, name="(the file does not check)", text=text)
             return
         for scenario in checked.scenarios:
             if scenario.each_seed:
                 for seed in scenario.seeds:
-                    name = f"{scenario.name} [seed {seed}]"
+                    name = f"{item_name(scenario.name)} [seed {seed}]"
                     yield ScenarioItem.from_parent(
                         self, name=name, scenario=scenario, seeds=(seed,)
                     )
             else:
                 yield ScenarioItem.from_parent(
-                    self, name=scenario.name, scenario=scenario, seeds=None
+                    self, name=item_name(scenario.name), scenario=scenario, seeds=None
                 )
 
 
@@ -80,14 +108,22 @@ class ScenarioItem(pytest.Item):
 
     def runtest(self) -> None:
         from teamplay.apps.scenarios import report
-        from teamplay.apps.scenarios.runner import run_many
+        from teamplay.apps.scenarios.runner import record_failures, run_many
+        from teamplay.util.errors import OutputError
+        from teamplay.util.terminal import printable
 
         options = self.config.option
         folder = Path(options.teamplay_failures)
         seeds = None if self.seeds is None else {self.scenario.name: self.seeds}
-        outcome = run_many([self.scenario], options.teamplay_workers, folder, seeds)[0]
-        if not outcome.passed:
-            raise ScenarioFailure(report(outcome))
+        outcome = run_many([self.scenario], options.teamplay_workers, None, seeds)[0]
+        if outcome.passed:
+            return
+        unwritten = ""
+        try:
+            record_failures([outcome], folder)
+        except OutputError as exc:  # (the folder changed since the start): said, not raised
+            unwritten = f"\n{exc}"
+        raise ScenarioFailure(printable(report(outcome) + unwritten, lines=True))
 
     def repr_failure(self, excinfo: Any, style: Any = None) -> Any:
         if isinstance(excinfo.value, ScenarioFailure):
@@ -95,7 +131,7 @@ class ScenarioItem(pytest.Item):
         return super().repr_failure(excinfo)
 
     def reportinfo(self) -> tuple[Any, int, str]:
-        return self.path, self.scenario.line - 1, f"scenario: {self.scenario.name}"
+        return self.path, self.scenario.line - 1, f"scenario: {item_name(self.scenario.name)}"
 
 
 @pytest.fixture

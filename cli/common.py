@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
 from typing import Any, NoReturn
+
+from teamplay.util.terminal import printable
 
 EXIT_OK, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 INF = float("inf")
@@ -38,18 +41,43 @@ def seconds(text: str) -> float:
     return value
 
 
-def seed(text: str) -> int:
+def _whole(text: str) -> int:
+    if len(text.strip().lstrip("+-")) > 30:  # (refused before a long conversion)
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:30]!r}...")
     try:
-        value = int(text)
+        return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+
+
+def bounded(name: str) -> Callable[[str], int]:
+    """The argument type of a whole-number option in the range `OPTION_RANGES[name]`
+    (engine/rules.py: with the rules' ranges, in docs/engine.md)."""
+    from teamplay.engine.rules import OPTION_RANGES
+
+    allowed = OPTION_RANGES[name]
+
+    def parse(text: str) -> int:
+        value = _whole(text)
+        if not allowed.contains(value):
+            low, high = int(allowed.low), int(allowed.high)
+            raise argparse.ArgumentTypeError(f"must be {low} to {high:,}, got {value}")
+        return value
+
+    parse.__name__ = name  # (argparse names the type in its messages)
+    return parse
+
+
+def seed(text: str) -> int:
+    """A random seed: a whole number from 0 to 2**53 - 1 (`OPTION_RANGES["seed"]`)."""
+    value = _whole(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
-    return value
+    return bounded("seed")(text)
 
 
 def positive_int(text: str) -> int:
-    value = seed(text)
+    value = _whole(text)
     if value < 1:
         raise argparse.ArgumentTypeError("must be 1 or more")
     return value
@@ -63,13 +91,16 @@ def count(n: int, word: str) -> str:
 
 
 def say(text: str) -> None:
-    print(text, file=sys.stderr)
+    """A line for the user on stderr (names in it shown escaped, `printable`)."""
+    print(printable(text, lines=True), file=sys.stderr)
 
 
-def progress_bar(**options: Any):
-    """A tqdm progress bar on stderr."""
+def progress_bar(**options: Any) -> Any:
+    """A tqdm progress bar on stderr (its description shown escaped: it may name a team)."""
     from tqdm import tqdm
 
+    if "desc" in options:
+        options["desc"] = printable(options["desc"])
     return tqdm(file=sys.stderr, **options)
 
 

@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from teamplay.util.errors import MatchFileError, Place, SourceError, TeamplayError
+from teamplay.util.terminal import printable
 
 from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, count
 
@@ -83,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         for _, checked, diagnostics in results:
             for d in diagnostics:
-                print(render(d, checked.sources))
+                print(printable(render(d, checked.sources), lines=True))
         files_text = count(len(results), "file")
         if errors or warnings:
             print(f"{files_text}: {count(errors, 'error')}, {count(warnings, 'warning')}")

@@ -15,6 +15,7 @@ from types import ModuleType
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import os_reason
 from teamplay.util.stopping import exit_status, sigterm_raises, stop_word
+from teamplay.util.terminal import printable
 
 from . import (
     lint,
@@ -89,7 +90,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = parser.parse_args(argv)
     except UsageError as exc:
-        print(f"teamplay: error: {exc}", file=sys.stderr)
+        print(f"teamplay: error: {printable(exc)}", file=sys.stderr)
         return EXIT_USAGE
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
@@ -100,7 +101,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return code
     except TeamplayError as exc:
         for problem in getattr(exc, "problems", None) or [exc]:  # (a file with several)
-            print(f"teamplay: error: {problem}", file=sys.stderr)
+            print(f"teamplay: error: {printable(problem, lines=True)}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM where the command keeps nothing
         print(f"teamplay: {stop_word(exc)}", file=sys.stderr)
@@ -117,7 +118,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif exc.filename is None:  # (too many open files, no memory to start a worker...)
             print(f"teamplay: error: {reason}", file=sys.stderr)
         else:
-            print(f"teamplay: error: {exc.filename}: {reason}", file=sys.stderr)
+            print(f"teamplay: error: {printable(exc.filename)}: {reason}", file=sys.stderr)
         return EXIT_USAGE
 
 

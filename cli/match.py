@@ -7,8 +7,10 @@ import json
 import time
 from contextlib import nullcontext
 from pathlib import Path
+from typing import Any
 
-from teamplay.util.files import cannot_write, check_output, no_temporaries_left
+from teamplay.util.files import cannot_write, check_not_inputs, check_output, no_temporaries_left
+from teamplay.util.terminal import printable
 
 from .common import EXIT_OK, add_set_option, count, overrides, progress_bar, seconds, seed
 
@@ -33,6 +35,21 @@ def register(commands) -> None:
     )
     add_set_option(match, "home or away (or the team's name)")
     match.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _inputs(args: argparse.Namespace, *teams: Any) -> list[tuple[str, str]]:
+    """What the match reads: each team's files (with the files it extends), its model, the
+    match file."""
+    from teamplay.dsl.teams import split_spec
+
+    out = [(args.rules, "the match file")] if args.rules else []
+    for spec, team in zip((args.home, args.away), teams):
+        strategy = team.checked.strategy
+        out += [(path, f"a strategy file of {printable(team.name)}") for path in strategy.sources]
+        model = split_spec(spec)[1]
+        if model is not None:
+            out.append((model, f"the model of {printable(team.name)}"))
+    return out
 
 
 def _play(match, args: argparse.Namespace, rules, title: str):
@@ -63,6 +80,7 @@ def run(args: argparse.Namespace) -> int:
     if page is not None and replay is None:  # the viewer reads a replay: write one beside it
         replay = str(page.with_name(page.name.removesuffix(".html") + ".jsonl.gz"))
     outputs = [(replay, "the replay"), (page, "the viewer page")]
+    check_not_inputs(outputs, _inputs(args, home, away))
     for path, what in outputs:
         if path is not None:
             check_output(path, what)
@@ -83,17 +101,18 @@ def run(args: argparse.Namespace) -> int:
 
             write(Path(replay), page, open_it=False)
         return EXIT_OK
-    width = max(len(result.home), len(result.away))
-    print(f"west  {result.home:<{width}}  {result.home_goals}")
-    print(f"east  {result.away:<{width}}  {result.away_goals}")
+    west, east = printable(result.home), printable(result.away)
+    width = max(len(west), len(east))
+    print(f"west  {west:<{width}}  {result.home_goals}")
+    print(f"east  {east:<{width}}  {result.away_goals}")
     names = {"goal": "goal", "kick": "kick", "pass": "pass", "free_ball": "free ball"}
     counts = ", ".join(count(result.count(k), name) for k, name in names.items())
     print(f"{result.steps} steps, {result.sim_seconds:.1f} s of play in {wall:.2f} s; {counts}")
     if replay:
-        print(f"replay written to {replay}")
+        print(f"replay written to {printable(replay)}")
     if page is not None:
         from .view import write
 
         write(Path(replay), page, open_it=False)
-        print(f"viewer written to {page}")
+        print(f"viewer written to {printable(page)}")
     return EXIT_OK

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 from teamplay.util.files import check_output_folder
+from teamplay.util.locks import locked
 from teamplay.util.stopping import exit_status, stop_word
+from teamplay.util.terminal import printable
 
-from .common import EXIT_OK, WORKERS, positive_int, progress_bar, say, seconds, seed
+from .common import EXIT_OK, WORKERS, bounded, progress_bar, say, seconds, seed
 
 
 def register(commands) -> None:
@@ -28,10 +31,10 @@ def register(commands) -> None:
     rep.add_argument(
         "--out", metavar="DIR", default="out/reproduce", help="output folder (out/reproduce)"
     )
-    rep.add_argument("--matches", type=positive_int, help="per opponent (the file's: 90)")
-    rep.add_argument("--train-matches", type=positive_int, help="per team (the file's: 500)")
+    rep.add_argument("--matches", type=bounded("matches"), help="per opponent (the file's: 90)")
+    rep.add_argument("--train-matches", type=bounded("matches"), help="per team (the file's: 500)")
     rep.add_argument("--seed", type=seed, help="random seed (the file's: 1)")
-    rep.add_argument("--workers", type=positive_int, default=WORKERS, help="processes")
+    rep.add_argument("--workers", type=bounded("workers"), default=WORKERS, help="processes")
     rep.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
     rep.add_argument(
         "--shipped-models", action="store_true", help="skip training: play the shipped models"
@@ -41,7 +44,6 @@ def register(commands) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from teamplay.apps.experiments import Options, find_experiment, load_experiment
-    from teamplay.apps.experiments import run as run_experiment
 
     experiment = load_experiment(find_experiment(args.experiment))
     options = Options(
@@ -55,6 +57,13 @@ def run(args: argparse.Namespace) -> int:
         shipped_models=args.shipped_models,
     )
     out = check_output_folder(args.out, "the report")
+    with locked(out, "the report"):  # (a second run into the folder is refused)
+        return _reproduce(args, experiment, options, out)
+
+
+def _reproduce(args: argparse.Namespace, experiment: Any, options: Any, out: Path) -> int:
+    from teamplay.apps.experiments import run as run_experiment
+
     bars: dict = {}
 
     def bar(name: str, total: int, initial: int = 0):
@@ -91,5 +100,5 @@ def run(args: argparse.Namespace) -> int:
     finally:
         for b in bars.values():
             b.close()
-    print(f"report written to {path}")
+    print(f"report written to {printable(path)}")
     return EXIT_OK

@@ -9,8 +9,9 @@ from pathlib import Path
 from teamplay.util.errors import OutputError, TeamplayError
 from teamplay.util.files import check_output_folder
 from teamplay.util.stopping import exit_status, stop_word
+from teamplay.util.terminal import printable
 
-from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, WORKERS, count, positive_int, say
+from .common import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE, WORKERS, bounded, count, say
 
 
 def register(commands) -> None:
@@ -26,7 +27,7 @@ def register(commands) -> None:
     )
     test.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
     test.add_argument("-k", dest="keyword", help="only scenarios whose name contains this")
-    test.add_argument("--workers", type=positive_int, default=WORKERS, help="processes")
+    test.add_argument("--workers", type=bounded("workers"), default=WORKERS, help="processes")
     test.add_argument("--format", choices=("text", "json"), default="text")
     test.add_argument(
         "--failures",
@@ -65,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     for path in scenario_files(args.paths):
         checked = check_file(path)
         for d in checked.diagnostics:
-            print(render(d, checked.sources))
+            print(printable(render(d, checked.sources), lines=True))
         bad |= not checked.ok
         scenarios += [s for s in checked.scenarios if not args.keyword or args.keyword in s.name]
     if bad:
@@ -91,10 +92,10 @@ def run(args: argparse.Namespace) -> int:
             raise unwritten
         return EXIT_FINDINGS if failed else EXIT_OK
     for outcome in outcomes:
-        print(summary_line(outcome))
+        print(printable(summary_line(outcome)))
     for outcome in failed:
         print()
-        print(report(outcome))
+        print(printable(report(outcome), lines=True))
     passed = len(outcomes) - len(failed)
     print(f"\n{count(len(outcomes), 'scenario')}: {passed} passed, {len(failed)} failed")
     if unwritten is not None:

@@ -10,15 +10,17 @@ from typing import Any
 
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import cannot_write, check_output_folder
+from teamplay.util.locks import locked
 from teamplay.util.stopping import exit_status, stop_word
+from teamplay.util.terminal import printable
 
 from .common import (
     EXIT_OK,
     WORKERS,
     add_set_option,
+    bounded,
     count,
     overrides,
-    positive_int,
     progress_bar,
     say,
     seconds,
@@ -28,10 +30,13 @@ from .common import (
 def register(commands) -> None:
     tour = commands.add_parser("tournament", help="play every pairing; print standings")
     tour.add_argument("teams", nargs="+", metavar="TEAM", help="strategy files or shipped names")
-    tour.add_argument("--seeds", type=positive_int, default=3, help="seeds 1..N per pairing")
+    tour.add_argument("--seeds", type=bounded("seeds"), default=3, help="seeds 1..N per pairing")
     tour.add_argument("--both-sides", action="store_true", help="each pairing from both ends")
     tour.add_argument(
-        "--workers", type=positive_int, default=WORKERS, help="processes (default: one per core)"
+        "--workers",
+        type=bounded("workers"),
+        default=WORKERS,
+        help="processes (default: one per core)",
     )
     tour.add_argument("--duration", type=seconds, help="match length in seconds (default 600)")
     tour.add_argument("--rules", metavar="FILE", help="match file for every match")
@@ -49,7 +54,6 @@ def register(commands) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from teamplay.apps import results as r
     from teamplay.apps import tournament as t
     from teamplay.dsl.teams import canonical_spec, split_spec
     from teamplay.engine.rules import MatchSetup, load_match_file
@@ -69,6 +73,17 @@ def run(args: argparse.Namespace) -> int:
     setup = load_match_file(args.rules) if args.rules else MatchSetup()
     rules = setup.rules if args.duration is None else setup.rules.replace(duration=args.duration)
     fixture_list = t.fixtures(paths, args.seeds, args.both_sides, rules, sets, setup.faults)
+    if args.out is None:
+        return _tournament(args, fixture_list, names)
+    check_output_folder(args.out, "the results")
+    with locked(args.out, "the results"):  # (a second run into the folder is refused)
+        return _tournament(args, fixture_list, names)
+
+
+def _tournament(args: argparse.Namespace, fixture_list: list, names: list[str]) -> int:
+    from teamplay.apps import results as r
+    from teamplay.apps import tournament as t
+
     journal = _journal(args, fixture_list)
     started = time.perf_counter()
     played: list[t.FixtureResult] = []
@@ -90,9 +105,9 @@ def run(args: argparse.Namespace) -> int:
         matches = [played.result | {"seed": played.fixture.seed} for played in results]
         print(json.dumps({"matches": matches, "standings": [s.as_dict() for s in table]}))
     else:
-        print(r.format_table(r.cross_table(results, names)))
+        print(r.format_table(_shown(r.cross_table(results, names))))
         print()
-        print(r.format_table(r.standings_rows(table)))
+        print(r.format_table(_shown(r.standings_rows(table))))
         new = len(played)
         print(
             f"\n{count(new, 'match')} in {wall:.1f} s with {count(args.workers, 'worker')}"
@@ -101,8 +116,13 @@ def run(args: argparse.Namespace) -> int:
     if failure is not None:
         raise failure
     if args.out and not args.json:
-        print(f"results written to {args.out}")
+        print(f"results written to {printable(args.out)}")
     return EXIT_OK
+
+
+def _shown(rows: list[list[Any]]) -> list[list[Any]]:
+    """A table's cells as a terminal shows them (team names escaped, `printable`)."""
+    return [[printable(cell) if isinstance(cell, str) else cell for cell in row] for row in rows]
 
 
 def _journal(args: argparse.Namespace, fixture_list: list) -> Any:
@@ -136,9 +156,8 @@ def _play(args: argparse.Namespace, fixture_list: list, journal: Any, played: An
 
         def progress(result):
             played(result)
-            bar.set_postfix_str(
-                f"{result.home_team} {result.home_goals}:{result.away_goals} {result.away_team}"
-            )
+            home, away = printable(result.home_team), printable(result.away_team)
+            bar.set_postfix_str(f"{home} {result.home_goals}:{result.away_goals} {away}")
             bar.update(1)
 
         return t.run(fixture_list, backend, progress, journal)

@@ -55,7 +55,7 @@ def register(commands) -> None:
     train.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def run(args: argparse.Namespace) -> int:
+def _run(args: argparse.Namespace) -> int:
     from teamplay.apps.curve import curve_path, epochs
     from teamplay.apps.results import tally
     from teamplay.apps.training import Trainer
@@ -135,3 +135,16 @@ def run(args: argparse.Namespace) -> int:
         + (f" and {png}" if png.exists() else "")
     )
     return EXIT_OK
+
+
+def run(args: argparse.Namespace) -> int:
+    """The training, one at a time on a model file (a second run on it is one line, exit 2)."""
+    from teamplay.dsl.teams import find_strategy, split_spec
+    from teamplay.util.locks import locked
+
+    if split_spec(args.team)[1] is not None:  # (refused there)
+        return _run(args)
+    out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
+    check_output(out, "the model")
+    with locked(out, "the model", folder=False):
+        return _run(args)

@@ -167,6 +167,52 @@ MAX_STEPS = 1_728_000  # a day of play at the default 50 ms step
 MAX_COORDINATE = 1000.0  # metres from the centre spot, for any point a match file gives
 FAULT_KINDS = ("stop", "mute")
 FAULT_AT = Range(0.0, RANGES["duration"].high, "s")  # when a fault strikes
+# The numbers the commands, scenario files and the environment take besides the rules
+# (docs/engine.md lists them with the rules'): each checked where it is read, so that no seed
+# reaches a replay it cannot be written in and no count grows a run past what a machine holds.
+# A seed is a whole number a replay's every reader (JSON, the viewer's JavaScript) reads exactly.
+MAX_SEED = 2**53 - 1
+OPTION_RANGES = {
+    "seed": Range(0, MAX_SEED, whole=True),
+    "seeds": Range(1, 10_000, "seeds", whole=True),  # `tournament --seeds`: seeds a pairing
+    "matches": Range(1, 1_000_000, "matches", whole=True),  # `train`, `reproduce`
+    "checkpoint_every": Range(1, 1_000_000, "matches", whole=True),
+    "workers": Range(1, 256, "processes", whole=True),
+    "scale": Range(1, 2_000, "pixels per metre", whole=True),  # `render --scale`
+    "every": Range(1, MAX_STEPS, "steps", whole=True),  # `render --every`
+    "fps": Range(1, 100, "frames per second", whole=True),  # `render --fps`
+}
+
+
+def fault_problem(fault: object, team_size: int) -> str | None:
+    """What is wrong with a fault given from Python (the environment, `teamplay.testing`), in
+    a match file's terms, or None."""
+    if not isinstance(fault, Fault):
+        return f"each a Fault(team, player, at, kind), not {fault!r}"
+    if fault.team not in ("home", "away"):
+        return f"a fault's team is home or away, not {fault.team!r}"
+    if isinstance(fault.player, bool) or not isinstance(fault.player, int):
+        return f"a fault's player is a player number, not {fault.player!r}"
+    if not 0 <= fault.player < team_size:
+        return f"a fault names player {fault.player}; players are 0 to {team_size - 1}"
+    problem = FAULT_AT.problem(fault.at)
+    if problem is not None:
+        return f"a fault's `at` {problem}"
+    if fault.kind not in FAULT_KINDS:
+        return f"a fault's kind is one of {', '.join(FAULT_KINDS)}, not {fault.kind!r}"
+    return None
+
+
+def rules_from(changes: object, where: str) -> Rules:
+    """Rules from a mapping of rule names to values given from Python, checked as a match
+    file's are (`MatchFileError`, every problem, each placed at `where`)."""
+    if not isinstance(changes, dict):
+        raise MatchFileError("a mapping of rule names to values", Place(where))
+    data = YamlMap({key: _listify(value) for key, value in changes.items()})
+    data.place, data.key_places, data.value_places, data.text_origins = Place(where), {}, {}, {}
+    if "faults" in data:
+        raise MatchFileError("faults are an option of their own, not a rule", Place(where))
+    return match_setup(data).rules
 
 
 def validate_rules(

@@ -8,7 +8,7 @@ import re
 import signal
 import tempfile
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager, suppress
 from pathlib import Path
 
@@ -160,6 +160,34 @@ def _check_output_folder(folder: Path, what: str) -> Path:
         raise OutputError(f"{folder}: cannot write {what}: {str(existing)!r} is not a folder")
     _probe(existing, folder, what)
     return folder
+
+
+def _same(a: Path, b: Path) -> bool:
+    """Whether two paths name one file (an existing one by its identity: a link, another
+    spelling, a hard link; otherwise by its resolved path)."""
+    try:
+        if a.exists() and b.exists():
+            return os.path.samefile(a, b)
+        return a.resolve() == b.resolve()
+    except (OSError, ValueError):  # (a name the system cannot look up: it names nothing here)
+        return False
+
+
+def check_not_inputs(
+    outputs: Sequence[tuple[str | Path | None, str]], inputs: Sequence[tuple[str | Path, str]]
+) -> None:
+    """Before the work: no output of a command is one of its inputs, nor another of its
+    outputs (each output and input is `(path, what it is)`; an output None is not written); a
+    clear `OutputError` for the first that is, so that a command never replaces what it reads
+    (or writes one file twice)."""
+    given = [(Path(path), what) for path, what in outputs if path is not None]
+    for n, (path, what) in enumerate(given):
+        for other, other_what in [*((Path(p), w) for p, w in inputs), *given[:n]]:
+            if _same(path, other):
+                raise OutputError(
+                    f"{path}: cannot write {what}: it is {other_what} of the same command "
+                    "(give the output another name)"
+                )
 
 
 def kept_elsewhere(name: str) -> Path:
