@@ -15,10 +15,13 @@ from the east end), exact; vectors are complex numbers x + yj.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from teamplay.apps.scenarios.formulas import FieldState
 from teamplay.apps.scenarios.load import IDLE, team_spec
@@ -28,7 +31,15 @@ from teamplay.dsl.ast import Span
 from teamplay.dsl.teams import resolve_team
 from teamplay.engine.match import Match, MatchResult
 from teamplay.engine.protocol import Event
-from teamplay.engine.rules import Fault, Rules
+from teamplay.engine.rules import (
+    OPTION_RANGES,
+    SIDES,
+    Fault,
+    Rules,
+    fault_problem,
+    validate_rules,
+)
+from teamplay.util.errors import MatchFileError, OptionError
 
 __all__ = ["Played", "State", "play"]
 
@@ -109,14 +120,86 @@ class Played:
         )
 
 
-def _placement(value: Any, ball: bool = False) -> Placement:
+def _numbers(value: Any, sizes: tuple[int, ...]) -> list[float] | None:
+    """`value` as finite floats when it is a sequence of one of `sizes` numbers, else None."""
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
+        return None
+    items = list(value)
+    if len(items) not in sizes:
+        return None
+    if not all(isinstance(v, int | float | np.integer | np.floating) for v in items):
+        return None
+    if any(isinstance(v, bool | np.bool_) for v in items):
+        return None
+    numbers = [float(v) for v in items]
+    return numbers if all(math.isfinite(v) for v in numbers) else None
+
+
+def _placement(value: Any, where: str, ball: bool = False) -> Placement:
+    """A placement given from Python; a bad one is an OptionError naming it (`where`)."""
     span = Span("<python>", 0, 0, 0, 0)
+    shape = (
+        "(x, y) or {'at': (x, y), 'velocity': (vx, vy)}"
+        if ball
+        else "(x, y), (x, y, heading) or {'at': (x, y), 'heading': h}"
+    )
+    bad = OptionError(f"{where}: {shape}, in metres and radians (finite); not {value!r}")
     if isinstance(value, Mapping):
-        at = value["at"]
-        vx, vy = value.get("velocity", (0.0, 0.0))
-        return Placement(float(at[0]), float(at[1]), span, value.get("heading"), vx, vy)
-    x, y, *rest = value
-    return Placement(float(x), float(y), span, float(rest[0]) if rest else None)
+        if set(value) - ({"at", "velocity"} if ball else {"at", "heading"}) or "at" not in value:
+            raise bad
+        at = _numbers(value["at"], (2,))
+        velocity = _numbers(value.get("velocity", (0.0, 0.0)), (2,))
+        heading = value.get("heading")
+        heading_ok = heading is None or (_numbers([heading], (1,)) is not None)
+        if at is None or velocity is None or not heading_ok:
+            raise bad
+        return Placement(at[0], at[1], span, None if heading is None else float(heading), *velocity)
+    numbers = _numbers(value, (2,) if ball else (2, 3))
+    if numbers is None:
+        raise bad
+    return Placement(numbers[0], numbers[1], span, numbers[2] if len(numbers) == 3 else None)
+
+
+def _robots(
+    setup: Mapping[str, Any], key: str, team_size: int
+) -> tuple[tuple[int, Placement], ...]:
+    robots = setup.get(key, {})
+    if not isinstance(robots, Mapping):
+        raise OptionError(
+            f"setup[{key!r}]: a mapping of player numbers to placements, not {robots!r}"
+        )
+    out = []
+    for player, spot in robots.items():
+        if isinstance(player, bool) or not isinstance(player, int | np.integer):
+            raise OptionError(f"setup[{key!r}]: player {player!r} is not a player number")
+        if not 0 <= player < team_size:
+            raise OptionError(
+                f"setup[{key!r}]: player {player} does not exist: players are 0 to {team_size - 1}"
+            )
+        out.append((int(player), _placement(spot, f"setup[{key!r}][{player}]")))
+    return tuple(out)
+
+
+def _checked(
+    setup: Any, rules: Any, seed: Any, side: Any, faults: Any
+) -> tuple[Mapping[str, Any], Rules]:
+    """The options of `play` that are not teams, checked (OptionError names a bad one)."""
+    if setup is None:
+        setup = {}
+    if not isinstance(setup, Mapping) or set(setup) - {"ball", "home", "away"}:
+        raise OptionError(f"setup: a mapping with ball, home and away, not {setup!r}")
+    if rules is None:
+        rules = Rules(duration=10.0)
+    if not isinstance(rules, Rules):
+        raise OptionError(f"rules: a teamplay Rules, not {rules!r}")
+    allowed = OPTION_RANGES["seed"]
+    if isinstance(seed, bool) or not allowed.contains(seed):
+        raise OptionError(f"seed: a whole number from 0 to {int(allowed.high)}, not {seed!r}")
+    if side not in SIDES:
+        raise OptionError(f"side: west or east, not {side!r}")
+    if isinstance(faults, str) or not isinstance(faults, Sequence):
+        raise OptionError(f"faults: a list of Fault(team, player, at, kind), not {faults!r}")
+    return setup, rules
 
 
 def play(
@@ -137,10 +220,18 @@ def play(
     (positions as the team sees the field attacking east; robots not placed keep their kick-off
     spots), for `duration` seconds (default 10); `faults` name `home` for the team under test.
     The default opponent stands still."""
-    setup = setup or {}
-    rules = rules or Rules(duration=10.0)
+    setup, rules = _checked(setup, rules, seed, side, faults)
     if duration is not None:
         rules = rules.replace(duration=duration)
+    try:
+        validate_rules(rules)
+    except MatchFileError as exc:
+        raise OptionError(f"rules: {exc.message}") from None
+    for fault in faults:
+        problem = fault_problem(fault, rules.team_size)
+        if problem is not None:
+            raise OptionError(f"faults: {problem}")
+    n = rules.team_size
     compiled = resolve_team(team, tuple((set or {}).items()))
     against = team_spec(opponent, Path.cwd()) if opponent is not None else str(IDLE)
     roles = tuple(compiled.checked.strategy.roles)
@@ -153,9 +244,9 @@ def play(
         side=side,
         rules=rules,
         faults=tuple(faults),
-        ball=_placement(setup["ball"], ball=True) if "ball" in setup else None,
-        home=tuple((int(p), _placement(v)) for p, v in setup.get("home", {}).items()),
-        away=tuple((int(p), _placement(v)) for p, v in setup.get("away", {}).items()),
+        ball=_placement(setup["ball"], "setup['ball']", ball=True) if "ball" in setup else None,
+        home=_robots(setup, "home", n),
+        away=_robots(setup, "away", n),
         roles=roles,
     )
     other = resolve_team(against, tuple((opponent_set or {}).items()))

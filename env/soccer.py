@@ -11,6 +11,7 @@ acting with a heading, a speed, a kick and optionally a message (`motors.py` has
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -21,17 +22,25 @@ from pettingzoo import ParallelEnv
 from teamplay.dsl.runtime.team import CompiledController, CompiledTeam
 from teamplay.dsl.teams import resolve_team
 from teamplay.engine.match import Match
-from teamplay.engine.rules import SIDES, Fault, Rules
-from teamplay.util.errors import TeamplayError
+from teamplay.engine.rules import (
+    MAX_STEPS,
+    OPTION_RANGES,
+    SIDES,
+    Fault,
+    Rules,
+    fault_problem,
+    rules_from,
+    validate_rules,
+)
+from teamplay.util.errors import MatchFileError, OptionError, TeamplayError
+from teamplay.util.files import check_output
+from teamplay.util.numbers import Range
 
 from . import motors
 
 CONTROLS = ("roles", "motors")
 SHAPING = ("ball_progress", "ball_distance", "kick")  # motors: shaping terms by name
-
-
-class OptionError(TeamplayError, ValueError):
-    """A bad option of the environment: says which option and why."""
+__all__ = ["OptionError", "SoccerEnv"]
 
 
 class Steered:
@@ -83,14 +92,15 @@ class SoccerEnv(ParallelEnv):
         seed: int | None = None,
         render_mode: str | None = None,
     ):
+        self.match: Match | None = None
+        self._playing = False  # a match started and neither finished nor aborted
         self._options(control, side, rules, faults, max_cycles, message_size, shaping, render_mode)
-        self.replay = replay  # a replay file of each episode (the last one's stays)
-        self.seed = seed  # where the episodes' seeds start when reset() is given none
+        self.replay = _replay(replay)  # a replay file of each episode (the last one's stays)
+        self.seed = _seed("seed", seed)  # where the episodes' seeds start when reset() has none
         self.team = _team("team", team, model)
         self.opponent = _team("opponent", opponent, None)
         self._spaces(team)
         self.agents: list[str] = []
-        self.match: Match | None = None
 
     def _options(
         self, control, side, rules, faults, max_cycles, message_size, shaping, render_mode
@@ -104,20 +114,28 @@ class SoccerEnv(ParallelEnv):
             else _choice("render_mode", render_mode, tuple(self.metadata["render_modes"]))
         )
         self.rules = _rules(rules)
-        self.faults = tuple(faults)
-        if max_cycles is not None and (not isinstance(max_cycles, int) or max_cycles < 1):
-            raise OptionError(f"max_cycles: a whole number of steps, 1 or more, not {max_cycles!r}")
+        self.faults = _faults(faults, self.rules.team_size)
+        if max_cycles is not None and not _whole(max_cycles, 1, MAX_STEPS):
+            raise OptionError(
+                f"max_cycles: a whole number of steps, 1 to {MAX_STEPS:,}, not {max_cycles!r}"
+            )
         self.max_cycles = max_cycles
-        if not isinstance(message_size, int) or not 0 <= message_size <= 16:
+        if not _whole(message_size, 0, 16):
             raise OptionError(f"message_size: 0 to 16 numbers, not {message_size!r}")
         self.message_size = message_size if self.control == "motors" else 0
+        if shaping is not None and not isinstance(shaping, Mapping):
+            raise OptionError(f"shaping: a mapping of term names to weights, not {shaping!r}")
         self.shaping = dict(shaping or {})
-        unknown = set(self.shaping) - set(SHAPING)
+        unknown = [str(k) for k in self.shaping if k not in SHAPING]
         if unknown or self.control != "motors" and self.shaping:
             raise OptionError(
                 f"shaping: {', '.join(sorted(unknown)) or 'shaping'} — motors mode takes "
                 f"{', '.join(SHAPING)} (roles mode: the learn step's own reward)"
             )
+        for term, weight in self.shaping.items():
+            if not WEIGHT.contains(weight):
+                raise OptionError(f"shaping: {term} {WEIGHT.problem(weight)}")
+            self.shaping[term] = float(weight)
 
     def _spaces(self, team: str) -> None:
         """The agents and their spaces: roles, the learn step's robots, states and actions;
@@ -174,6 +192,10 @@ class SoccerEnv(ParallelEnv):
     # -------------------------------------------------------------- the episode
 
     def reset(self, seed: int | None = None, options: dict | None = None):
+        seed = _seed("reset(seed)", seed)
+        if options is not None and not isinstance(options, Mapping):
+            raise OptionError(f"reset(options): a mapping or None, not {options!r}")
+        self._drop()  # (an episode cut short: its replay, its writer's thread and file go)
         if seed is not None:
             for i, agent in enumerate(self.possible_agents):
                 self.action_space(agent).seed(seed + i)
@@ -197,6 +219,7 @@ class SoccerEnv(ParallelEnv):
             home, away, rules=self.rules, seed=self._seed, faults=self.faults, recorder=recorder
         )
         self.match.start()
+        self._playing = True
         self.agents = list(self.possible_agents)
         self.cycles = 0
         self._index = {a: self._robot(a) for a in self.agents}
@@ -246,6 +269,7 @@ class SoccerEnv(ParallelEnv):
         if truncated:
             self.agents = []
             if over or self.replay is not None:
+                self._playing = False
                 self.match.finish()
         if self.render_mode == "human":
             self.render()
@@ -265,17 +289,27 @@ class SoccerEnv(ParallelEnv):
     def close(self) -> None:
         from .render import close
 
+        self._drop()
         close()
+
+    def _drop(self) -> None:
+        """An episode not played to its end is dropped: its half-written replay is removed and
+        its writer stopped (its thread and its file closed)."""
+        if self._playing and self.match is not None:
+            self._playing = False
+            self.match.abort()
 
     def _check(self, actions: Mapping[str, Any]) -> None:
         """Every action names an agent and lies in its space (OptionError otherwise)."""
+        if not isinstance(actions, Mapping):
+            raise OptionError(f"actions: a mapping of agent names to actions, not {actions!r}")
         unknown = [agent for agent in actions if agent not in self._index]
         if unknown:
             agents = ", ".join(self.agents)
             raise OptionError(f"actions: no agent called {unknown[0]!r} (agents: {agents})")
         if isinstance(self._action, spaces.Box) and actions:
             try:
-                stacked = np.asarray(list(actions.values()), dtype=np.float64)
+                stacked = _reals(list(actions.values()))
                 fits = stacked.shape == (len(actions), *self._action.shape) and bool(
                     ((stacked >= self._action.low) & (stacked <= self._action.high)).all()
                 )
@@ -293,9 +327,10 @@ class SoccerEnv(ParallelEnv):
         """An action of the agents' space (as `Space.contains`, faster)."""
         space = self._action
         if isinstance(space, spaces.Discrete):
-            return space.contains(action)
+            whole = isinstance(action, int | np.integer) and not isinstance(action, bool)
+            return whole and space.contains(action)
         try:
-            values = np.asarray(action, dtype=np.float64)
+            values = _reals(action)
         except (TypeError, ValueError):
             return False
         if values.shape != space.shape:
@@ -432,15 +467,69 @@ def _choice(option: str, value: Any, allowed: Sequence[str]) -> str:
     return value
 
 
+WEIGHT = Range(-1e6, 1e6)  # a shaping term's weight
+
+
+def _whole(value: Any, low: int, high: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and low <= value <= high
+
+
+def _seed(option: str, value: Any) -> int | None:
+    """A seed (None: none given): a whole number in `OPTION_RANGES["seed"]`."""
+    if value is None:
+        return None
+    allowed = OPTION_RANGES["seed"]
+    whole = isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
+    if not whole or not allowed.contains(int(value)):
+        raise OptionError(
+            f"{option}: a whole number from 0 to {int(allowed.high)} (2**53 - 1), or None; "
+            f"not {value!r}"
+        )
+    return int(value)
+
+
+def _reals(values: Any) -> np.ndarray:
+    """Numbers as floats; anything else (text, complex numbers, None) is a TypeError."""
+    array = np.asarray(values)
+    if array.dtype.kind not in "biuf":
+        raise TypeError("not real numbers")
+    return array.astype(np.float64)
+
+
+def _replay(path: Any) -> str | None:
+    if path is None:
+        return None
+    if not isinstance(path, str | os.PathLike) or not str(path):
+        raise OptionError(f"replay: a file name (.jsonl or .jsonl.gz), or None; not {path!r}")
+    try:
+        check_output(str(path), "the replay")
+    except TeamplayError as exc:
+        raise OptionError(f"replay: {exc}") from None
+    return str(path)
+
+
+def _faults(faults: Any, team_size: int) -> tuple[Fault, ...]:
+    if isinstance(faults, Fault) or not isinstance(faults, Sequence) or isinstance(faults, str):
+        raise OptionError(f"faults: a list of Fault(team, player, at, kind), not {faults!r}")
+    for fault in faults:
+        problem = fault_problem(fault, team_size)
+        if problem is not None:
+            raise OptionError(f"faults: {problem}")
+    return tuple(faults)
+
+
 def _rules(rules: Rules | Mapping[str, Any] | None) -> Rules:
     if rules is None:
         return Rules()
-    if isinstance(rules, Rules):
-        return rules
     try:
-        return Rules().replace(**dict(rules))
-    except TypeError as exc:
-        raise OptionError(f"rules: {exc}") from None
+        if isinstance(rules, Rules):
+            validate_rules(rules)
+            return rules
+        if not isinstance(rules, Mapping):
+            raise OptionError(f"rules: a Rules or a mapping of rule names to values, not {rules!r}")
+        return rules_from(dict(rules), "rules")
+    except MatchFileError as exc:
+        raise OptionError(f"rules: {exc.problems[0].message}") from None
 
 
 def _team(option: str, spec: Any, model: str | None) -> CompiledTeam:

@@ -110,3 +110,8 @@ class OutputError(TeamplayError):
 
 class ExperimentError(TeamplayError):
     """Raised when an experiment file cannot be read or names something that does not exist."""
+
+
+class OptionError(TeamplayError, ValueError):
+    """A bad option given from Python (the environment's, `teamplay.testing.play`'s): says
+    which option, what it takes and what it got."""
