@@ -43,19 +43,47 @@ def check_file(path: str | Path) -> CheckedScenarios:
     scenarios, diagnostics, text = read_scenarios(path)
     out = []
     teams: dict = {}  # (spec, overrides) -> its compiled team, or why it is not one
+    sources = {str(path): text}
+    listed: dict[Diagnostic, Diagnostic] = {}  # a team file's error -> the TP124 it follows
     for scenario in scenarios:
-        scenario, found = _check(scenario, teams)
+        scenario, found = _check(scenario, teams, sources, listed)
         diagnostics += found
         out.append(scenario)
-    diagnostics.sort(key=Diagnostic.sort_key)
-    return CheckedScenarios(str(path), out, diagnostics, {str(path): text})
+    # by place; a team's own errors right after the TP124 that names the team
+    order = {d: n for n, d in enumerate(diagnostics)}
+    diagnostics.sort(
+        key=lambda d: (*listed.get(d, d).sort_key(), d in listed, order[d] if d in listed else 0)
+    )
+    return CheckedScenarios(str(path), out, diagnostics, sources)
 
 
-def _check(scenario: Scenario, teams: dict) -> tuple[Scenario, list[Diagnostic]]:
+def _team_errors(spec: str, sets: tuple, sources: dict[str, str]) -> list[Diagnostic]:
+    """The errors of a team file that does not compile, with its sources (for their quotes)."""
+    from teamplay.dsl.pipeline import check_file as check_strategy
+    from teamplay.dsl.teams import find_strategy, split_spec
+
+    try:
+        checked = check_strategy(find_strategy(split_spec(spec)[0]), overrides=sets)
+    except TeamplayError:
+        return []
+    sources.update(checked.strategy.sources)
+    return [d for d in checked.diagnostics if d.severity == ERROR]
+
+
+def _check(
+    scenario: Scenario,
+    teams: dict,
+    sources: dict[str, str] | None = None,
+    listed: dict[Diagnostic, Diagnostic] | None = None,
+) -> tuple[Scenario, list[Diagnostic]]:
     """One scenario's diagnostics; `teams` holds the teams compiled for the file's earlier
-    scenarios, which often name the same ones."""
+    scenarios, which often name the same ones. A team file with errors is a TP124 followed by
+    its errors (`listed` maps each to that TP124; once a file: later TP124s say so)."""
     from teamplay.dsl.teams import resolve_team
+    from teamplay.util.errors import StrategyError
 
+    sources = {} if sources is None else sources
+    listed = {} if listed is None else listed
     found: list[Diagnostic] = []
     roles: tuple[str, ...] = ()
     for key, spec, sets in (
@@ -73,6 +101,19 @@ def _check(scenario: Scenario, teams: dict) -> tuple[Scenario, list[Diagnostic]]
         if isinstance(compiled, TeamplayError):
             message = compiled.message.splitlines()[0].partition(" (shipped:")[0]
             at = dict(scenario.places).get(key, scenario.span)
+            errors = []
+            if isinstance(compiled, StrategyError):
+                errors = _team_errors(spec, sets, sources)
+            if errors:
+                shown = [d for d in errors if d not in listed]
+                word = "1 error" if len(errors) == 1 else f"{len(errors)} errors"
+                where = "listed below" if shown else "listed above"
+                head = diagnostic("TP124", f"`{key}` {spec} has {word} ({where})", at)
+                found.append(head)
+                for d in shown:
+                    listed[d] = head
+                found += shown
+                continue
             folder = Path(scenario.path).parent
             nearby = [p.name for p in folder.glob("*.y*ml") if not is_scenario_file(p)]
             hint = did_you_mean(Path(spec).name, nearby) if "/" not in message else None

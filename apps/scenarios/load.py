@@ -12,7 +12,7 @@ from typing import Any
 from teamplay.dsl.ast import Span
 from teamplay.dsl.diagnostics import Diagnostic
 from teamplay.dsl.load.reader import Reader, is_number, is_whole
-from teamplay.engine.rules import Rules, match_setup
+from teamplay.engine.rules import OPTION_RANGES, Rules, match_setup
 from teamplay.util.errors import MatchFileError, Place, SourceError
 from teamplay.util.names import closest_name
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text
@@ -67,6 +67,32 @@ def team_spec(value: str, folder: Path) -> str:
     except OSError:  # a name the system cannot look up (too long, say): not a file here
         pass
     return str(IDLE) if value == IDLE.stem else value
+
+
+def outside(value: str, folder: Path) -> str | None:
+    """Why a scenario's `team: value` is refused before anything is opened, or None: like
+    `extends`, a team is a file in the scenario's folder or below it (relative to the
+    scenario file), `idle`, or a shipped team's name; a learning team's `=MODEL.npz` likewise
+    names a file in that folder tree."""
+    from teamplay.dsl.teams import shipped_teams, split_spec
+
+    name, model = split_spec(value)
+    top = folder.resolve()
+    for part in (name, model):
+        if part is None or part == IDLE.stem or (part is name and part in shipped_teams()):
+            continue
+        if "\x00" in part:
+            return f"{part!r} is not a file name"
+        try:
+            inside = (folder / part).resolve().is_relative_to(top)
+        except (OSError, ValueError):  # (a name the system cannot look up: too long, say)
+            return f"{part[:40]!r} cannot be looked up"
+        if not inside:
+            return (
+                f"{part!r} is outside this scenario's folder ({top}); a team is a file in that "
+                "folder or below it, or a shipped team's name (such as `market`)"
+            )
+    return None
 
 
 MAX_SEEDS = 1000
@@ -185,6 +211,10 @@ class ScenarioReader(Reader):
                 "TP002", f"`{key}` takes a strategy file or a shipped name", item.value_place(key)
             )
             return None
+        refused = outside(value, self.path.parent)
+        if refused is not None:
+            self.report("TP124", f"`{key}` {refused}", item.value_place(key), len(value))
+            return None
         return team_spec(value, self.path.parent)
 
     def sets(self, item: YamlMap, key: str) -> tuple[tuple[str, float], ...]:
@@ -233,11 +263,13 @@ class ScenarioReader(Reader):
         if is_whole(value) and 1 <= value <= MAX_SEEDS:
             return tuple(range(1, value + 1))
         listed = isinstance(value, YamlList) and 0 < len(value) <= MAX_SEEDS
-        if listed and all(is_whole(v) and v >= 0 for v in value) and len(set(value)) == len(value):
+        seed = OPTION_RANGES["seed"]
+        if listed and all(seed.contains(v) for v in value) and len(set(value)) == len(value):
             return tuple(value)
         self.report(
             "TP113",
-            f"`seeds` takes a number of seeds (1 to {MAX_SEEDS}) or a list of different seeds",
+            f"`seeds` takes a number of seeds (1 to {MAX_SEEDS}) or a list of different seeds, "
+            f"each a whole number from 0 to {int(seed.high)} (2**53 - 1)",
             item.value_place("seeds"),
         )
         return (1,)

@@ -74,15 +74,28 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_-]+", "-", text).strip("-")[:60] or "scenario"
 
 
+def replay_stem(scenario: Scenario) -> str:
+    """The start of the names of a scenario's failure files: its file's and its own name, made
+    safe for any file system (and cut short), then a digest of the file's full path and the
+    exact name, so that no two scenarios share one (names that agree in their first 60
+    characters, differ only in punctuation, or the same file name in two folders)."""
+    from hashlib import sha256
+
+    try:
+        where = str(Path(scenario.path).resolve())
+    except OSError:  # (a path the system cannot look up: as written)
+        where = scenario.path
+    digest = sha256(f"{where}\0{scenario.name}".encode("utf-8", "surrogatepass")).hexdigest()
+    name = Path(scenario.path).name.removesuffix(".scenario.yaml")
+    return f"{_slug(name)}-{_slug(scenario.name)}-{digest[:10]}"
+
+
 def _record(scenario: Scenario, seed: SeedOutcome, folder: Path) -> None:
     """The failing seed once more, to the end, into a replay and its viewer page."""
     from ..viewer import write_viewer
 
     folder.mkdir(parents=True, exist_ok=True)
-    stem = (
-        f"{_slug(Path(scenario.path).name.removesuffix('.scenario.yaml'))}-{_slug(scenario.name)}"
-    )
-    replay = folder / f"{stem}-seed{seed.seed}.jsonl.gz"
+    replay = folder / f"{replay_stem(scenario)}-seed{seed.seed}.jsonl.gz"
     with no_temporaries_left(replay):
         play_seed(scenario, seed.seed, replay)
     seed.replay = str(replay)

@@ -183,3 +183,164 @@ def test_the_shipped_scenarios_match_the_json_schema(capsys):
         jsonschema.validate(yaml.safe_load(path.read_text()), schema)
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate({"scenarios": [{"name": "x", "expect": [{"eventualy": "1"}]}]}, schema)
+
+
+# ---------------------------------------------------------------- scenario files as attacks
+
+NEVER = """\
+    team: idle
+    rules: {{duration: 1}}
+    expect:
+      - at_end: goals_for >= 5
+"""
+
+
+def _failing(name: str) -> str:
+    return f"  - name: {json.dumps(name)}\n" + NEVER.format()
+
+
+def test_each_failing_scenario_gets_its_own_replay_whatever_its_name(tmp_path, capsys):
+    """Names equal in their first 60 characters, names differing only in punctuation, and the
+    same file name in two folders: each failing run its own replay and viewer page."""
+    long = "x" * 60
+    names = [f"{long} one", f"{long} two", "goal, then?", "goal; then!"]
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        text = "scenarios:\n" + "".join(_failing(n) for n in names)
+        (tmp_path / folder / "same.scenario.yaml").write_text(text)
+    failures = tmp_path / "failures"
+    argv = ["test", str(tmp_path / "a"), str(tmp_path / "b"), "--workers", "1"]
+    assert main([*argv, "--failures", str(failures), "--format", "json"]) == 1
+    played = json.loads(capsys.readouterr().out)
+    replays = [seed["replay"] for outcome in played for seed in outcome["seeds"]]
+    assert len(replays) == 8 and len(set(replays)) == 8
+    assert len(list(failures.glob("*.jsonl.gz"))) == 8 and len(list(failures.glob("*.html"))) == 8
+
+
+@pytest.mark.parametrize("team", ["/etc/passwd", "../outside.yaml", "../../../../etc/hostname"])
+def test_a_scenario_team_outside_its_folder_is_refused_unopened(tmp_path, capsys, team):
+    """A scenario's `team:` is confined as `extends` is: a file in the scenario's folder tree
+    or a shipped name; outside, the same error whether the file exists or not."""
+    inside = tmp_path / "project"
+    inside.mkdir()
+    (tmp_path / "outside.yaml").write_text("team: Outside\n")
+    path = inside / "t.scenario.yaml"
+    path.write_text(
+        f"scenarios:\n  - name: n\n    team: {team}\n    expect:\n      - at_end: goals_for >= 0\n"
+    )
+    assert main(["lint", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "TP124" in out and "outside this scenario's folder" in out
+    assert out.count(" error") == 1 and "no such" not in out and "TP001" not in out
+
+
+def test_a_scenario_team_in_a_subfolder_and_a_shipped_name_are_taken(tmp_path):
+    (tmp_path / "teams").mkdir()
+    source = (Path(__file__).parents[2] / "strategies" / "go-to-ball.yaml").read_text()
+    (tmp_path / "teams" / "mine.yaml").write_text(source)
+    path = tmp_path / "t.scenario.yaml"
+    path.write_text(
+        "scenarios:\n  - name: n\n    team: teams/mine.yaml\n    opponent: basic-team\n"
+        "    expect:\n      - at_end: goals_for >= 0\n"
+    )
+    assert check_file(path).ok
+
+
+def test_tp124_lists_the_errors_of_the_team_it_names(tmp_path, capsys):
+    (tmp_path / "broken.yaml").write_text(
+        "team: Broken\nroles:\n  chase: {move: toward(bal)}\nassign:\n  - chase: {rest: true}\n"
+    )
+    path = tmp_path / "t.scenario.yaml"
+    path.write_text(
+        "scenarios:\n"
+        + "".join(
+            f"  - name: n{i}\n    team: broken.yaml\n    expect:\n      - at_end: goals_for >= 0\n"
+            for i in range(2)
+        )
+    )
+    assert main(["test", str(path)]) == 2
+    out = capsys.readouterr().out
+    first = out.index("broken.yaml has 1 error (listed below)")
+    error = out.index("broken.yaml:3:")
+    assert first < error and "toward(bal)" in out  # the error, quoted, after the TP124
+    assert "broken.yaml has 1 error (listed above)" in out  # the second scenario
+    assert out.count("broken.yaml:3:") == 1
+
+
+def _pytest(folder: Path, *options: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "pytest", "-p", "no:cacheprovider", *options],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+    )
+
+
+def test_the_pytest_plugin_checks_its_failures_folder_before_playing(tmp_path):
+    (tmp_path / "t.scenario.yaml").write_text("scenarios:\n" + _failing("never"))
+    (tmp_path / "taken").write_text("a file")
+    ran = _pytest(tmp_path, "-q", "--teamplay-failures", "taken")
+    assert ran.returncode == 4, ran.stdout + ran.stderr
+    assert "Traceback" not in ran.stdout + ran.stderr
+    assert "--teamplay-failures: taken: cannot write the replays of failing runs" in ran.stderr
+    assert "it is a file, not a folder" in ran.stderr and "failed" not in ran.stdout
+
+
+def test_a_scenario_named_with_a_double_colon_is_selected_by_its_node_id(tmp_path):
+    (tmp_path / "t.scenario.yaml").write_text(
+        "scenarios:\n  - name: a::b\n    team: idle\n    rules: {duration: 1}\n"
+        "    expect:\n      - at_end: goals_for == 0\n"
+        "  - name: other\n    team: idle\n    rules: {duration: 1}\n"
+        "    expect:\n      - at_end: goals_for == 0\n"
+    )
+    listed = _pytest(tmp_path, "--collect-only", "-q")
+    node = next(line for line in listed.stdout.splitlines() if "a:" in line)
+    ran = _pytest(tmp_path, "-q", node)
+    assert ran.returncode == 0 and "1 passed" in ran.stdout, ran.stdout + ran.stderr
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({"setup": "x"}, "setup: a mapping with ball, home and away, not 'x'"),
+        ({"setup": {"home": {99: (0.1, 0.0)}}}, "setup['home']: player 99 does not exist"),
+        ({"setup": {"away": {-1: (0.1, 0.0)}}}, "setup['away']: player -1 does not exist"),
+        ({"setup": {"home": {"1": (0.1, 0.0)}}}, "setup['home']: player '1' is not a player"),
+        ({"setup": {"ball": (0.1,)}}, "setup['ball']: (x, y) or"),
+        ({"setup": {"ball": (float("nan"), 0.0)}}, "setup['ball']: (x, y) or"),
+        ({"setup": {"home": {1: "ab"}}}, "setup['home'][1]: (x, y), (x, y, heading) or"),
+        ({"setup": {"balls": (0.1, 0.0)}}, "setup: a mapping with ball, home and away"),
+        ({"seed": -1}, "seed: a whole number from 0 to"),
+        ({"seed": 2**64}, "seed: a whole number from 0 to"),
+        ({"side": "north"}, "side: west or east"),
+        ({"duration": -1}, "rules: rule `duration`: must be"),
+        ({"rules": {"duration": 1}}, "rules: a teamplay Rules"),
+    ],
+)
+def test_teamplay_testing_play_says_which_option_is_bad(options, message):
+    from teamplay.testing import play
+    from teamplay.util.errors import OptionError
+
+    with pytest.raises(OptionError) as caught:
+        play("go-to-ball", **{"duration": 1.0} | options)
+    assert message in str(caught.value)
+
+
+def test_teamplay_testing_play_refuses_a_fault_for_a_robot_the_team_does_not_have():
+    from teamplay.engine.rules import Fault
+    from teamplay.testing import play
+    from teamplay.util.errors import OptionError
+
+    with pytest.raises(OptionError, match="faults: a fault names player 99; players are 0 to 4"):
+        play("go-to-ball", duration=1.0, faults=[Fault("home", 99, 0.5)])
+
+
+def test_scenario_seeds_past_the_seed_range_are_refused(tmp_path, capsys):
+    path = tmp_path / "t.scenario.yaml"
+    path.write_text(
+        "scenarios:\n  - name: n\n    team: idle\n    seeds: [1, 99999999999999999999999]\n"
+        "    expect:\n      - at_end: goals_for >= 0\n"
+    )
+    assert main(["test", str(path), "--failures", str(tmp_path / "f")]) == 2
+    out = capsys.readouterr().out
+    assert "TP113 `seeds` takes" in out and "each a whole number from 0 to 9007199254740991" in out
