@@ -42,8 +42,9 @@ def seconds(text: str) -> float:
 
 
 def _whole(text: str) -> int:
-    if len(text.strip().lstrip("+-")) > 30:  # (refused before a long conversion)
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:30]!r}...")
+    digits = len(text.strip().lstrip("+-"))
+    if digits > 30:  # (refused before a long conversion)
+        raise argparse.ArgumentTypeError(f"must be at most 30 digits long, got {digits}")
     try:
         return int(text)
     except ValueError:
@@ -70,9 +71,6 @@ def bounded(name: str) -> Callable[[str], int]:
 
 def seed(text: str) -> int:
     """A random seed: a whole number from 0 to 2**53 - 1 (`OPTION_RANGES["seed"]`)."""
-    value = _whole(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
     return bounded("seed")(text)
 
 
