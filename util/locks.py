@@ -1,11 +1,13 @@
 """One run at a time on an output: a tournament's, a training's or an experiment's folder (or
 model file) is locked while a run writes it, so that a second run on it stops at once with one
 line instead of mixing its files with the first's. The lock is the operating system's (through
-`filelock`): it goes with the process, however that ends (even SIGKILL), so no stale lock is
-ever left to clear by hand."""
+`filelock`, on a file in the temporary folder named by the output's full path): it goes with
+the process, however that ends (even SIGKILL), so no stale lock is ever left to clear by hand.
+Two names of one folder (a link, `./out` and `out`) are one lock."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
@@ -13,12 +15,22 @@ from pathlib import Path
 from .errors import OutputError
 from .files import cannot_write
 
-LOCK_NAME = ".teamplay.lock"  # the lock of a folder, inside it
 
+def lock_path(path: Path) -> Path:
+    """The lock file of an output (a folder or a file): in the system's temporary folder,
+    named by the output's full path, so that nothing is added beside a user's files (and a
+    run killed outright leaves no file there, only an unlocked one here)."""
+    import hashlib
+    import tempfile
 
-def lock_path(path: Path, folder: bool) -> Path:
-    """The lock file of an output: inside a folder, or beside a file (`.NAME.lock`)."""
-    return path / LOCK_NAME if folder else path.with_name(f".{path.name}.lock")
+    try:
+        where = str(path.resolve())
+    except (OSError, ValueError):  # (a path the system cannot look up: as given)
+        where = str(path.absolute())
+    user = os.getuid() if hasattr(os, "getuid") else 0
+    folder = Path(tempfile.gettempdir()) / f"teamplay-locks-{user}"
+    digest = hashlib.sha256(where.encode("utf-8", "surrogateescape")).hexdigest()[:32]
+    return folder / f"{digest}.lock"
 
 
 @contextmanager
@@ -32,7 +44,8 @@ def locked(path: str | Path, what: str, folder: bool = True) -> Iterator[Path]:
     try:
         if folder:
             path.mkdir(parents=True, exist_ok=True)
-        where = lock_path(path, folder)
+        where = lock_path(path)
+        where.parent.mkdir(mode=0o700, exist_ok=True)
         lock = FileLock(where, timeout=0)
         lock.acquire()
     except Timeout:

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from teamplay.cli.main import main
-from teamplay.util.locks import locked
+from teamplay.util.locks import lock_path, locked
 from tests.cli.commands import experiment
 
 ROOT = Path(__file__).parents[2]
@@ -73,7 +73,7 @@ def test_a_second_tournament_into_a_folder_being_written_is_refused(tmp_path, ca
         assert err.count("\n") == 1 and "another teamplay run is writing there now" in err
         assert not (out / "matches").exists()
     assert main([*argv, "--out", str(out)]) == 0  # once it is done, the folder is free
-    assert (out / "standings.csv").exists() and not (out / ".teamplay.lock").exists()
+    assert (out / "standings.csv").exists() and not lock_path(out).exists()
 
 
 def test_a_second_reproduce_into_a_folder_being_written_is_refused(tmp_path, capsys):

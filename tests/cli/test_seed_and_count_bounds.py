@@ -85,7 +85,7 @@ def test_two_tournaments_into_one_folder_at_once_the_second_is_refused(tmp_path)
     )
     try:
         deadline = time.monotonic() + 60
-        while not lock_path(out, folder=True).exists() and time.monotonic() < deadline:
+        while not lock_path(out).exists() and time.monotonic() < deadline:
             time.sleep(0.05)
         second = subprocess.run(
             [sys.executable, "-m", "teamplay", *TOURNAMENT, "--quiet", "--out", str(out)],
@@ -99,4 +99,4 @@ def test_two_tournaments_into_one_folder_at_once_the_second_is_refused(tmp_path)
         first.terminate()
         first.wait(timeout=60)
     assert first.returncode == 143
-    assert not lock_path(out, folder=True).exists()
+    assert not lock_path(out).exists()
