@@ -145,3 +145,4 @@ TARGETS = {
     "replay": Target("replay", lambda: g.replay_files(_replay_lines()), check_replay),
     "model": Target("model", g.model_files, check_model),
 }
+from . import play_targets  # noqa: E402, F401  (adds its targets to TARGETS)

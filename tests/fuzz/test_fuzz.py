@@ -11,6 +11,7 @@ from tests.fuzz.runner import fuzz
 from tests.fuzz.targets import TARGETS
 
 FAST = {"strategy": 40, "formula": 40, "rules": 60, "scenario": 8, "replay": 60, "model": 80}
+FAST |= {"scenario-play": 12, "env": 30}
 
 
 def _report(found: dict) -> str:
