@@ -128,7 +128,7 @@ def test_a_full_disk_after_the_training_writes_the_model_elsewhere_and_says_wher
         env={"TMPDIR": str(elsewhere)},
     )
     line = _one_clear_line(run, "No space left on device")
-    (folder,) = elsewhere.iterdir()
+    (folder,) = [p for p in elsewhere.iterdir() if not p.name.startswith("teamplay-locks-")]
     assert str(folder) in line and "1 finished match" in line
     kept = QLambda.load(folder / "m.npz")
     assert len(kept.extra["training"]["history"]) == 1
