@@ -27,6 +27,7 @@ from . import (
     tournament,
     trace,
     train,
+    tune,
     view,
 )
 from .common import EXIT_USAGE, Parser, UsageError
@@ -37,6 +38,7 @@ COMMANDS: dict[str, ModuleType] = {
     "lint": lint,
     "tournament": tournament,
     "train": train,
+    "tune": tune,
     "reproduce": reproduce,
     "schema": schema,
     "teams": teams,
