@@ -257,6 +257,24 @@ def check_study_file(path: Path) -> None:
             raise TeamplayError(f"the study file is unreadable: {problem}", Place(str(path)))
 
 
+# the tables of Optuna's storage (a file another process is making holds some of them)
+OPTUNA_TABLES = {
+    "alembic_version",
+    "version_info",
+    "studies",
+    "study_directions",
+    "study_user_attributes",
+    "study_system_attributes",
+    "trials",
+    "trial_params",
+    "trial_values",
+    "trial_intermediate_values",
+    "trial_user_attributes",
+    "trial_system_attributes",
+    "trial_heartbeats",
+}
+
+
 def _sqlite_problem(path: Path) -> str | None:
     try:
         connection = sqlite3.connect(f"file:{path}?mode=ro", uri=True, timeout=60)
@@ -269,7 +287,7 @@ def _sqlite_problem(path: Path) -> str | None:
         return str(exc)
     if check is None or check[0] != "ok":
         return f"the database is damaged ({check[0] if check else 'no answer'})"
-    if tables and "studies" not in tables:
+    if tables and "studies" not in tables and not tables <= OPTUNA_TABLES:
         return "an SQLite database that holds no Optuna study"
     return None
 
@@ -294,8 +312,11 @@ def open_study(path: Path, setup: Setup) -> optuna.Study:
                 sampler=per_trial_sampler(setup.sampler, setup.seed),
             )
             break
-        except sqlalchemy.exc.OperationalError as exc:
-            if attempt == 9 or "locked" not in str(exc) and "already exists" not in str(exc):
+        except (sqlalchemy.exc.OperationalError, sqlalchemy.exc.IntegrityError) as exc:
+            # (another process making the same tables: its rows or its lock are met here)
+            if storage is not None:
+                storage.engine.dispose()
+            if attempt == 9:
                 raise TeamplayError(
                     f"the study file is unreadable: {exc.orig}", Place(str(path))
                 ) from None
@@ -304,6 +325,14 @@ def open_study(path: Path, setup: Setup) -> optuna.Study:
             raise TeamplayError(f"the study file is unreadable: {exc}", Place(str(path))) from None
     _same_study(study, setup, path)
     return cast("optuna.Study", study)
+
+
+def close_study(study: optuna.Study) -> None:
+    """Let go of the study file's connections (a long-lived process opens many studies)."""
+    storage = getattr(study._storage, "_backend", study._storage)
+    engine = getattr(storage, "engine", None)
+    if engine is not None:
+        engine.dispose()
 
 
 def _same_study(study: optuna.Study, setup: Setup, path: Path) -> None:
@@ -406,7 +435,8 @@ def fail_dead_trials(study: optuna.Study) -> int:
 
 @dataclass
 class Tally:
-    """The study's trials by state, as this process last saw them."""
+    """The study's trials by state, as this process last saw them (running: those a `tune`
+    process runs)."""
 
     complete: int = 0
     running: int = 0
@@ -420,8 +450,8 @@ def tally(study: optuna.Study) -> Tally:
     for trial in study.get_trials(deepcopy=False):
         if trial.state == state.COMPLETE:
             found.complete += 1
-        elif trial.state == state.RUNNING:
-            found.running += 1
+        elif trial.state == state.RUNNING and trial.system_attrs.get("teamplay:owner"):
+            found.running += 1  # (one no `tune` made is not waited for)
         elif trial.state == state.FAIL:
             found.failed += 1
     return found
@@ -464,17 +494,36 @@ class Tuner:
             if seen.complete + seen.running >= trials:  # the others' trials in flight
                 time.sleep(0.5)
                 continue
-            trial = self.study.ask()
-            trial.set_user_attr("seeds", [1, self.setup.matches])
-            self.study._storage.set_trial_system_attr(
-                trial._trial_id, "teamplay:owner", [HOST, os.getpid()]
-            )
+            trial = self._ask()
             if started is not None:
                 started(trial.number)
             frozen = self._play(trial, played)
             self.new += 1
             if finished is not None:
                 finished(frozen)
+
+    def _ask(self) -> Any:
+        """`study.ask()`, the trial made with its owner (this process) in one transaction:
+        a process killed at any moment leaves no running trial that names no owner."""
+        optuna = need_optuna()
+        from datetime import datetime
+
+        template = optuna.trial.FrozenTrial(
+            number=0,
+            state=optuna.trial.TrialState.RUNNING,
+            value=None,
+            datetime_start=datetime.now(),
+            datetime_complete=None,
+            params={},
+            distributions={},
+            user_attrs={"seeds": [1, self.setup.matches]},
+            system_attrs={"teamplay:owner": [HOST, os.getpid()]},
+            intermediate_values={},
+            trial_id=0,
+        )
+        trial_id = self.study._storage.create_new_trial(self.study._study_id, template)
+        self.study._thread_local.cached_all_trials = None  # (as ask does: the latest trials)
+        return optuna.Trial(self.study, trial_id)
 
     def _play(self, trial: Any, played: Callable[[t.FixtureResult], None] | None) -> Any:
         optuna = need_optuna()
