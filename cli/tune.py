@@ -116,6 +116,18 @@ def run(args: argparse.Namespace) -> int:
     check_output(out, "the tuned team")
     check_output_folder(report, "the report")
     study = tuning.open_study(study_file, setup)
+    try:
+        return _study(args, setup, study, (team, out, report, study_file), name)
+    finally:
+        tuning.close_study(study)
+
+
+def _study(
+    args: argparse.Namespace, setup: Any, study: Any, paths: tuple[Path, ...], name: str
+) -> int:
+    from teamplay.apps import tuning
+
+    team, out, report, study_file = paths
     tuner = tuning.Tuner(study, setup, args.workers)
     started = time.perf_counter()
     try:

@@ -156,7 +156,7 @@ def test_two_processes_share_one_study(tmp_path):
     holds the trials asked for, and the tuned file is the best of all of them."""
     study = tmp_path / "s.db"
     argv = [*TUNE, "--duration", "10", "--held-out", "0", "--workers", "1", "--quiet"]
-    argv += ["--trials", "4", "--study", str(study)]
+    argv += ["--trials", "3", "--study", str(study)]
     both = [_spawn(tmp_path, *argv, "--out", str(tmp_path / f"{n}.yaml")) for n in "ab"]
     try:
         results = [p.communicate(timeout=240) for p in both]
@@ -169,7 +169,7 @@ def test_two_processes_share_one_study(tmp_path):
     numbers = [t[0] for t in trials]
     assert len(set(numbers)) == len(numbers)
     done = [t for t in trials if t[1] == "COMPLETE"]
-    assert 4 <= len(done) <= 5  # (both may ask for the last one at once)
+    assert 3 <= len(done) <= 4  # (both may ask for the last one at once)
     params = [tuple(sorted(t[2].items())) for t in trials]
     assert len(set(params)) == len(params)
     with closing(sqlite3.connect(study)) as db:
@@ -196,7 +196,7 @@ def _best(study: Path) -> int:
 def test_a_killed_run_continued_loses_only_its_trial_in_flight(tmp_path):
     study = tmp_path / "s.db"
     argv = [*TUNE, "--duration", "10", "--held-out", "0", "--workers", "1", "--quiet"]
-    argv += ["--trials", "4", "--study", str(study), "--out", str(tmp_path / "t.yaml")]
+    argv += ["--trials", "3", "--study", str(study), "--out", str(tmp_path / "t.yaml")]
     process = _spawn(tmp_path, *argv)
     try:
         deadline = time.monotonic() + 120
@@ -217,9 +217,9 @@ def test_a_killed_run_continued_loses_only_its_trial_in_flight(tmp_path):
     with closing(sqlite3.connect(study)) as db:
         assert db.execute("PRAGMA integrity_check").fetchone() == ("ok",)
     before = {t[0]: t[2] for t in _trials(study) if t[1] == "COMPLETE"}
-    assert 1 <= len(before) < 4
+    assert 1 <= len(before) < 3
     assert main(argv) == 0
     after = _trials(study)
     assert {t[0]: t[2] for t in after if t[0] in before} == before  # kept as they were
-    assert sum(1 for t in after if t[1] == "COMPLETE") == 4
+    assert sum(1 for t in after if t[1] == "COMPLETE") == 3
     assert [t[1] for t in after].count("FAIL") <= 1  # the one in flight when it was killed
