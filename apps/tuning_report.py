@@ -33,6 +33,13 @@ class Row:
     seeds: range
 
 
+def seed_words(seeds: range) -> str:
+    """`seed 3` or `seeds 1-4`."""
+    if len(seeds) == 1:
+        return f"seed {seeds.start}"
+    return f"seeds {seeds.start}-{seeds.stop - 1}"
+
+
 def held_out_seeds(count: int) -> range:
     """The held-out seeds: above every seed a study may tune on."""
     return range(HELD_OUT_FIRST, HELD_OUT_FIRST + count)
@@ -206,7 +213,7 @@ def write_report(
     bars = plot_importances(found, folder / "importances.png")
     a = best.user_attrs
     score = Score(a["played"], a["won"], a["drawn"], a["lost"], a["goals_for"], a["goals_against"])
-    per = f"{setup.matches} tuning seeds (1-{setup.matches}) from both ends"
+    per = f"{seed_words(setup.seeds)} from both ends"
     lines = [
         f"# Tuning {Path(setup.team).name}",
         "",
@@ -253,7 +260,7 @@ def _held_out_lines(folder: Path, rows: Sequence[Row]) -> list[str]:
         "",
         "## Held-out seeds",
         "",
-        f"Seeds {seeds.start}-{seeds.stop - 1} (never a tuning seed), each from both ends; "
+        f"{seed_words(seeds).capitalize()} (never a tuning seed), from both ends; "
         "win rates with 95% Wilson intervals, points a match with 95% bootstrap intervals.",
         "",
         markdown_table(table),

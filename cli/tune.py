@@ -198,11 +198,12 @@ def _best_words(best: Any) -> str:
 
 def _write_tuned(setup: Any, team: Path, out: Path, best: Any, study_file: Path, name: str) -> None:
     from teamplay.apps import tuning
+    from teamplay.apps.tuning_report import seed_words
     from teamplay.util.files import write_text_atomically
 
     note = (
         f"{name} tuned by `teamplay tune` (study {study_file.name}, trial #{best.number}: "
-        f"{_best_words(best)}\nover seeds 1-{setup.matches} from both ends against "
+        f"{_best_words(best)}\nover {seed_words(setup.seeds)} from both ends against "
         f"{', '.join(Path(o).stem for o in setup.opponents)})"
     )
     values = {s.name: best.params[s.name] for s in setup.spaces}

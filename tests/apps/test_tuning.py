@@ -9,6 +9,7 @@ import os
 import signal
 import sqlite3
 import subprocess
+import sys
 import time
 from contextlib import closing
 from pathlib import Path
@@ -79,6 +80,13 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, monkeypatch, extra, 
     assert not list(tmp_path.glob("*-tuned.yaml"))
 
 
+def test_without_optuna_one_line_says_how_to_install_it(capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "optuna", None)  # (import optuna raises ImportError)
+    assert main([*TUNE, "--trials", "1"]) == 2
+    line = _one_line(capsys)
+    assert "needs Optuna" in line and "pip install 'teamplay[tune]'" in line
+
+
 def test_a_team_with_no_ranged_param_has_nothing_to_tune(tmp_path, capsys):
     team = tmp_path / "fixed.yaml"
     team.write_text("team: Fixed\nextends: go-to-ball\nparams:\n  speed: 1.0\n")
@@ -131,7 +139,7 @@ def test_the_tuned_file_extends_the_original_lints_clean_and_plays_by_path(tuned
     assert "MarketTeam tuned" in capsys.readouterr().out
     report = (tuned / "t-report" / "report.md").read_text()
     assert f"## The best trial: #{best['trial']}" in report
-    assert "Seeds 10001-10001 (never a tuning seed)" in report
+    assert "Seed 10001 (never a tuning seed)" in report
     assert "| tuned v MarketTeam | 2 |" in report and "| original v GoToBall | 2 |" in report
     assert (tuned / "t-report" / "history.png").read_bytes()[:4] == b"\x89PNG"
     if len({row["value"] for row in rows}) > 1:  # (importances need trials that differ)
