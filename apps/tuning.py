@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
 from teamplay.dsl.pipeline import Overrides
-from teamplay.dsl.teams import canonical_spec, find_strategy, shipped_teams, split_spec
+from teamplay.dsl.teams import canonical_spec, find_strategy, split_spec
 from teamplay.engine.rules import Rules
 from teamplay.util.errors import Place, TeamplayError
 from teamplay.util.names import did_you_mean
@@ -553,65 +553,6 @@ def quiet_optuna() -> Iterator[None]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         yield
-
-
-# -- the tuned team file ----------------------------------------------------------------------
-
-
-def extends_name(original: Path, out: Path) -> str:
-    """How `out` names the file it extends: a shipped team by its name, else the path from
-    `out`'s folder (a strategy extends only files in its folder or below)."""
-    resolved = original.resolve()
-    for name, path in shipped_teams().items():
-        if path.resolve() == resolved:
-            return name
-    folder = out.resolve().parent
-    if not resolved.is_relative_to(folder):
-        raise TeamplayError(
-            f"--out {out}: a tuned file extends {original}, and a strategy extends only files "
-            f"in its own folder or below: write it in {original.parent} (or a folder above it)"
-        )
-    return resolved.relative_to(folder).as_posix()
-
-
-def _number(value: float) -> str:
-    text = repr(float(value))
-    return text[:-2] if text.endswith(".0") else text
-
-
-def _quoted(text: str) -> str:
-    import json
-
-    return json.dumps(text, ensure_ascii=False)
-
-
-def tuned_text(
-    original: Path,
-    out: Path,
-    team: str,
-    spaces: Sequence[Space],
-    values: dict[str, float],
-    note: str,
-) -> str:
-    """TUNED.yaml: extends the original and sets the tuned values (with their ranges, so the
-    file can be tuned further)."""
-    lines = [f"# {line}" for line in note.splitlines()]
-    lines += [
-        f"team: {_quoted(team + ' tuned')}",
-        f"extends: {_quoted(extends_name(original, out))}",
-        "params:",
-    ]
-    for s in spaces:
-        fields = [
-            f"value: {_number(values[s.name])}",
-            f"range: [{_number(s.low)}, {_number(s.high)}]",
-        ]
-        if s.unit:
-            fields.append(f"unit: {s.unit}")
-        if s.doc:
-            fields.append(f"doc: {_quoted(s.doc)}")
-        lines.append(f"  {s.name}: {{{', '.join(fields)}}}")
-    return "\n".join(lines) + "\n"
 
 
 def team_path(spec: str) -> Path:

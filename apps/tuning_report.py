@@ -1,4 +1,5 @@
-"""The report of a tuning study: the best trial, the optimisation history and the params'
+"""What a tuning study writes: the tuned team file (it extends the original and sets the
+best trial's values), and the report: the best trial, the optimisation history and the params'
 importances (plots), and the tuned team against the original and each opponent on held-out
 seeds (never a tuning seed), beside the original against the same opponents on the same seeds,
 each with its interval."""
@@ -11,7 +12,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from teamplay.dsl.teams import shipped_teams
 from teamplay.engine.rules import Rules
+from teamplay.util.errors import TeamplayError
 from teamplay.util.files import write_text_atomically
 
 from . import tournament as t
@@ -269,3 +272,62 @@ def _held_out_lines(folder: Path, rows: Sequence[Row]) -> list[str]:
 
 def rules_for(duration: float | None) -> Rules:
     return Rules() if duration is None else Rules(duration=duration)
+
+
+# -- the tuned team file ----------------------------------------------------------------------
+
+
+def extends_name(original: Path, out: Path) -> str:
+    """How `out` names the file it extends: a shipped team by its name, else the path from
+    `out`'s folder (a strategy extends only files in its folder or below)."""
+    resolved = original.resolve()
+    for name, path in shipped_teams().items():
+        if path.resolve() == resolved:
+            return name
+    folder = out.resolve().parent
+    if not resolved.is_relative_to(folder):
+        raise TeamplayError(
+            f"--out {out}: a tuned file extends {original}, and a strategy extends only files "
+            f"in its own folder or below: write it in {original.parent} (or a folder above it)"
+        )
+    return resolved.relative_to(folder).as_posix()
+
+
+def _number(value: float) -> str:
+    text = repr(float(value))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _quoted(text: str) -> str:
+    import json
+
+    return json.dumps(text, ensure_ascii=False)
+
+
+def tuned_text(
+    original: Path,
+    out: Path,
+    team: str,
+    spaces: Sequence[Space],
+    values: dict[str, float],
+    note: str,
+) -> str:
+    """TUNED.yaml: extends the original and sets the tuned values (with their ranges, so the
+    file can be tuned further)."""
+    lines = [f"# {line}" for line in note.splitlines()]
+    lines += [
+        f"team: {_quoted(team + ' tuned')}",
+        f"extends: {_quoted(extends_name(original, out))}",
+        "params:",
+    ]
+    for s in spaces:
+        fields = [
+            f"value: {_number(values[s.name])}",
+            f"range: [{_number(s.low)}, {_number(s.high)}]",
+        ]
+        if s.unit:
+            fields.append(f"unit: {s.unit}")
+        if s.doc:
+            fields.append(f"doc: {_quoted(s.doc)}")
+        lines.append(f"  {s.name}: {{{', '.join(fields)}}}")
+    return "\n".join(lines) + "\n"

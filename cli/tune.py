@@ -93,7 +93,7 @@ def _paths(args: argparse.Namespace, team: Path) -> tuple[Path, Path, Path]:
 
 def run(args: argparse.Namespace) -> int:
     from teamplay.apps import tournament as t
-    from teamplay.apps import tuning
+    from teamplay.apps import tuning, tuning_report
     from teamplay.apps.tuning_report import rules_for
 
     tuning.need_optuna()
@@ -112,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     for opponent in setup.opponents:
         t.compiled(opponent)
     out, report, study_file = _paths(args, team)
-    tuning.extends_name(team, out)
+    tuning_report.extends_name(team, out)
     check_output(out, "the tuned team")
     check_output_folder(report, "the report")
     study = tuning.open_study(study_file, setup)
@@ -197,7 +197,7 @@ def _best_words(best: Any) -> str:
 
 
 def _write_tuned(setup: Any, team: Path, out: Path, best: Any, study_file: Path, name: str) -> None:
-    from teamplay.apps import tuning
+    from teamplay.apps import tuning_report
     from teamplay.apps.tuning_report import seed_words
     from teamplay.util.files import write_text_atomically
 
@@ -207,7 +207,7 @@ def _write_tuned(setup: Any, team: Path, out: Path, best: Any, study_file: Path,
         f"{', '.join(Path(o).stem for o in setup.opponents)})"
     )
     values = {s.name: best.params[s.name] for s in setup.spaces}
-    text = tuning.tuned_text(team, out, name, setup.spaces, values, note)
+    text = tuning_report.tuned_text(team, out, name, setup.spaces, values, note)
     try:
         write_text_atomically(out, text)
     except OSError as exc:
