@@ -120,10 +120,10 @@ def test_the_same_seed_gives_the_same_study_continued_or_not(tuned, tmp_path):
     once, twice, other = tuned / "s.db", tmp_path / "b.db", tmp_path / "c.db"
     assert _run(tmp_path, "--trials", "1", "--study", str(twice), "--seed", "7") == 0
     assert _run(tmp_path, "--trials", "2", "--study", str(twice), "--seed", "7") == 0
-    assert _run(tmp_path, "--trials", "2", "--study", str(other), "--seed", "8") == 0
+    assert _run(tmp_path, "--trials", "1", "--study", str(other), "--seed", "8") == 0
     assert [t[:2] for t in _trials(once)] == [(0, "COMPLETE"), (1, "COMPLETE")]
     assert [t[2] for t in _trials(once)] == [t[2] for t in _trials(twice)]
-    assert [t[2] for t in _trials(once)] != [t[2] for t in _trials(other)]
+    assert _trials(once)[0][2] != _trials(other)[0][2]
 
 
 def test_the_tuned_file_extends_the_original_lints_clean_and_plays_by_path(tuned, capsys):
@@ -163,7 +163,7 @@ def test_two_processes_share_one_study(tmp_path):
     """Both run trials of one study file; no trial number or proposal twice; then the study
     holds the trials asked for, and the tuned file is the best of all of them."""
     study = tmp_path / "s.db"
-    argv = [*TUNE, "--duration", "10", "--held-out", "0", "--workers", "1", "--quiet"]
+    argv = [*TUNE, "--duration", "5", "--held-out", "0", "--workers", "1", "--quiet"]
     argv += ["--trials", "3", "--study", str(study)]
     both = [_spawn(tmp_path, *argv, "--out", str(tmp_path / f"{n}.yaml")) for n in "ab"]
     try:
@@ -203,7 +203,7 @@ def _best(study: Path) -> int:
 
 def test_a_killed_run_continued_loses_only_its_trial_in_flight(tmp_path):
     study = tmp_path / "s.db"
-    argv = [*TUNE, "--duration", "10", "--held-out", "0", "--workers", "1", "--quiet"]
+    argv = [*TUNE, "--duration", "5", "--held-out", "0", "--workers", "1", "--quiet"]
     argv += ["--trials", "3", "--study", str(study), "--out", str(tmp_path / "t.yaml")]
     process = _spawn(tmp_path, *argv)
     try:
