@@ -28,6 +28,7 @@ from . import (
     tournament,
     trace,
     train,
+    tune,
     view,
 )
 from .common import EXIT_USAGE, Parser, UsageError
@@ -38,6 +39,7 @@ COMMANDS: dict[str, ModuleType] = {
     "lint": lint,
     "tournament": tournament,
     "train": train,
+    "tune": tune,
     "reproduce": reproduce,
     "schema": schema,
     "teams": teams,
