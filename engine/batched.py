@@ -196,15 +196,18 @@ class BatchedWorld:
         """(B, robots): True at `robot` of the matches `matches` (a (B,) mask) names."""
         return matches[:, None] & (self._columns == robot)[None, :]
 
-    def place_formation(self, kicking_side: Sequence[str] | str, matches: Array = None) -> None:
+    def place_formation(self, kicking_side: str, matches: Array = None) -> None:
         """Robots of the `matches` mask (every match by default) to their kick-off or receiving
-        spots, facing the opponents' goal, the ball to the centre spot; `kicking_side` one side
-        or one per match."""
+        spots, facing the opponents' goal; the ball to the centre spot (World.place_formation)."""
+        xp = self.xp
+        every = xp.ones((self.batch,), dtype=xp.bool)
+        west_kicks = every if kicking_side == "west" else ~every
+        self.formation(west_kicks, every if matches is None else matches)
+
+    def formation(self, west_kicks: Array, matches: Array) -> None:
+        """`place_formation` with the kicking side per match: `west_kicks` (B,), for the
+        matches of the `matches` mask."""
         xp, n = self.xp, self.team_size
-        everyone = xp.ones((self.batch,), dtype=xp.bool)
-        matches = everyone if matches is None else matches
-        sides = [kicking_side] * self.batch if isinstance(kicking_side, str) else kicking_side
-        west_kicks = xp.asarray([side == "west" for side in sides], dtype=xp.bool)
         spots = {}
         for kicking in (True, False):
             table = self.rules.formation("west", kicking), self.rules.formation("east", kicking)
@@ -212,13 +215,14 @@ class BatchedWorld:
         # robot i's team kicks off when its side is the kicking one
         west = (self._columns < n)[None, :]
         kicks = xp.where(west, west_kicks[:, None], ~west_kicks[:, None])
+        rows = matches[:, None]
         for k, axis in ((0, "x"), (1, "y")):
             on = xp.asarray([spots[True][i][k] for i in range(self.count)], dtype=xp.float64)
             off = xp.asarray([spots[False][i][k] for i in range(self.count)], dtype=xp.float64)
-            self._set(axis, matches[:, None], xp.where(kicks, on[None, :], off[None, :]))
+            self._set(axis, rows, xp.where(kicks, on[None, :], off[None, :]))
         facing = xp.where(west, 0.0, math.pi)
-        self._set("heading", matches[:, None], xp.broadcast_to(facing, self.x.shape))
-        self._set("speed", matches[:, None], 0.0)
+        self._set("heading", rows, xp.broadcast_to(facing, self.x.shape))
+        self._set("speed", rows, 0.0)
         self.place_ball(0.0, 0.0, matches=matches)
 
     def place_ball(
