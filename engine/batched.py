@@ -131,6 +131,8 @@ class BatchedWorld:
         # where each robot stood before this step's move and the speed it was commanded
         self._from = (self.x, self.y, self.speed)
         self._columns = xp.arange(self.count)
+        self._column = [(self._columns == i)[None, :] for i in range(self.count)]
+        self._others = [~c for c in self._column]
         self._constants(rules)
         shapes = len(self._segments[0]) + len(self._circle_r)
         # per (match, shape): steps since the ball last touched it, and that contact's impulse
@@ -268,36 +270,36 @@ class BatchedWorld:
     def move_robots(self, headings: Array, speeds: Array) -> None:
         """Turn and move every robot, west 0..n then east (World.move_robots): `headings` and
         `speeds` (B, robots), speeds already in [0, 1] and headings finite (the match's
-        commands are, BatchedMatches.commands)."""
+        commands are, BatchedMatches.commands). A robot's turn and the spot it heads for are
+        its own; only whether another robot blocks it depends on the order, so that alone
+        goes robot by robot."""
         xp = self.xp
         self._from = (self.x, self.y, speeds)
         two_pi = 2 * math.pi
-        x, y, hs, moved = self.x, self.y, self.heading, self.speed
+        x0, y0, h0 = self.x, self.y, self.heading
+        turn = _clip(xp, _wrap(xp, headings - h0), self.max_turn)
+        h = h0 + turn
+        h = xp.where(h > math.pi, h - two_pi, xp.where(h <= -math.pi, h + two_pi, h))
+        length = speeds * self.step_length
+        nx = _clip(xp, x0 + length * xp.cos(h), self.x_limit)
+        ny = _clip(xp, y0 + length * xp.sin(h), self.y_limit)
         mx, my = self.corner
+        cx, cy = xp.abs(nx) - mx, xp.abs(ny) - my
+        blocked = (length == 0.0) | (cx * cx + cy * cy < self.corner_gap2)
+        x, y = x0, y0
+        moving = xp.zeros(blocked.shape, dtype=xp.bool)
         for i in range(self.count):
-            h0 = hs[:, i]
-            turn = _wrap(xp, headings[:, i] - h0)
-            turn = xp.clip(turn, -self.max_turn, self.max_turn)
-            h = h0 + turn
-            h = xp.where(h > math.pi, h - two_pi, xp.where(h <= -math.pi, h + two_pi, h))
-            length = speeds[:, i] * self.step_length
-            x0, y0 = x[:, i], y[:, i]
-            nx = xp.clip(x0 + length * xp.cos(h), -self.x_limit, self.x_limit)
-            ny = xp.clip(y0 + length * xp.sin(h), -self.y_limit, self.y_limit)
-            cx, cy = xp.abs(nx) - mx, xp.abs(ny) - my
-            blocked = (length == 0.0) | (cx * cx + cy * cy < self.corner_gap2)
-            dx = nx[:, None] - x
-            dy = ny[:, None] - y
-            near = (xp.abs(dx) < self.window) & (self._columns != i)[None, :]
-            blocked = blocked | xp.any(near & (dx * dx + dy * dy < self.min_gap2), axis=1)
-            go = ~blocked
-            column = (self._columns == i)[None, :]
-            hs = xp.where(column, h[:, None], hs)
-            travelled = xp.where(go, xp.hypot(nx - x0, ny - y0) / self.dt, 0.0)
-            moved = xp.where(column, travelled[:, None], moved)
-            x = xp.where(column & go[:, None], nx[:, None], x)
-            y = xp.where(column & go[:, None], ny[:, None], y)
-        self.x, self.y, self.heading, self.speed = x, y, hs, moved
+            dx = nx[:, i : i + 1] - x
+            dy = ny[:, i : i + 1] - y
+            near = self._others[i] & (xp.abs(dx) < self.window)
+            crowded = xp.any(near & (dx * dx + dy * dy < self.min_gap2), axis=1)
+            go = (~(blocked[:, i] | crowded))[:, None] & self._column[i]
+            moving = moving | go
+            x = xp.where(go, nx, x)
+            y = xp.where(go, ny, y)
+        self.heading = h
+        self.speed = xp.where(moving, xp.hypot(nx - x0, ny - y0) / self.dt, 0.0)
+        self.x, self.y = x, y
 
     def advance(self) -> None:
         """The ball rolls against walls, corners and the robots where they stood (`_roll`),
@@ -314,33 +316,35 @@ class BatchedWorld:
         self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = self._keep_inside(bx, by, vx, vy)
 
     def _push(self, bx: Array, by: Array, vx: Array, vy: Array) -> tuple[Array, ...]:
-        """SoccerBots' push, robot by robot in World's order (World._push)."""
+        """SoccerBots' push, robot by robot in World's order (World._push): each robot's spot
+        and speed are its own; where the ball is when its turn comes is what the order does."""
         xp = self.xp
         from_x, from_y, commanded = self._from
         contact = self.contact
+        h, speed = self.heading, self.speed
+        stopped = speed == 0.0
+        # stopped by a robot or a corner: the spot it was going to, walls clamped
+        length = xp.minimum(commanded, 1.0) * self.step_length
+        sx = _clip(xp, from_x + length * xp.cos(h), self.x_limit)
+        sy = _clip(xp, from_y + length * xp.sin(h), self.y_limit)
+        px = xp.where(stopped, sx, self.x)
+        py = xp.where(stopped, sy, self.y)
+        speed = xp.where(stopped, xp.hypot(sx - from_x, sy - from_y) / self.dt, speed)
+        driving = (commanded > 0.0) & (speed != 0.0)
         pushed = xp.zeros((self.batch,), dtype=xp.bool)
+        reach2 = contact * contact
         for i in range(self.count):
-            c = commanded[:, i]
-            h = self.heading[:, i]
-            speed = self.speed[:, i]
-            stopped = speed == 0.0
-            # stopped by a robot or a corner: the spot it was going to, walls clamped
-            length = xp.minimum(c, 1.0) * self.step_length
-            fx, fy = from_x[:, i], from_y[:, i]
-            sx = xp.clip(fx + length * xp.cos(h), -self.x_limit, self.x_limit)
-            sy = xp.clip(fy + length * xp.sin(h), -self.y_limit, self.y_limit)
-            px = xp.where(stopped, sx, self.x[:, i])
-            py = xp.where(stopped, sy, self.y[:, i])
-            speed = xp.where(stopped, xp.hypot(sx - fx, sy - fy) / self.dt, speed)
-            dx, dy = bx - px, by - py
+            dx, dy = bx - px[:, i], by - py[:, i]
             d2 = dx * dx + dy * dy
-            hit = (c > 0.0) & (speed != 0.0) & (d2 < contact * contact) & (d2 != 0.0)
+            hit = driving[:, i] & (d2 < reach2) & (d2 != 0.0)
+            if not bool(xp.any(hit)):
+                continue
             d = xp.sqrt(xp.where(hit, d2, 1.0))
             ux, uy = dx / d, dy / d
-            bx = xp.where(hit, px + contact * ux, bx)
-            by = xp.where(hit, py + contact * uy, by)
-            vx = xp.where(hit, speed * ux, vx)
-            vy = xp.where(hit, speed * uy, vy)
+            bx = xp.where(hit, px[:, i] + contact * ux, bx)
+            by = xp.where(hit, py[:, i] + contact * uy, by)
+            vx = xp.where(hit, speed[:, i] * ux, vx)
+            vy = xp.where(hit, speed[:, i] * uy, vy)
             pushed = pushed | hit
         turn = self.rules.push_turn
         if turn > 0.0 and bool(xp.any(pushed)):
@@ -512,6 +516,11 @@ class BatchedWorld:
         self._age = xp.where(touching, 0, age)
         self._bias_x, self._bias_y = ubx, uby
         return bx, by, vx, vy
+
+
+def _clip(xp: Any, value: Array, limit: float) -> Array:
+    """`value` held within ±`limit`, as the reference's min(max(...)) holds it."""
+    return xp.minimum(xp.maximum(value, -limit), limit)
 
 
 def _wrap(xp: Any, angle: Array) -> Array:

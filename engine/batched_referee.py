@@ -127,19 +127,22 @@ class BatchedReferee:
         dy = world.y - world.ball_y[:, None]
         close = dx * dx + dy * dy <= self.touch2
         self.untouched = self.untouched & ~xp.any(close, axis=1)
-        pass_from = xp.full(self.last_kicker.shape, -1, dtype=xp.int64)
-        pass_to = pass_from
-        kicker, toucher = self.last_kicker, self.last_toucher
-        for i in range(world.count):
-            new = close[:, i] & ~self.touching[:, i]
-            other = new & (kicker >= 0) & (kicker != i)
-            mate = other & (
-                xp.where(kicker >= 0, kicker, 0) // self.team_size == i // self.team_size
-            )
-            pass_from = xp.where(mate, kicker, pass_from)
-            pass_to = xp.where(mate, i, pass_to)
-            kicker = xp.where(other, -1, kicker)
-            toucher = xp.where(new, i, toucher)
+        # robot by robot, the first new touch by another robot than the last kicker settles
+        # the kick (a pass when it is a teammate's); the last new touch is the last touch
+        new = close & ~self.touching
+        kicker = self.last_kicker
+        count = close.shape[1]
+        columns = xp.arange(count)
+        other = new & (columns[None, :] != kicker[:, None])
+        settled = (kicker >= 0) & xp.any(other, axis=1)
+        first = xp.argmax(xp.astype(other, xp.int8), axis=1)
+        team = xp.where(kicker >= 0, kicker, 0) // self.team_size
+        mate = settled & (first // self.team_size == team)
+        pass_from = xp.where(mate, kicker, -1)
+        pass_to = xp.where(mate, first, -1)
+        kicker = xp.where(settled, -1, kicker)
+        last = count - 1 - xp.argmax(xp.astype(xp.flip(new, axis=1), xp.int8), axis=1)
+        toucher = xp.where(xp.any(new, axis=1), last, self.last_toucher)
         self.last_kicker, self.last_toucher = kicker, toucher
         self.touching = close
         return pass_from, pass_to

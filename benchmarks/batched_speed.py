@@ -1,0 +1,115 @@
+"""Batched world speed: B matches stepped at once beside the reference engine, same commands.
+
+    python benchmarks/batched_speed.py [--steps 1200] [--repeat 3]
+
+The engine alone, without controllers: each step senses (noise on), takes every robot's motor
+command, kicks, moves, rolls the ball and referees. The commands are recorded once from a
+chasing policy played on the reference engine; then (a) the reference `Match` replays them,
+one match, and (b) `BatchedMatches` replays them in every match of a batch of B (seeds 1..B),
+for B = 1, 64 and 256. Prints match-steps a second of each, their ratio to the reference, run
+in this process, and the memory the batch of 256 allocates (tracemalloc's peak) and holds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from teamplay.engine.batched_match import BatchedMatches  # noqa: E402
+from teamplay.engine.match import Match  # noqa: E402
+from teamplay.engine.protocol import Command  # noqa: E402
+from teamplay.engine.rules import Rules  # noqa: E402
+from tests.pyteams import still  # noqa: E402
+
+BATCHES = (1, 64, 256)
+
+
+def record(rules: Rules, steps: int) -> np.ndarray:
+    """(steps, robots, 3) commands of a noisy chase of the ball, played on the reference."""
+    match = Match(still(), still(), rules=rules, seed=1)
+    match.start()
+    rng = np.random.default_rng(7)
+    out = np.zeros((steps, match.world.count, 3))
+    for k in range(steps):
+        w = match.world
+        for i in range(w.count):
+            aim = math.atan2(w.ball_y - w.y[i], w.ball_x - w.x[i]) + rng.normal(0.0, 0.3)
+            out[k, i] = aim, min(1.0, abs(rng.normal(0.9, 0.3))), rng.random() < 0.5
+        match.step({i: Command(*out[k, i, :2], bool(out[k, i, 2]), None) for i in range(w.count)})
+    return out
+
+
+def reference(rules: Rules, commands: np.ndarray) -> float:
+    """Seconds the reference engine takes to play the commands (one match)."""
+    steps, count, _ = commands.shape
+    given = [
+        {i: Command(float(c[i, 0]), float(c[i, 1]), bool(c[i, 2]), None) for i in range(count)}
+        for c in commands
+    ]
+    match = Match(still(), still(), rules=rules, seed=1)
+    match.start()
+    started = time.perf_counter()
+    for step in given:
+        match.step(step)
+    return time.perf_counter() - started
+
+
+def batched(rules: Rules, commands: np.ndarray, batch: int) -> float:
+    """Seconds the batched engine takes to play the commands in each of `batch` matches."""
+    heading = np.repeat(commands[:, None, :, 0], batch, axis=1)
+    speed = np.repeat(commands[:, None, :, 1], batch, axis=1)
+    kick = np.repeat(commands[:, None, :, 2] > 0.5, batch, axis=1)
+    matches = BatchedMatches(rules, list(range(1, batch + 1)))
+    matches.start()
+    started = time.perf_counter()
+    for k in range(commands.shape[0]):
+        matches.step(heading[k], speed[k], kick[k])
+    return time.perf_counter() - started
+
+
+def memory(rules: Rules, commands: np.ndarray, batch: int) -> tuple[float, float]:
+    """MB tracemalloc saw at its peak while a batch stepped, and what the batch holds after."""
+    tracemalloc.start()
+    matches = BatchedMatches(rules, list(range(1, batch + 1)))
+    matches.start()
+    ones = np.ones((batch, commands.shape[1]))
+    for k in range(100):
+        matches.step(ones * commands[k, :, 0], ones * commands[k, :, 1], ones > 0)
+    held, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return peak / 2**20, held / 2**20
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--steps", type=int, default=1200)
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    rules = Rules()
+    commands = record(rules, args.steps)
+    ref = statistics.median(reference(rules, commands) for _ in range(args.repeat))
+    ref_rate = args.steps / ref
+    print(f"reference Match, 1 match, {args.steps} steps: {ref_rate:,.0f} match-steps/s")
+    for batch in BATCHES:
+        took = statistics.median(batched(rules, commands, batch) for _ in range(args.repeat))
+        rate = batch * args.steps / took
+        print(
+            f"batched, B = {batch:>3}: {rate:>10,.0f} match-steps/s "
+            f"({args.steps / took:,.0f} batch steps/s), {rate / ref_rate:5.1f}x the reference"
+        )
+    peak, held = memory(rules, commands, 256)
+    print(f"memory at B = 256: peak {peak:.1f} MB allocated while stepping, {held:.1f} MB held")
+    print(f"(median of {args.repeat} runs; the engine only, no controllers; one process)")
+
+
+if __name__ == "__main__":
+    main()
