@@ -131,10 +131,12 @@ class BatchedMatches:
             zero = xp.zeros(shape, dtype=xp.float64)
             return zero, zero
         if self._at == NOISE_BLOCK:
-            block = (NOISE_BLOCK, self.count, self.count + 1, 2)
-            drawn = numpy.stack(
-                [rng.normal(0.0, self.rules.noise, block) for rng in self.sense_rngs]
-            )
+            # Senses' block of each match, its normal(0, σ) drawn as σ times standard normals
+            # (numpy's normal is loc + scale * the standard normal: the same bits)
+            drawn = numpy.empty((self.batch, NOISE_BLOCK, self.count, self.count + 1, 2))
+            for b, rng in enumerate(self.sense_rngs):
+                rng.standard_normal(out=drawn[b])
+            drawn *= self.rules.noise
             self._block = xp.asarray(drawn)
             self._at = 0
         at = self._at
