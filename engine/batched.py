@@ -132,7 +132,7 @@ class BatchedWorld:
         self._from = (self.x, self.y, self.speed)
         self._columns = xp.arange(self.count)
         self._column = [(self._columns == i)[None, :] for i in range(self.count)]
-        self._others = [~c for c in self._column]
+        self._off_diagonal = (self._columns[:, None] != self._columns[None, :])[None, :, :]
         self._constants(rules)
         shapes = len(self._segments[0]) + len(self._circle_r)
         # per (match, shape): steps since the ball last touched it, and that contact's impulse
@@ -286,20 +286,29 @@ class BatchedWorld:
         mx, my = self.corner
         cx, cy = xp.abs(nx) - mx, xp.abs(ny) - my
         blocked = (length == 0.0) | (cx * cx + cy * cy < self.corner_gap2)
-        x, y = x0, y0
+        # robot i's spot against robot j where j stood and where j is going: which one j is
+        # at when i's turn comes is all the order decides
+        against_start = self._overlaps(nx, ny, x0, y0)
+        against_spot = self._overlaps(nx, ny, nx, ny)
         moving = xp.zeros(blocked.shape, dtype=xp.bool)
         for i in range(self.count):
-            dx = nx[:, i : i + 1] - x
-            dy = ny[:, i : i + 1] - y
-            near = self._others[i] & (xp.abs(dx) < self.window)
-            crowded = xp.any(near & (dx * dx + dy * dy < self.min_gap2), axis=1)
-            go = (~(blocked[:, i] | crowded))[:, None] & self._column[i]
-            moving = moving | go
-            x = xp.where(go, nx, x)
-            y = xp.where(go, ny, y)
+            crowded = xp.where(moving, against_spot[:, i, :], against_start[:, i, :])
+            go = ~(blocked[:, i] | xp.any(crowded, axis=1))
+            moving = moving | (go[:, None] & self._column[i])
+        x = xp.where(moving, nx, x0)
+        y = xp.where(moving, ny, y0)
         self.heading = h
         self.speed = xp.where(moving, xp.hypot(nx - x0, ny - y0) / self.dt, 0.0)
         self.x, self.y = x, y
+
+    def _overlaps(self, nx: Array, ny: Array, ox: Array, oy: Array) -> Array:
+        """(B, i, j): robot i at (nx, ny) would overlap robot j at (ox, oy), j ≠ i (World's
+        test: the cheap window on x first, then the squared distance)."""
+        xp = self.xp
+        dx = nx[:, :, None] - ox[:, None, :]
+        dy = ny[:, :, None] - oy[:, None, :]
+        near = (xp.abs(dx) < self.window) & self._off_diagonal
+        return near & (dx * dx + dy * dy < self.min_gap2)
 
     def advance(self) -> None:
         """The ball rolls against walls, corners and the robots where they stood (`_roll`),

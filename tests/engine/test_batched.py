@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from teamplay import compile_file
 from teamplay.engine.batched import BatchedWorld
@@ -16,6 +18,7 @@ from teamplay.engine.batched_referee import BatchedReferee
 from teamplay.engine.match import Match
 from teamplay.engine.protocol import Command
 from teamplay.engine.rules import SIDES, Fault, Rules
+from teamplay.engine.world import World
 from tests.engine import test_fidelity as fidelity
 from tests.pyteams import still
 
@@ -288,3 +291,40 @@ def test_a_reference_match_and_its_batched_twin_agree_for_hundreds_of_steps_with
         worst = max(worst, _gap((w.x, w.y, w.heading, w.ball_x, w.ball_y), batch.world, 0))
     assert worst < 1e-6
     assert {"kick", "pass"} <= kinds
+
+
+_SPOT = st.tuples(st.floats(-1.45, 1.45), st.floats(-0.8, 0.8), st.floats(-math.pi, math.pi))
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    spots=st.lists(_SPOT, min_size=10, max_size=10),
+    crowd=st.booleans(),
+    headings=st.lists(st.floats(-4.0, 4.0), min_size=10, max_size=10),
+    speeds=st.lists(st.sampled_from([0.0, 1.0]) | st.floats(0.0, 1.0), min_size=10, max_size=10),
+    steps=st.integers(1, 4),
+)
+def test_the_batched_kinematics_move_robots_as_world_does(spots, crowd, headings, speeds, steps):
+    """From any spots (walls, corners, robots on top of each other) and commands, the same
+    poses and speeds as World, robot by robot, in every match of a batch of three."""
+    rules = Rules()
+    world, batch = World(rules), BatchedWorld(rules, 3)
+    world.place_formation("west")
+    batch.place_formation("west")
+    for i, (x, y, h) in enumerate(spots):
+        if crowd:  # everyone within a few radii of the centre: many blocked moves
+            x, y = x * 0.1, y * 0.1
+        world.place_robot(SIDES[i // 5], i % 5, x, y, h)
+        for b in range(3):
+            batch.place_robot(b, SIDES[i // 5], i % 5, x, y, h)
+    for _ in range(steps):
+        world.move_robots(headings, speeds)
+        batch.move_robots(np.array([headings] * 3), np.array([speeds] * 3))
+    for b in range(3):
+        for ours, theirs in (
+            (batch.x[b], world.x),
+            (batch.y[b], world.y),
+            (batch.heading[b], world.heading),
+            (batch.speed[b], world.speed),
+        ):
+            assert np.max(np.abs(ours - np.array(theirs))) <= 1e-12
