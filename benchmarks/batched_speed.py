@@ -15,7 +15,7 @@ in this process, and the memory the batch of 256 allocates (tracemalloc's peak) 
 teams (each at home against the next in file order, seed = its place from 1, every noise on)
 on the reference, the batched world (B = 1) fed each step the commands the reference's robots
 gave; for each, the first step at which a robot or the ball is more than 1e-6 m apart and what
-the reference's ball was touching then, and over all steps, how often the ball touched two
+the reference's ball was touching then and the step before, and over all steps, how often the ball touched two
 shapes or more and in which order chipmunk solved them (docs/batched.md).
 """
 
@@ -144,7 +144,7 @@ def divergence(matches: int) -> None:
         match.start()
         batch = BatchedMatches(rules, [m + 1])
         batch.start()
-        first = None
+        first, before = None, []
         for k in range(rules.steps):
             log.clear()
             match.step()
@@ -160,14 +160,18 @@ def divergence(matches: int) -> None:
                 abs(w.ball_y - float(b.ball_y[0])),
             )
             if gap > 1e-6:
-                first = (k, gap, touched)
+                first = (k, gap, touched, before)
                 break
+            before = touched
         names = f"{paths[home].stem} v {paths[away].stem}, seed {m + 1}"
         if first is None:
             print(f"{names}: within 1e-6 m for all {rules.steps} steps")
         else:
-            k, gap, touched = first
-            print(f"{names}: apart at step {k} ({gap:.2g} m), the ball touching {touched}")
+            k, gap, touched, before = first
+            print(
+                f"{names}: apart at step {k} ({gap:.2g} m), the ball touching {touched}, "
+                f"the step before {before}"
+            )
     print(
         f"steps with the ball touching two shapes or more: {tally['several']}; walls and robots "
         f"at once {tally['walls and robots']}, the walls solved first in {tally['walls first']}; "
