@@ -15,8 +15,8 @@ in this process, and the memory the batch of 256 allocates (tracemalloc's peak) 
 teams (each at home against the next in file order, seed = its place from 1, every noise on)
 on the reference, the batched world (B = 1) fed each step the commands the reference's robots
 gave; for each, the first step at which a robot or the ball is more than 1e-6 m apart and what
-the reference's ball was touching then and the step before, and over all steps, how often the ball touched two
-shapes or more and in which order chipmunk solved them (docs/batched.md).
+the reference's ball was touching then and the step before, and over all steps, how often the
+ball touched two shapes or more and in which order chipmunk solved them (docs/batched.md).
 """
 
 from __future__ import annotations
