@@ -176,7 +176,21 @@ class BatchedWorld:
         )
         radii = [rules.corner_radius] * len(spots) + [rules.robot_radius] * self.count
         self._circle_r = xp.asarray(radii, dtype=xp.float64)
-        self._segment_reach = rules.ball_radius + WALL_THICKNESS
+        batch, walls_n, circles_n = self.batch, len(walls), len(radii)
+        self._corner_x = xp.broadcast_to(self._corner_xy[0][None, :], (batch, len(spots)))
+        self._corner_y = xp.broadcast_to(self._corner_xy[1][None, :], (batch, len(spots)))
+        # per shape: the centre distance that touches the ball, and the normal chipmunk takes
+        # for a ball centred on the shape (a segment's own normal, a circle's (1, 0))
+        self._reach = (
+            xp.concat(
+                [
+                    xp.full((walls_n,), rules.ball_radius + WALL_THICKNESS, dtype=xp.float64),
+                    rules.ball_radius + self._circle_r,
+                ]
+            )[None, :],
+            xp.concat([self._seg_normal[0], xp.ones((circles_n,), dtype=xp.float64)])[None, :],
+            xp.concat([self._seg_normal[1], xp.zeros((circles_n,), dtype=xp.float64)])[None, :],
+        )
         # the solver's order: a ball whose leaf was redone this step meets the static shapes
         # in the tree's order, one whose leaf stood in the reverse (its cached pairs, newest
         # first); the robots after them, by index (chipmunk's order there is the dynamic tree's)
@@ -399,38 +413,17 @@ class BatchedWorld:
         ax, ay, _, _ = self._segments
         sdx, sdy, slen2 = self._seg_delta
         cx, cy = bx[:, None], by[:, None]
-        t = xp.clip((sdx * (cx - ax) + sdy * (cy - ay)) / slen2, 0.0, 1.0)
-        dx_s = (ax + sdx * t) - cx
-        dy_s = (ay + sdy * t) - cy
-        reach_s = xp.full(dx_s.shape, self._segment_reach, dtype=xp.float64)
-        ox = xp.concat([xp.broadcast_to(self._corner_xy[0], (self.batch, 4)), rx], axis=1)
-        oy = xp.concat([xp.broadcast_to(self._corner_xy[1], (self.batch, 4)), ry], axis=1)
-        dx_c, dy_c = ox - cx, oy - cy
-        reach_c = xp.broadcast_to(self.rules.ball_radius + self._circle_r, dx_c.shape)
-        dx = xp.concat([dx_s, dx_c], axis=1)
-        dy = xp.concat([dy_s, dy_c], axis=1)
-        reach = xp.concat([reach_s, reach_c], axis=1)
+        t = xp.maximum(xp.minimum((sdx * (cx - ax) + sdy * (cy - ay)) / slen2, 1.0), 0.0)
+        dx = xp.concat([(ax + sdx * t) - cx, self._corner_x - cx, rx - cx], axis=1)
+        dy = xp.concat([(ay + sdy * t) - cy, self._corner_y - cy, ry - cy], axis=1)
+        reach, fallback_x, fallback_y = self._reach
         d2 = dx * dx + dy * dy
         touching = d2 < reach * reach
         dist = xp.sqrt(d2)
-        inverse = 1.0 / xp.where(dist > 0.0, dist, 1.0)
-        # coincident centres: a segment's own normal, a circle's (1, 0), as chipmunk takes
-        fallback_x = xp.concat(
-            [
-                xp.broadcast_to(self._seg_normal[0], dx_s.shape),
-                xp.ones(dx_c.shape, dtype=xp.float64),
-            ],
-            axis=1,
-        )
-        fallback_y = xp.concat(
-            [
-                xp.broadcast_to(self._seg_normal[1], dx_s.shape),
-                xp.zeros(dx_c.shape, dtype=xp.float64),
-            ],
-            axis=1,
-        )
-        nx = xp.where(dist > 0.0, dx * inverse, fallback_x)
-        ny = xp.where(dist > 0.0, dy * inverse, fallback_y)
+        apart = dist > 0.0
+        inverse = 1.0 / xp.where(apart, dist, 1.0)
+        nx = xp.where(apart, dx * inverse, fallback_x)
+        ny = xp.where(apart, dy * inverse, fallback_y)
         return touching, nx, ny, dist - reach
 
     def _redo_leaf(self, bx: Array, by: Array) -> Array:
