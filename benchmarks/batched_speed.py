@@ -15,8 +15,9 @@ in this process, and the memory the batch of 256 allocates (tracemalloc's peak) 
 teams (each at home against the next in file order, seed = its place from 1, every noise on)
 on the reference, the batched world (B = 1) fed each step the commands the reference's robots
 gave; for each, the first step at which a robot or the ball is more than 1e-6 m apart and what
-the reference's ball was touching then and the step before, and over all steps, how often the
-ball touched two shapes or more and in which order chipmunk solved them (docs/batched.md).
+the step at which the ball's velocity first differed (by 1e-9 m/s) and what the reference's ball
+was touching then, in chipmunk's solving order; over all steps, how often the ball touched two
+shapes or more and in which order chipmunk solved them (docs/batched.md).
 """
 
 from __future__ import annotations
@@ -144,7 +145,7 @@ def divergence(matches: int) -> None:
         match.start()
         batch = BatchedMatches(rules, [m + 1])
         batch.start()
-        first, before = None, []
+        first, cause = None, None
         for k in range(rules.steps):
             log.clear()
             match.step()
@@ -159,19 +160,23 @@ def divergence(matches: int) -> None:
                 abs(w.ball_x - float(b.ball_x[0])),
                 abs(w.ball_y - float(b.ball_y[0])),
             )
+            drift = max(abs(w.ball_vx - float(b.ball_vx[0])), abs(w.ball_vy - float(b.ball_vy[0])))
+            if cause is None and drift > 1e-9:  # the ball's velocity differs first
+                cause = (k, drift, touched)
             if gap > 1e-6:
-                first = (k, gap, touched, before)
+                first = (k, gap)
                 break
-            before = touched
         names = f"{paths[home].stem} v {paths[away].stem}, seed {m + 1}"
         if first is None:
             print(f"{names}: within 1e-6 m for all {rules.steps} steps")
         else:
-            k, gap, touched, before = first
-            print(
-                f"{names}: apart at step {k} ({gap:.2g} m), the ball touching {touched}, "
-                f"the step before {before}"
-            )
+            k, gap = first
+            since = ""
+            if cause is not None:
+                at, by, touched = cause
+                since = f"; the ball's velocity first differed ({by:.2g} m/s) at step {at}, "
+                since += f"the ball touching {touched}"
+            print(f"{names}: apart at step {k} ({gap:.2g} m){since}")
     print(
         f"steps with the ball touching two shapes or more: {tally['several']}; walls and robots "
         f"at once {tally['walls and robots']}, the walls solved first in {tally['walls first']}; "
