@@ -3,7 +3,6 @@
     python benchmarks/batched_speed.py [--steps 1200] [--repeat 3]
     python benchmarks/batched_speed.py --divergence 6
 
-
 The engine alone, without controllers: each step senses (noise on), takes every robot's motor
 command, kicks, moves, rolls the ball and referees. The commands are recorded once from a
 chasing policy played on the reference engine; then (a) the reference `Match` replays them,
@@ -14,10 +13,10 @@ in this process, and the memory the batch of 256 allocates (tracemalloc's peak) 
 `--divergence N` measures instead how long the two engines agree: N full matches of shipped
 teams (each at home against the next in file order, seed = its place from 1, every noise on)
 on the reference, the batched world (B = 1) fed each step the commands the reference's robots
-gave; for each, the first step at which a robot or the ball is more than 1e-6 m apart and what
-the step at which the ball's velocity first differed (by 1e-9 m/s) and what the reference's ball
-was touching then, in chipmunk's solving order; over all steps, how often the ball touched two
-shapes or more and in which order chipmunk solved them (docs/batched.md).
+gave. For each: the first step at which a robot or the ball is more than 1e-6 m apart, and the
+step before it at which the ball's velocity last began to differ (by 1e-9 m/s) with what the
+reference's ball was touching then, in chipmunk's solving order. Over all steps: how often the
+ball touched two shapes or more, and in which order chipmunk solved them (docs/batched.md).
 """
 
 from __future__ import annotations
@@ -145,7 +144,7 @@ def divergence(matches: int) -> None:
         match.start()
         batch = BatchedMatches(rules, [m + 1])
         batch.start()
-        first, cause = None, None
+        first, cause, drifting = None, None, False
         for k in range(rules.steps):
             log.clear()
             match.step()
@@ -161,8 +160,11 @@ def divergence(matches: int) -> None:
                 abs(w.ball_y - float(b.ball_y[0])),
             )
             drift = max(abs(w.ball_vx - float(b.ball_vx[0])), abs(w.ball_vy - float(b.ball_vy[0])))
-            if cause is None and drift > 1e-9:  # the ball's velocity differs first
+            # where the ball's velocity last began to differ (a push or a goal may wipe out a
+            # difference: the one that counts is the one the positions then follow)
+            if drift > 1e-9 and not drifting:
                 cause = (k, drift, touched)
+            drifting = drift > 1e-9
             if gap > 1e-6:
                 first = (k, gap)
                 break
@@ -174,7 +176,7 @@ def divergence(matches: int) -> None:
             since = ""
             if cause is not None:
                 at, by, touched = cause
-                since = f"; the ball's velocity first differed ({by:.2g} m/s) at step {at}, "
+                since = f"; the ball's velocity last began to differ ({by:.2g} m/s) at step {at}, "
                 since += f"the ball touching {touched}"
             print(f"{names}: apart at step {k} ({gap:.2g} m){since}")
     print(
