@@ -328,3 +328,47 @@ def test_the_batched_kinematics_move_robots_as_world_does(spots, crowd, headings
             (batch.speed[b], world.speed),
         ):
             assert np.max(np.abs(ours - np.array(theirs))) <= 1e-12
+
+
+def test_a_free_ball_clears_its_spot_and_the_shot_clock_fires_as_in_the_reference():
+    """A still ball with robots crowding its quarter's centre: the free ball, the robots it
+    moves out and where to, then the shot clock, step for step as the reference."""
+    rules = Rules(shot_clock=5.0, noise=0.0)
+    crowd = [(0.70, 0.40), (0.60, 0.35), (0.80, 0.30), (0.685, 0.381), (0.75, 0.5)]
+
+    def reference_setup(world):
+        for player, (x, y) in enumerate(crowd):
+            world.place_robot("east", player, x, y, 1.0)
+        world.place_ball(0.3, 0.2)
+
+    def batched_setup(world):
+        for b in range(world.batch):
+            for player, (x, y) in enumerate(crowd):
+                world.place_robot(b, "east", player, x, y, 1.0)
+        world.place_ball(0.3, 0.2)
+
+    match = Match(still(), still(), rules=rules, seed=2, scenario=reference_setup)
+    match.start()
+    batch = BatchedMatches(rules, [2, 2])
+    batch.start(batched_setup)
+    kinds = []
+    for k in range(110):
+        heading = [float(h) for h in batch.world.heading[0]]
+        theirs = match.step({i: Command(heading[i], 0.0, False, None) for i in range(10)})
+        happened = batch.step(np.array([heading] * 2), np.zeros((2, 10)), np.zeros((2, 10)) > 0)
+        for b in range(2):
+            assert [e.as_dict() for e in batch.events(b, happened, k)] == [
+                e.as_dict() for e in theirs
+            ], k
+        kinds += [e.kind for e in theirs]
+        assert (
+            _gap(
+                (match.world.x, match.world.y, None, match.world.ball_x, match.world.ball_y),
+                batch.world,
+                1,
+            )
+            == 0.0
+        )
+    assert kinds == ["free_ball", "shot_clock"]
+    cleared = [e for e in match.events if e.kind == "free_ball"][0].data["cleared"]
+    assert len(cleared) >= 3
