@@ -485,20 +485,23 @@ class BatchedWorld:
             j = xp.where(swarm[:, k], jn[:, k], 0.0)
             vx = xp.where(swarm[:, k], vx - (snx[:, k] * j) * m_inv, vx)
             vy = xp.where(swarm[:, k], vy - (sny[:, k] * j) * m_inv, vy)
-        jb = xp.zeros(jn.shape, dtype=xp.float64)
         ubx, uby = zero, zero
         columns = [jn[:, k] for k in range(most)]
-        biases = [jb[:, k] for k in range(most)]
+        biases = [zero] * most
+        # no contact deep enough for chipmunk's bias (past the slop): its bias impulses are all
+        # exactly 0, and leaving them out changes no bit
+        deep = bool(xp.any(bias != 0.0))
         for _ in range(ITERATIONS):
-            changed = False
             for k in range(most):
                 on, ux, uy = valid[:, k], snx[:, k], sny[:, k]
-                vbn = -(ubx * ux + uby * uy)
-                old_b = biases[k]
-                new_b = xp.where(on, xp.maximum(old_b + (bias[:, k] - vbn) * n_mass, 0.0), old_b)
-                db = new_b - old_b
-                biases[k] = new_b
-                ubx, uby = ubx - (ux * db) * m_inv, uby - (uy * db) * m_inv
+                if deep:
+                    vbn = -(ubx * ux + uby * uy)
+                    old_b = biases[k]
+                    push = xp.maximum(old_b + (bias[:, k] - vbn) * n_mass, 0.0)
+                    new_b = xp.where(on, push, old_b)
+                    db = new_b - old_b
+                    biases[k] = new_b
+                    ubx, uby = ubx - (ux * db) * m_inv, uby - (uy * db) * m_inv
                 vrn = -(vx * ux + vy * uy)
                 old = columns[k]
                 new = xp.where(on, xp.maximum(old + -(bounce[:, k] + vrn) * n_mass, 0.0), old)
@@ -506,9 +509,6 @@ class BatchedWorld:
                 columns[k] = new
                 vx = xp.where(on, vx - (ux * dj) * m_inv, vx)
                 vy = xp.where(on, vy - (uy * dj) * m_inv, vy)
-                changed = changed or bool(xp.any((dj != 0.0) | (db != 0.0)))
-            if not changed:  # the state is what it was: every further pass gives the same
-                break
         # back to shape order: slot k of a match holds the shape order[:, k]
         shapes = self._impulse.shape[1]
         rest = xp.zeros((self.batch, shapes - most), dtype=xp.float64)

@@ -372,3 +372,26 @@ def test_a_free_ball_clears_its_spot_and_the_shot_clock_fires_as_in_the_referenc
     assert kinds == ["free_ball", "shot_clock"]
     cleared = [e for e in match.events if e.kind == "free_ball"][0].data["cleared"]
     assert len(cleared) >= 3
+
+
+def test_a_ball_placed_deep_inside_a_robot_is_pushed_out_as_chipmunk_pushes_it():
+    """Past pymunk's slop (0.1 m of overlap: only a big ball can get there) chipmunk's bias
+    velocity pushes the ball out over the next steps; the batched roll does the same."""
+    rules = Rules(ball_radius=0.15, robot_radius=0.1)
+    world, batch = World(rules), BatchedWorld(rules, 2)
+    world.place_formation("west")
+    batch.place_formation("west")
+    x, y = world.x[3], world.y[3]
+    world.place_ball(x + 0.1, y + 0.02, 0.1, 0.0)
+    batch.place_ball(x + 0.1, y + 0.02, 0.1, 0.0)
+    biased = worst = 0.0
+    for _ in range(40):
+        world.move_robots(list(world.heading), [0.0] * 10)
+        world.advance()
+        batch.move_robots(batch.heading, np.zeros((2, 10)))
+        batch.advance()
+        biased = max(biased, float(np.max(np.abs(batch._bias_x))))
+        worst = max(worst, abs(world.ball_x - batch.ball_x[0]), abs(world.ball_y - batch.ball_y[0]))
+    assert biased > 0.0  # the bias was at work
+    assert worst < 1e-6
+    assert world.ball_x - x > 0.15  # and the ball was pushed out, from 0.1 m off its centre
