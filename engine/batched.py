@@ -134,7 +134,7 @@ class BatchedWorld:
         self._column = [(self._columns == i)[None, :] for i in range(self.count)]
         self._off_diagonal = (self._columns[:, None] != self._columns[None, :])[None, :, :]
         self._constants(rules)
-        shapes = len(self._segments[0]) + len(self._circle_r)
+        shapes = self._segments[0].shape[0] + self._circle_r.shape[0]
         # per (match, shape): steps since the ball last touched it, and that contact's impulse
         self._age = xp.full((batch, shapes), NEVER, dtype=xp.int64)
         self._impulse = xp.zeros((batch, shapes), dtype=f64)
@@ -236,8 +236,8 @@ class BatchedWorld:
             on = xp.asarray([spots[True][i][k] for i in range(self.count)], dtype=xp.float64)
             off = xp.asarray([spots[False][i][k] for i in range(self.count)], dtype=xp.float64)
             self._set(axis, rows, xp.where(kicks, on[None, :], off[None, :]))
-        facing = xp.where(west, 0.0, math.pi)
-        self._set("heading", rows, xp.broadcast_to(facing, self.x.shape))
+        facing = xp.asarray([0.0 if i < n else math.pi for i in range(self.count)])
+        self._set("heading", rows, xp.broadcast_to(facing[None, :], self.x.shape))
         self._set("speed", rows, 0.0)
         self.place_ball(0.0, 0.0, matches=matches)
 

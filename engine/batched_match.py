@@ -205,7 +205,7 @@ class BatchedMatches:
         goal = judged.goal
         self.just_scored = xp.where(
             (goal >= 0)[:, None],
-            xp.where((goal[:, None] == xp.arange(2)[None, :]), 1, -1),
+            2 * xp.astype(goal[:, None] == xp.arange(2)[None, :], xp.int64) - 1,
             self.just_scored,
         )
         self.k = self.k + 1

@@ -74,7 +74,7 @@ class BatchedReferee:
         pass_from, pass_to = self._touches(world)
         bx, by = world.ball_x, world.ball_y
         scored = (xp.abs(by) < self.half_goal) & (xp.abs(bx) > self.half_length)
-        goal = xp.where(scored, xp.where(bx > 0, 0, 1), -1)
+        goal = xp.where(scored, xp.astype(bx <= 0, xp.int64), -1)  # 0 west scored, 1 east
         goal_by = xp.where(scored, self.last_toucher, -1)
         goal_ball = (bx, by)
         if bool(xp.any(scored)):

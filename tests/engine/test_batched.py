@@ -395,3 +395,22 @@ def test_a_ball_placed_deep_inside_a_robot_is_pushed_out_as_chipmunk_pushes_it()
     assert biased > 0.0  # the bias was at work
     assert worst < 1e-6
     assert world.ball_x - x > 0.15  # and the ball was pushed out, from 0.1 m off its centre
+
+
+def test_the_batched_matches_run_on_the_strict_array_api_as_on_numpy():
+    """Written against the array API standard: on array-api-strict (the standard and nothing
+    more) a batch plays as on numpy, to the bit."""
+    strict = pytest.importorskip("array_api_strict")
+    rules = Rules(duration=10)
+    ends = []
+    for xp in (None, strict):
+        batch = BatchedMatches(rules, [3, 5], xp=xp)
+        batch.start()
+        for _ in range(150):
+            seen = batch.sense()
+            aim = batch.xp.atan2(seen.to_y[:, :, -1], seen.to_x[:, :, -1])
+            batch.step(aim, batch.xp.ones((2, 10), dtype=batch.xp.float64), seen.can_kick)
+        w = batch.world
+        ends.append([np.asarray(a) for a in (w.x, w.y, w.heading, w.ball_x, w.ball_y)])
+    for ours, theirs in zip(*ends):
+        assert np.array_equal(ours, theirs)
