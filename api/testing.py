@@ -39,6 +39,7 @@ from teamplay.engine.rules import (
     fault_problem,
     validate_rules,
 )
+from teamplay.engine.world import World
 from teamplay.util.errors import MatchFileError, OptionError
 
 __all__ = ["Played", "State", "play"]

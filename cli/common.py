@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 from collections.abc import Callable
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from teamplay.util.terminal import printable
 
@@ -96,7 +96,7 @@ def say(text: str) -> None:
     print(printable(text, lines=True), file=sys.stderr)
 
 
-def progress_bar(**options: Any) -> Any:
+def progress_bar(**options: Any) -> tqdm[NoReturn]:
     """A tqdm progress bar on stderr (its description shown escaped: it may name a team)."""
     from tqdm import tqdm
 

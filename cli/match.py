@@ -7,7 +7,7 @@ import json
 import time
 from contextlib import nullcontext
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from teamplay.util.files import cannot_write, check_not_inputs, check_output, no_temporaries_left
 from teamplay.util.terminal import printable
@@ -56,7 +56,7 @@ def _inputs(args: argparse.Namespace, *teams: Any) -> list[tuple[str, str]]:
     return out
 
 
-def _play(match, args: argparse.Namespace, rules, title: str):
+def _play(match: Match, args: argparse.Namespace, rules: Rules, title: str) -> MatchResult:
     if args.quiet or args.json:
         return match.run()
     with progress_bar(total=rules.steps, unit="step", desc=title, leave=False) as bar:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from teamplay.util.files import check_output_folder
 from teamplay.util.locks import locked
@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
 def _reproduce(args: argparse.Namespace, experiment: Any, options: Any, out: Path) -> int:
     from teamplay.apps.experiments import run as run_experiment
 
-    bars: dict = {}
+    bars: dict[str, tqdm[NoReturn]] = {}
 
     def bar(name: str, total: int, initial: int = 0) -> tqdm[NoReturn]:
         if name not in bars:  # (begun where an interrupted run stopped: its rate is of new work)

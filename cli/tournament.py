@@ -84,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
         return _tournament(args, fixture_list, names)
 
 
-def _tournament(args: argparse.Namespace, fixture_list: list, names: list[str]) -> int:
+def _tournament(args: argparse.Namespace, fixture_list: list[Fixture], names: list[str]) -> int:
     from teamplay.apps import results as r
     from teamplay.apps import tournament as t
 
@@ -129,7 +129,7 @@ def _shown(rows: list[list[Any]]) -> list[list[Any]]:
     return [[printable(cell) if isinstance(cell, str) else cell for cell in row] for row in rows]
 
 
-def _journal(args: argparse.Namespace, fixture_list: list) -> Any:
+def _journal(args: argparse.Namespace, fixture_list: list[Fixture]) -> Journal | None:
     """The results folder as the tournament's checkpoint (None without --out)."""
     from teamplay.apps import tournament as t
 

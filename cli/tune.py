@@ -254,4 +254,8 @@ def _evaluate(args: argparse.Namespace, setup: Any, out: Path, seeds: range) -> 
     others = sum(1 for o in setup.opponents if canonical_key(o) != canonical_key(setup.team))
     total = 2 * len(seeds) * (1 + 2 * others)
     with progress_bar(total=total, unit="match", desc="held-out", leave=False) as bar:
-        return tr.evaluate(setup, out, seeds, args.workers, lambda _: bar.update(1))
+
+        def played(_: object) -> None:
+            bar.update(1)
+
+        return tr.evaluate(setup, out, seeds, args.workers, played)

@@ -211,7 +211,9 @@ class SoccerEnv(ParallelEnv):  # type: ignore[misc]  # (PettingZoo ships no type
 
     # -------------------------------------------------------------- the episode
 
-    def reset(self, seed: int | None = None, options: dict | None = None):
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
         seed = _seed("reset(seed)", seed)
         if options is not None and not isinstance(options, Mapping):
             raise OptionError(f"reset(options): a mapping or None, not {options!r}")

@@ -47,7 +47,7 @@ def check_file(path: str | Path) -> CheckedScenarios:
     """Read and check a scenario file; every diagnostic, sorted by place."""
     scenarios, diagnostics, text = read_scenarios(path)
     out = []
-    teams: dict = {}  # (spec, overrides) -> its compiled team, or why it is not one
+    teams: Teams = {}  # (spec, overrides) -> its compiled team, or why it is not one
     sources = {str(path): text}
     listed: dict[Diagnostic, Diagnostic] = {}  # a team file's error -> the TP124 it follows
     for scenario in scenarios:
@@ -62,7 +62,7 @@ def check_file(path: str | Path) -> CheckedScenarios:
     return CheckedScenarios(str(path), out, diagnostics, sources)
 
 
-def _team_errors(spec: str, sets: tuple, sources: dict[str, str]) -> list[Diagnostic]:
+def _team_errors(spec: str, sets: Overrides, sources: dict[str, str]) -> list[Diagnostic]:
     """The errors of a team file that does not compile, with its sources (for their quotes)."""
     from teamplay.dsl.pipeline import check_file as check_strategy
     from teamplay.dsl.teams import find_strategy, split_spec
@@ -77,7 +77,7 @@ def _team_errors(spec: str, sets: tuple, sources: dict[str, str]) -> list[Diagno
 
 def _check(
     scenario: Scenario,
-    teams: dict,
+    teams: Teams,
     sources: dict[str, str] | None = None,
     listed: dict[Diagnostic, Diagnostic] | None = None,
 ) -> tuple[Scenario, list[Diagnostic]]:

@@ -12,7 +12,7 @@ from typing import Any
 from teamplay.dsl.ast import Span
 from teamplay.dsl.diagnostics import Diagnostic
 from teamplay.dsl.load.reader import Reader, is_number, is_whole
-from teamplay.engine.rules import OPTION_RANGES, Rules, match_setup
+from teamplay.engine.rules import OPTION_RANGES, Fault, Rules, match_setup
 from teamplay.util.errors import MatchFileError, Place, SourceError
 from teamplay.util.names import closest_name
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text

@@ -401,6 +401,7 @@ def test_the_batched_matches_run_on_the_strict_array_api_as_on_numpy():
     """Written against the array API standard: on array-api-strict (the standard and nothing
     more) a batch plays as on numpy, to the bit."""
     import array_api_strict as strict
+
     rules = Rules(duration=10)
     ends = []
     for xp in (None, strict):
