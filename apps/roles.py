@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from teamplay.engine.replay import Replay
+from teamplay.engine.replay_schema import JsonLike
 from teamplay.engine.rules import Rules
 
 SINGLE = ("closest", "lowest", "optimal", "match")
@@ -33,7 +34,7 @@ class Doubled:
         return (self.end - self.start + 1) * step
 
 
-def single_roles(team: dict) -> set[str]:
+def single_roles(team: JsonLike) -> set[str]:
     """The roles of a team (its replay description) that only one robot should hold."""
     given: dict[str, set[bool]] = {}
     for step in team.get("steps", []):
@@ -49,7 +50,7 @@ def single_roles(team: dict) -> set[str]:
 class Agreement:
     """Finds the stretches frame by frame: `feed` each frame's records, then `close`."""
 
-    def __init__(self, teams: Sequence[dict | None], robots: Sequence[dict[str, Any]]):
+    def __init__(self, teams: Sequence[JsonLike | None], robots: Sequence[JsonLike]):
         self.robots = robots
         self.names = [None if team is None else team["roles"] for team in teams]
         self.single = [set() if team is None else single_roles(team) for team in teams]

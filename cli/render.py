@@ -7,6 +7,7 @@ import errno
 import os
 from pathlib import Path
 
+from teamplay.util.errors import TeamplayError
 from teamplay.util.files import (
     atomic_output,
     cannot_write,
@@ -16,6 +17,11 @@ from teamplay.util.files import (
 )
 
 from .common import EXIT_OK, count, positive_int, progress_bar
+from .view import refuse_overwriting
+
+# pixels per metre at most: a 2.74 m field at 1000 is a frame 3,000 pixels wide; any field is
+# also held to engine/render.py's MAX_SIDE and MAX_PIXELS, once the replay is read
+MAX_SCALE = 1000
 
 
 def register(commands) -> None:
@@ -33,7 +39,9 @@ def register(commands) -> None:
     out.add_argument("--mp4", metavar="OUT", help="write an MP4 video (needs teamplay[video])")
     render.add_argument("--every", type=positive_int, default=10, help="keep every Nth step")
     render.add_argument("--fps", type=positive_int, default=20, help="frames per second")
-    render.add_argument("--scale", type=positive_int, default=200, help="pixels per metre")
+    render.add_argument(
+        "--scale", type=positive_int, default=200, help=f"pixels per metre (at most {MAX_SCALE})"
+    )
     render.add_argument("--start", type=float, default=0.0, help="first second to draw")
     render.add_argument("--end", type=float, default=None, help="last second to draw")
     render.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -60,12 +68,18 @@ def complete_mp4(path: Path) -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
-    from teamplay.engine.render import render
+    from teamplay.engine.render import MAX_SIDE, render
     from teamplay.engine.replay import read_replay
 
     kind, out = next((k, getattr(args, k)) for k in ("gif", "png", "mp4") if getattr(args, k))
     target = Path(out)
     what = {"gif": "the GIF", "png": "the PNG frames", "mp4": "the MP4 video"}[kind]
+    refuse_overwriting([Path(args.replay)], target, f"{what} {target}")
+    if args.scale > MAX_SCALE:
+        raise TeamplayError(
+            f"--scale {args.scale}: at most {MAX_SCALE} pixels per metre (a frame is at most "
+            f"{MAX_SIDE:,} pixels a side)"
+        )
     if kind == "png":
         check_output_folder(target, what)
     else:

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Sequence
 from typing import Any
 
+from teamplay.engine.replay_schema import JsonLike
 from teamplay.util.errors import TeamplayError
 
 from .common import EXIT_OK
@@ -34,7 +36,7 @@ def register(commands) -> None:
     trace.add_argument("--json", action="store_true", help="JSON Lines, one record a robot a step")
 
 
-def _robots(specs: list[str] | None, robots: list[dict[str, Any]]) -> list[int]:
+def _robots(specs: list[str] | None, robots: Sequence[JsonLike]) -> list[int]:
     if not specs:
         return list(range(len(robots)))
     sides = {"home": "west", "away": "east", "west": "west", "east": "east"}

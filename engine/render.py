@@ -9,7 +9,7 @@ whole match renders in bounded memory. With a traced replay each robot carries i
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +17,7 @@ from teamplay.util.errors import TeamplayError
 from teamplay.util.files import atomic_output
 
 from .replay import Replay
+from .replay_schema import Frame, Goal, JsonLike
 
 # the palette every frame is drawn in, by name
 COLOURS = {
@@ -34,6 +35,26 @@ COLOURS = {
 }
 INK = {name: index for index, name in enumerate(COLOURS)}
 BANNER_SECONDS = 1.5  # a goal's banner stays this long
+# the largest frame drawn, in pixels a side and in all: a 4K frame (`--scale` is refused past
+# it, before anything is drawn: one frame of 20,000 px/m would take gigabytes)
+MAX_SIDE = 4096
+MAX_PIXELS = 4096 * 2304
+
+
+def frame_size(rules: JsonLike, scale: float, margin: float = 0.12) -> tuple[int, int]:
+    """(width, height) in pixels of a frame at `scale` pixels per metre, without the score
+    strip; a TeamplayError past MAX_SIDE or MAX_PIXELS."""
+    length, width = rules["field_length"], rules["field_width"]
+    size = (round((length + 2 * margin) * scale), round((width + 2 * margin) * scale))
+    if max(size) > MAX_SIDE or size[0] * size[1] > MAX_PIXELS:
+        most = min(MAX_SIDE / max(length, width), math.sqrt(MAX_PIXELS / (length * width)))
+        most = math.floor(min(most, MAX_SIDE / (max(length, width) + 2 * margin)))
+        raise TeamplayError(
+            f"--scale {scale:g} makes frames of {size[0]:,} x {size[1]:,} pixels; at most "
+            f"{MAX_SIDE:,} a side and {MAX_PIXELS:,} in all (for this field, a scale of at "
+            f"most {most} pixels per metre)"
+        )
+    return size
 
 
 def _pillow():
@@ -53,6 +74,7 @@ class FieldPainter:
     """Turns one replay frame into a palette image, `scale` pixels per metre."""
 
     def __init__(self, replay: Replay, scale: float = 200.0):
+        frame_size(replay.rules, scale)  # (before a font is made that size)
         self.Image, self.ImageDraw, ImageFont, _ = _pillow()
         self.font = _font(ImageFont, max(10, round(0.06 * scale)))
         self.big = _font(ImageFont, max(14, round(0.12 * scale)))
@@ -64,10 +86,8 @@ class FieldPainter:
         self.scale = scale
         self.margin = 0.12
         self.banner = round(self.font.size * 1.5) if hasattr(self.font, "size") else 18
-        self.size = (
-            round((self.length + 2 * self.margin) * scale),
-            round((self.width + 2 * self.margin) * scale) + self.banner,
-        )
+        width, height = frame_size(rules, scale, self.margin)
+        self.size = (width, height + self.banner)
         self.names = {"west": replay.header["home"], "east": replay.header["away"]}
         teams = replay.header.get("teams") or [None, None]
         self.roles = {
@@ -102,7 +122,12 @@ class FieldPainter:
         draw.rectangle([0, 0, self.size[0], self.banner], fill=INK["banner"])
         return image
 
-    def paint(self, frame: dict, decisions: list | None = None, goal: dict | None = None):
+    def paint(
+        self,
+        frame: JsonLike,
+        decisions: list | None = None,
+        goal: JsonLike | None = None,
+    ):
         """The frame; `decisions` (each robot's record) labels roles, `goal` shows a banner."""
         image = self._field.copy()
         draw = self.ImageDraw.Draw(image)
@@ -128,7 +153,7 @@ class FieldPainter:
             return ""
         return roles[record["role"]]
 
-    def _banner(self, draw, frame: dict, goal: dict | None) -> None:
+    def _banner(self, draw, frame: JsonLike, goal: JsonLike | None) -> None:
         west, east = frame.get("score", [0, 0])
         t = frame.get("t", 0.0)
         text = (
@@ -150,7 +175,7 @@ class FieldPainter:
             )
 
 
-def goal_label(goal: dict, names: dict[str, str]) -> str:
+def goal_label(goal: JsonLike, names: Mapping[str, str]) -> str:
     """ "GOAL Team (#3)", or for an own goal "OWN GOAL (Other #2) for Team"."""
     scorer, by = names[goal["side"]], goal.get("by")
     if goal.get("own_goal"):
@@ -169,7 +194,7 @@ def _font(ImageFont, size: int):
 
 def chosen_frames(
     replay: Replay, every: int = 10, start: float = 0.0, end: float | None = None
-) -> Iterator[tuple[int, dict, list | None, dict | None]]:
+) -> Iterator[tuple[int, Frame, list | None, Goal | None]]:
     """(index, frame, decisions, goal on show) for every `every`-th frame between start and
     end."""
     goal = None
@@ -177,9 +202,9 @@ def chosen_frames(
     decisions = replay.decisions() if replay.traced else None
     for index, frame in enumerate(replay.frames):
         records = next(decisions) if decisions is not None else None
-        t = frame.get("t", 0.0)
-        for event in frame.get("events", []):
-            if event.get("kind") == "goal":
+        t = frame.t
+        for event in frame.events:
+            if isinstance(event, Goal):
                 goal, goal_until = event, t + BANNER_SECONDS
         if index % max(1, every) or t < start or (end is not None and t > end):
             continue
@@ -190,9 +215,7 @@ def _count(replay: Replay, every: int, start: float, end: float | None) -> int:
     return sum(
         1
         for index, frame in enumerate(replay.frames)
-        if index % max(1, every) == 0
-        and frame.get("t", 0.0) >= start
-        and (end is None or frame.get("t", 0.0) <= end)
+        if index % max(1, every) == 0 and frame.t >= start and (end is None or frame.t <= end)
     )
 
 
@@ -210,7 +233,7 @@ def render(
     """Write `kind` ("gif", "png" folder or "mp4") of the chosen frames; return how many."""
     total = _count(replay, every, start, end)
     if total == 0:
-        last = replay.frames[-1].get("t", 0.0) if replay.frames else 0.0
+        last = replay.frames[-1].t if replay.frames else 0.0
         raise TeamplayError(
             f"no frames between {start:g} s and {'the end' if end is None else f'{end:g} s'} "
             f"(the replay runs from 0 to {last:g} s)"

@@ -14,16 +14,17 @@ Version 1 files (one frame per step, after it, without a trace) still load.
 from __future__ import annotations
 
 import gzip
-import math
 import os
 import queue
+import re
 import threading
 import zlib
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any, cast
 
+import msgspec
 import orjson
 
 from teamplay.util.errors import MatchFileError, Place, ReplayError
@@ -32,22 +33,38 @@ from teamplay.util.numbers import milli
 
 from .match import MatchResult, Note
 from .protocol import Event
+from .replay_schema import (
+    FORMAT,
+    SCHEMAS,
+    Envelope,
+    Frame,
+    FrameV2,
+    Header,
+    ResultLine,
+    ResultRecord,
+    RobotEntry,
+    RulesRecord,
+)
 from .rules import SIDES, Rules, validate_rules
 from .world import World
 
-FORMAT = "teamplay-replay"
 VERSION = 2
 READS = (1, 2)
 _DIGITS = 5  # 10 micrometres and 10 microradians: far below anything a robot can sense
 MAX_BYTES = 128 << 20  # what a replay may hold, uncompressed: a traced 10-minute match is ~20 MB
 MAX_LINE = 4 << 20  # one frame
+# what a replay may hold, read, in cells of about 200 bytes of records each: a robot's pose in
+# a frame is a cell, a frame's own time, ball and score FRAME_COST more, an event one, a trace
+# record one and a cell for each TRACE_BYTES of its JSON. The header's robots x frames is
+# checked against it before any frame is read, the events and the trace as they come; with
+# the bytes above, no accepted replay takes a command past 300 MB (docs/engine.md;
+# tests/engine/test_replay_input.py measures it)
+MAX_CELLS = 1_000_000
+FRAME_COST = 3
+TRACE_BYTES = 200
+MAX_SEED = 2**64 - 1  # what the writer (and numpy's SeedSequence) takes
 COMPRESSION = 3  # gzip level: a fifth of level 9's time for a tenth more bytes
 BATCH = 256  # lines written to the file at a time
-
-
-def _number(value: float, digits: int = 6) -> float | None:
-    """A float for JSON: rounded; None for inf and nan (JSON has neither)."""
-    return round(value, digits) if math.isfinite(value) else None
 
 
 def _plain(value: Any) -> Any:
@@ -247,40 +264,58 @@ class ReplayWriter:
 
 @dataclass(frozen=True)
 class Replay:
-    """A replay file read back: its header, its frames (each with `t`) and its result."""
+    """A replay file read back, as typed records (engine/replay_schema.py): its header, its
+    frames and its result line (None when the file has none)."""
 
-    header: dict[str, Any]
-    frames: list[dict[str, Any]]
-    result: dict[str, Any] | None
+    header: Header
+    frames: list[Frame]
+    result: ResultRecord | None
 
     @property
     def version(self) -> int:
-        return int(self.header["version"])
+        return self.header.version
 
     @property
-    def robots(self) -> list[dict[str, Any]]:
-        return self.header["robots"]
+    def robots(self) -> list[RobotEntry]:
+        return self.header.robots
 
     @property
-    def rules(self) -> dict[str, Any]:
-        return self.header["rules"]
+    def rules(self) -> RulesRecord:
+        return self.header.rules
+
+    def match_rules(self) -> Rules:
+        """The rules the match was played with, as the engine's `Rules`."""
+        return _rules_of(self.header.rules)
 
     @property
     def traced(self) -> bool:
-        return any("trace" in frame for frame in self.frames)
+        return any(getattr(frame, "trace", None) for frame in self.frames)
 
     def decisions(self) -> Iterator[list[dict[str, Any] | None]]:
         """Each frame's decision record of every robot (what the trace's changes add up to);
         None for a robot with no record yet, or one that has stopped."""
-        current: list[dict[str, Any] | None] = [None] * len(self.robots)
+        carried = Decisions(len(self.robots))
         for frame in self.frames:
-            for key, change in frame.get("trace", {}).items():
-                i = int(key)
-                if change.get("stopped"):
-                    current[i] = None
-                else:
-                    current[i] = {**(current[i] or {}), **change}
-            yield list(current)
+            yield carried.after(frame)
+
+
+class Decisions:
+    """Every robot's decision record, carried from frame to frame: `after(frame)` applies the
+    frame's trace (checked by the reader) and gives the records as they stand."""
+
+    def __init__(self, robots: int):
+        self.current: list[dict[str, Any] | None] = [None] * robots
+
+    def after(self, frame: Frame) -> list[dict[str, Any] | None]:
+        current = self.current
+        for key, raw in getattr(frame, "trace", {}).items():
+            i = int(key)
+            change = _RECORD.decode(raw)
+            if change.get("stopped"):
+                current[i] = None
+            else:
+                current[i] = {**(current[i] or {}), **change}
+        return list(current)
 
 
 def _lines(path: Path) -> Iterator[bytes]:
@@ -303,171 +338,263 @@ def _lines(path: Path) -> Iterator[bytes]:
 
 
 def read_replay(path: str | Path) -> Replay:
-    """Read a replay file (version 1 or 2), with a clear error for anything that is not one."""
+    """Read a replay file (any version in READS) into typed records, checking each line as it
+    is read against its version's schema; anything else is one ReplayError naming the file,
+    the line (and frame) and the field."""
+    return scan_replay(path)
+
+
+def scan_replay(
+    path: str | Path,
+    each_frame: Callable[[Header, int, Frame], None] | None = None,
+    each_line: Callable[[bytes], None] | None = None,
+    keep: bool = True,
+) -> Replay:
+    """`read_replay`, with each frame given to `each_frame(header, index, frame)` and each
+    line, as read and checked, to `each_line` as it comes; `keep=False` keeps no frame (the
+    Replay's `frames` is empty): for a reader that needs one pass and little memory."""
     path = Path(path)
-    name = str(path)
-    records: list[Any] = []
-    shape: tuple = (0, 0, ())  # robots a frame has, frames at most, roles and branches a robot has
+    reader = _Reader(str(path), keep)
     try:
         for number, line in enumerate(_lines(path), start=1):
-            try:
-                record = orjson.loads(line)
-            except orjson.JSONDecodeError as exc:
-                raise ReplayError(f"not JSON: {exc.msg}", Place(name, number, exc.colno)) from None
-            if number == 1:
-                shape = _header(record, Place(name, 1, 1))
-            else:
-                _check_frame(record, number, shape, name)
-            records.append(record)
+            if not line.strip():
+                continue
+            frame = reader.read(number, line)
+            if each_frame is not None and frame is not None:
+                assert reader.header is not None
+                each_frame(reader.header, reader.count - 1, frame)
+            if each_line is not None:
+                each_line(line if line.endswith(b"\n") else line + b"\n")
     except FileNotFoundError:
-        raise ReplayError("no such file", Place(name)) from None
+        raise ReplayError("no such file", Place(str(path))) from None
+    except IsADirectoryError:
+        raise ReplayError("a folder, not a replay file", Place(str(path))) from None
     except (OSError, UnicodeDecodeError, EOFError, gzip.BadGzipFile, zlib.error) as exc:
-        raise ReplayError(f"cannot read replay: {exc}", Place(name)) from None
-    if not records:
-        raise ReplayError("empty file, not a replay", Place(name))
-    header = records[0]
-    result = None
-    if len(records) > 1 and isinstance(records[-1], dict) and "result" in records[-1]:
-        result = records.pop()["result"]
-        if not isinstance(result, dict):
-            raise ReplayError("the result is not a mapping", Place(name, len(records) + 1, 1))
-    frames = records[1:]
-    for number, frame in enumerate(frames, start=2):
-        if "result" in frame and len(frame) == 1:  # (one `_check_frame` let by as the last)
-            raise ReplayError("a result line that is not the last line", Place(name, number, 1))
-    return Replay(header=header, frames=frames, result=result)
+        raise ReplayError(f"cannot read replay: {exc}", Place(str(path))) from None
+    return reader.finish()
 
 
-def _check_frame(record: Any, number: int, shape: tuple, name: str) -> None:
-    """A frame as it is read, against the header (so that a hostile file stops at the first
-    record that is not what the writer writes, and at most the rules' steps are read)."""
-    if isinstance(record, dict) and "result" in record and len(record) == 1:
-        return  # (the last line; anything after it is a frame, and fails)
-    robots, frames, limits = shape
-    if number - 1 > frames:
-        raise ReplayError(
-            f"more frames than the match's {frames - 1} steps", Place(name, number, 1)
-        )
-    problem = _frame_problem(record, robots) or _trace_problem(record.get("trace", {}), limits)
-    if problem is not None:
-        raise ReplayError(f"a frame {problem}", Place(name, number, 1))
+_RESULT = re.compile(rb'\s*\{\s*"result"\s*:')
 
 
-def _header(header: Any, place: Place) -> tuple:
-    """(robots a frame has, frames the match makes at most, (roles, branches) of each robot's
-    team) of a valid header."""
-    if not isinstance(header, dict) or header.get("format") != FORMAT:
-        raise ReplayError(f"not a {FORMAT} file (line 1 has no matching `format`)", place)
-    if header.get("version") not in READS:
-        raise ReplayError(
-            f"replay version {header.get('version')!r}; this teamplay reads versions "
-            f"{', '.join(map(str, READS))}",
-            place,
-        )
-    rules = header.get("rules")
-    if not isinstance(rules, dict):
-        raise ReplayError("the header has no `rules`", place)
-    known = {k: v for k, v in rules.items() if k in Rules.__dataclass_fields__}
-    for key, value in known.items():
-        kind = type(getattr(Rules(), key))
-        plain = not isinstance(value, bool) and isinstance(value, int | float | str | list)
-        if not plain or (kind is float and not isinstance(value, int | float)):
-            raise ReplayError(f"the header's rule `{key}` is {value!r}", place)
+class _Reader:
+    """A replay read line by line: line 1 sets the version, the schema and the limits each
+    frame is held to."""
+
+    def __init__(self, name: str, keep: bool = True):
+        self.name = name
+        self.keep = keep
+        self.count = 0  # frames read
+        self.header: Header | None = None
+        self.frame_type: type[Frame] = FrameV2
+        self.frames: list[Frame] = []
+        self.result: ResultRecord | None = None
+        self.result_line = 0
+        self.most = 0  # frames the match makes at most
+        self.frame_cells = FRAME_COST  # what one frame costs (MAX_CELLS)
+        self.cells = 0  # what the frames so far cost
+        self.limits: list[tuple[int, int] | None] = []  # (roles, branches) of each robot's team
+
+    def read(self, number: int, line: bytes) -> Frame | None:
+        """Line `number`: the frame it is, or None (the header, the result)."""
+        place = Place(self.name, number, 1)
+        if self.header is None:
+            self.header = self._header(line, place)
+            return None
+        if self.result is not None:
+            raise ReplayError(
+                "a result line that is not the last line", Place(self.name, self.result_line, 1)
+            )
+        if _RESULT.match(line):
+            self.result = _decode(line, ResultLine, place, "the result line").result
+            self.result_line = number
+            return None
+        index = self.count
+        if index >= self.most:
+            steps = self.most - 1 if self.header.version >= 2 else self.most
+            raise ReplayError(f"more frames than the match's {steps} steps", place)
+        frame = _decode(line, self.frame_type, place, f"frame {index}")
+        self._check_frame(frame, index, place)
+        trace = getattr(frame, "trace", {})
+        self.cells += self.frame_cells + len(frame.events) + len(trace)
+        self.cells += sum(len(raw) for raw in trace.values()) // TRACE_BYTES
+        if self.cells > MAX_CELLS:
+            raise ReplayError(
+                f"frame {index}: the replay holds more than {MAX_CELLS:,} cells of records "
+                f"(robots' poses, events, trace records), what a replay may hold",
+                place,
+            )
+        self.count += 1
+        if self.keep:
+            self.frames.append(frame)
+        return frame
+
+    def finish(self) -> Replay:
+        if self.header is None:
+            raise ReplayError("empty file, not a replay", Place(self.name))
+        return Replay(header=self.header, frames=self.frames, result=self.result)
+
+    def _header(self, line: bytes, place: Place) -> Header:
+        try:
+            envelope = msgspec.json.decode(line, type=Envelope)
+        except msgspec.ValidationError:
+            envelope = Envelope()  # (not an object)
+        except msgspec.DecodeError as exc:
+            raise ReplayError(f"not JSON: {exc}", place) from None
+        except RecursionError:
+            raise ReplayError("not JSON this reader takes: nested too deeply", place) from None
+        if envelope.format != FORMAT:
+            raise ReplayError(f"not a {FORMAT} file (line 1 has no matching `format`)", place)
+        version = envelope.version
+        if type(version) is not int or version not in SCHEMAS:  # (`true` is not version 1)
+            shown = "missing" if version is None else msgspec.json.encode(version).decode()[:40]
+            raise ReplayError(
+                f"replay version {shown}; this teamplay reads versions "
+                f"{', '.join(map(str, READS))}",
+                place,
+            )
+        header_type, frame_type = SCHEMAS[version]
+        self.frame_type = frame_type  # type: ignore[assignment]
+        header: Header = _decode(line, header_type, place, "the header")
+        if header.seed > MAX_SEED:
+            raise ReplayError(f"the header: `seed` is past 64 bits (at most {MAX_SEED})", place)
+        try:
+            rules = _rules_of(header.rules)
+        except (MatchFileError, TypeError, ValueError) as exc:
+            raise ReplayError(f"the header's rules: {exc}", place) from None
+        robots = header.robots
+        if len(robots) > 2 * rules.team_size:
+            raise ReplayError(
+                f"the header lists {len(robots)} robots; its rules field at most "
+                f"{2 * rules.team_size}",
+                place,
+            )
+        for k, robot in enumerate(robots):
+            if robot.player >= rules.team_size:
+                raise ReplayError(
+                    f"the header's `robots[{k}].player` is {robot.player}; its rules field "
+                    f"players 0 to {rules.team_size - 1}",
+                    place,
+                )
+        self.most = rules.steps + 1 if version >= 2 else rules.steps
+        self.frame_cells = len(robots) + FRAME_COST
+        if self.most * self.frame_cells > MAX_CELLS:
+            raise ReplayError(
+                f"the header's match is {self.most:,} frames of {len(robots)} robots; a "
+                f"replay holds at most {MAX_CELLS:,} robot-frames (each frame counting "
+                f"{FRAME_COST} more: {MAX_CELLS // self.frame_cells:,} frames of "
+                f"{len(robots)} robots)",
+                place,
+            )
+        teams = header.teams
+        self.limits = [
+            None if team is None else (len(team.roles), len(team.branches))
+            for team in (teams[SIDES.index(r.side)] for r in robots)
+        ]
+        return header
+
+    def _check_frame(self, frame: Frame, index: int, place: Place) -> None:
+        """What the schema cannot say: a frame against the header."""
+        robots = len(self.limits)
+        if len(frame.robots) != robots:
+            raise ReplayError(
+                f"frame {index}: `robots` has {len(frame.robots)}; the header lists {robots}",
+                place,
+            )
+        trace = getattr(frame, "trace", None)
+        if not trace:
+            return
+        for key, raw in trace.items():
+            i = int(key)
+            if i >= robots:
+                raise ReplayError(
+                    f"frame {index}: a `trace` record for robot {key!r}, which the header "
+                    f"does not list",
+                    place,
+                )
+            problem = record_problem(raw, self.limits[i])
+            if problem is not None:
+                raise ReplayError(f"frame {index}: `trace.{key}`: {problem}", place)
+            trace[key] = raw.copy()  # (not the whole line it was read from)
+
+
+def _decode(line: bytes, kind: type[Any], place: Place, what: str) -> Any:
+    """`line` as a `kind`, or the ReplayError that says which field is wrong."""
     try:
-        made = Rules(**{k: _tupled(v) for k, v in known.items()})
-        validate_rules(made)
-    except (MatchFileError, TypeError, ValueError) as exc:
-        raise ReplayError(f"the header's rules: {exc}", place) from None
-    robots = header.get("robots")
-    if not isinstance(robots, list) or not 1 <= len(robots) <= 2 * made.team_size:
-        raise ReplayError(
-            f"the header needs `robots`: a list of up to {2 * made.team_size} robots", place
-        )
-    if not all(
-        isinstance(r, dict) and r.get("side") in SIDES and _whole(r.get("player")) for r in robots
-    ):
-        raise ReplayError("each of the header's `robots` is {side, player, ...}", place)
-    teams = header.get("teams", [None, None])
-    if not (isinstance(teams, list) and len(teams) == 2 and all(map(_team_ok, teams))):
-        raise ReplayError("the header's `teams` is not two team descriptions", place)
-    described = [teams[SIDES.index(r["side"])] or {} for r in robots]
-    limits = tuple(
-        (len(t.get("roles", [])), len(t.get("branches", [])), bool(t)) for t in described
-    )
-    return len(robots), made.steps + 1, limits
+        return msgspec.json.decode(line, type=kind)
+    except msgspec.ValidationError as exc:
+        raise ReplayError(f"{what}: {_invalid(exc)}", place) from None
+    except msgspec.DecodeError as exc:
+        raise ReplayError(f"not JSON: {exc}", place) from None
+    except RecursionError:
+        raise ReplayError("not JSON this reader takes: nested too deeply", place) from None
+
+
+def _invalid(exc: msgspec.ValidationError) -> str:
+    """msgspec's "Expected `int`, got `str` - at `$.rules.step`" as "`rules.step`: expected
+    `int`, got `str`" (a mapping's key: "a key of `trace`: ...")."""
+    reason, _, where = str(exc).partition(" - at `")
+    reason = reason[:1].lower() + reason[1:]
+    where = where.removesuffix("`")
+    if where.startswith("key` in `"):
+        field = where.removeprefix("key` in `").removeprefix("$").removeprefix(".")
+        return f"a key of `{field}`: {reason}"
+    field = where.removeprefix("$").removeprefix(".")
+    return f"`{field}`: {reason}" if field else reason
+
+
+def _rules_of(record: RulesRecord) -> Rules:
+    """The header's rules as `Rules`, each in its range (`validate_rules`)."""
+    values = {f: getattr(record, f) for f in record.__struct_fields__}
+    values = {
+        k: tuple(tuple(v) if isinstance(v, list) else v for v in value)
+        if isinstance(value, list)
+        else value
+        for k, value in values.items()
+    }
+    rules = Rules(**values)
+    validate_rules(rules)
+    return rules
+
+
+_RECORD = msgspec.json.Decoder()
+
+
+def record_problem(raw: msgspec.Raw, limits: tuple[int, int] | None) -> str | None:
+    """What is wrong with one robot's decision record (its changed fields) in a version 2
+    frame, or None: a mapping whose `role` and `branch` are whole numbers its team has (-1: no
+    branch), whose `why` and `values` are lists (`sent` is whatever the robot broadcast).
+    `limits` is (roles, branches) of the robot's team, None when it is not described."""
+    try:
+        change = _RECORD.decode(raw)
+    except msgspec.DecodeError as exc:
+        return f"not JSON: {exc}"
+    except RecursionError:
+        return "nested too deeply"
+    if not isinstance(change, dict):
+        return "not a mapping of a decision record's fields"
+    if change.get("stopped") is True and len(change) == 1:
+        return None
+    unknown = sorted(set(change) - RECORD_FIELDS)
+    if unknown:
+        return f"a field `{unknown[0]}` a decision record does not have"
+    role, branch = change.get("role", 0), change.get("branch", 0)
+    if not (_whole(role) and isinstance(branch, int) and not isinstance(branch, bool)):
+        return "its role or branch is not a whole number"
+    if branch < -1:
+        return f"branch {branch}: -1 (none) or an index into the team's branches"
+    if limits is not None:
+        roles, branches = limits
+        if "role" in change and role >= roles or "branch" in change and branch >= branches:
+            return "it names a role or branch its team does not have"
+    for key in ("why", "values"):
+        if not isinstance(change.get(key, []), list):
+            return f"its `{key}` is not a list"
+    return None
+
+
+RECORD_FIELDS = frozenset(("role", "why", "branch", "values", "sent"))
 
 
 def _whole(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool) and value >= 0
-
-
-def _team_ok(team: Any) -> bool:
-    """A team's description in the header, as the trace reads it (None: no strategy file)."""
-    if team is None:
-        return True
-    if not isinstance(team, dict):
-        return False
-    roles, branches = team.get("roles", []), team.get("branches", [])
-    return (
-        isinstance(roles, list)
-        and all(isinstance(r, str) for r in roles)
-        and isinstance(branches, list)
-        and isinstance(team.get("steps", []), list)
-        and isinstance(team.get("learn") or [], list)
-    )
-
-
-def _tupled(value: Any) -> Any:
-    return tuple(_tupled(v) for v in value) if isinstance(value, list) else value
-
-
-def _finite(value: Any, limit: float = 1e6) -> bool:
-    return (
-        isinstance(value, int | float)
-        and not isinstance(value, bool)
-        and -limit <= value <= limit  # (False for nan)
-    )
-
-
-def _frame_problem(frame: Any, robots: int) -> str | None:
-    """What is wrong with a frame, or None."""
-    if not isinstance(frame, dict) or not {"t", "ball", "robots"} <= frame.keys():
-        return "needs `t`, `ball` and `robots`"
-    if not _finite(frame["t"]) or frame["t"] < 0:
-        return "needs `t`, a time in seconds"
-    ball = frame["ball"]
-    if not (isinstance(ball, list) and len(ball) == 2 and all(_finite(v, 1e3) for v in ball)):
-        return "needs `ball` as [x, y], each within 1000 m"
-    placed = frame["robots"]
-    if not isinstance(placed, list) or len(placed) != robots:
-        return f"needs `robots`: {robots} of them"
-    for pose in placed:
-        if not (isinstance(pose, list) and len(pose) == 3 and all(_finite(v, 1e3) for v in pose)):
-            return "needs each robot as [x, y, heading], each within 1000"
-    score = frame.get("score", [0, 0])
-    if not (isinstance(score, list) and len(score) == 2 and all(_finite(v) for v in score)):
-        return "has a `score` that is not [home, away]"
-    if not isinstance(frame.get("events", []), list):
-        return "has `events` that are not a list"
-    return None
-
-
-def _trace_problem(trace: Any, limits: tuple) -> str | None:
-    """What is wrong with a frame's decision records, or None: a mapping of robot numbers to
-    records whose role and branch are whole numbers (-1: no branch) and whose lists are lists."""
-    if not isinstance(trace, dict):
-        return "has a `trace` that is not a mapping"
-    for key, change in trace.items():
-        if not (key.isdigit() and int(key) < len(limits) and isinstance(change, dict)):
-            return f"has a `trace` record for robot {key!r}, which the header does not list"
-        roles, branches, described = limits[int(key)]
-        role, branch = change.get("role", 0), change.get("branch", 0)
-        if not (_whole(role) and isinstance(branch, int) and not isinstance(branch, bool)):
-            return "has a `trace` record whose role or branch is not a whole number"
-        if described and (
-            "role" in change and role >= roles or "branch" in change and branch >= branches
-        ):
-            return "has a `trace` record naming a role or branch its team does not have"
-        if branch < -1 or not all(isinstance(change.get(k, []), list) for k in ("why", "values")):
-            return "has a `trace` record that is not what the match writes"
-    return None

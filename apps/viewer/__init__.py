@@ -7,34 +7,103 @@ shows, for any robot at any step, its role and why: the auction step that gave i
 against the best rival's, the hysteresis, the behaviour's branch with its file and line, what
 it broadcast and its learned action values; the timeline marks where a role meant for one
 robot was held by two (`apps/roles.py`).
+
+A replay is a file people send each other, so the page cannot run what it reads: the replay
+is read and checked first (`engine/replay.py`: only records its writer could have written
+reach the page, and only the lines it read); the script puts every string from it into the
+page as text, never as markup; the marks' JSON cannot end its `<script>` (`<`, `>`, `&`,
+U+2028 and U+2029 are escaped); and the page's Content-Security-Policy lets run only its own
+script and style (by their sha256) and fetch nothing (`default-src 'none'`).
 """
 
 from __future__ import annotations
 
 import base64
-import gzip
-import json
+import hashlib
+import io
 import re
+import zlib
 from importlib import resources
 from pathlib import Path
+from typing import IO, Any
 
-from teamplay.engine.replay import read_replay
-from teamplay.util.files import write_text_atomically
+from teamplay.engine.replay import Decisions, scan_replay
+from teamplay.engine.replay_schema import Frame, Header
+from teamplay.util.files import atomic_output
 
-from ..roles import doubled
+from ..roles import Agreement
+
+COMPRESSION = 6  # the embedded replay's gzip level
+CHUNK = 3 * (1 << 16)  # bytes base64-encoded at a time (a multiple of 3: no padding inside)
 
 
 def _asset(name: str) -> str:
     return resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
 
 
-def page(replay_path: str | Path) -> str:
-    """The viewer page of a replay file, as HTML text."""
-    path = Path(replay_path)
-    replay = read_replay(path)  # checks the file before it goes into the page
-    raw = path.read_bytes()
-    packed = raw if path.suffix == ".gz" else gzip.compress(raw, mtime=0)
-    step = replay.rules["step"]
+def script_json(value: Any) -> str:
+    """JSON that is safe inside a `<script>` element: no `<`, `>` or `&` (so no `</script>`
+    or `<!--`), and no U+2028/U+2029 (line ends to older JavaScript)."""
+    import json
+
+    text = json.dumps(value, ensure_ascii=False)
+    for char, escaped in _SCRIPT_ESCAPES.items():
+        text = text.replace(char, escaped)
+    return text
+
+
+_SCRIPT_ESCAPES = {
+    "<": "\\u003c",
+    ">": "\\u003e",
+    "&": "\\u0026",
+    "\u2028": "\\u2028",
+    "\u2029": "\\u2029",
+}
+
+
+def escape_html(text: str) -> str:
+    """Text for an HTML element's content or a quoted attribute."""
+    return (
+        text.replace("&", "&amp;")
+        .replace("<", "&lt;")
+        .replace(">", "&gt;")
+        .replace('"', "&quot;")
+        .replace("'", "&#39;")
+    )
+
+
+def _sha256(text: str) -> str:
+    return "sha256-" + base64.b64encode(hashlib.sha256(text.encode("utf-8")).digest()).decode()
+
+
+def policy(script: str, style: str) -> str:
+    """The page's Content-Security-Policy: nothing from anywhere (`default-src 'none'`), but
+    its own inline script and style, named by their hashes."""
+    return (
+        f"default-src 'none'; script-src '{_sha256(script)}'; style-src '{_sha256(style)}'; "
+        "base-uri 'none'; form-action 'none'"
+    )
+
+
+def _write_page(replay_path: Path, out: IO[str]) -> None:
+    packer = zlib.compressobj(COMPRESSION, zlib.DEFLATED, 31)  # gzip, no name, no time
+    packed: list[bytes] = []
+    agreement: list[Agreement] = []
+    carried: list[Decisions] = []
+
+    def frame(header: Header, index: int, record: Frame) -> None:
+        if not agreement:
+            agreement.append(Agreement(header.teams, header.robots))
+            carried.append(Decisions(len(header.robots)))
+        agreement[0].feed(index, carried[0].after(record))
+
+    # one pass: the replay checked (frames not kept), the marks found, the lines packed
+    replay = scan_replay(
+        replay_path, frame, lambda line: packed.append(packer.compress(line)), keep=False
+    )
+    packed.append(packer.flush())
+    header = replay.header
+    step = header.rules.step
     marks = [
         {
             "side": d.side,
@@ -44,27 +113,38 @@ def page(replay_path: str | Path) -> str:
             "players": d.robots,
             "seconds": round(d.seconds(step), 3),
         }
-        for d in doubled(replay)
+        for d in (agreement[0].close() if agreement else [])
     ]
-    title = f"{replay.header['home']} v {replay.header['away']}, seed {replay.header['seed']}"
-    data = base64.b64encode(packed).decode("ascii")
+    title = f"{header.home} v {header.away}, seed {header.seed}"
+    script, style = _asset("viewer.js"), _asset("viewer.css")
     values = {
-        "TITLE": _escape(title),
-        "STYLE": _asset("viewer.css"),
-        "SCRIPT": _asset("viewer.js"),
-        "MARKS": json.dumps(marks).replace("</", "<\\/"),  # never ends its <script>
-        "REPLAY": data,
+        "TITLE": escape_html(title),
+        "POLICY": escape_html(policy(script, style)),
+        "STYLE": style,
+        "SCRIPT": script,
+        "MARKS": script_json(marks),
     }
     # one pass: a value holding "{{...}}" (a team's name) is not a slot
-    return re.sub(r"\{\{([A-Z]+)\}\}", lambda m: values[m.group(1)], _asset("viewer.html"))
+    before, after = _asset("viewer.html").split("{{REPLAY}}")
+    fill = re.compile(r"\{\{([A-Z]+)\}\}")
+    out.write(fill.sub(lambda m: values[m.group(1)], before))
+    data = b"".join(packed)
+    packed.clear()
+    for at in range(0, len(data), CHUNK):
+        out.write(base64.b64encode(data[at : at + CHUNK]).decode("ascii"))
+    out.write(fill.sub(lambda m: values[m.group(1)], after))
 
 
-def _escape(text: str) -> str:
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+def page(replay_path: str | Path) -> str:
+    """The viewer page of a replay file, as HTML text."""
+    out = io.StringIO()
+    _write_page(Path(replay_path), out)
+    return out.getvalue()
 
 
 def write_viewer(replay_path: str | Path, out: str | Path) -> Path:
-    """Write the viewer page of a replay (atomically); returns its path."""
+    """Write the viewer page of a replay (atomically, as it is made); returns its path."""
     out = Path(out)
-    write_text_atomically(out, page(replay_path))
+    with atomic_output(out) as temp, open(temp, "w", encoding="utf-8", newline="") as handle:
+        _write_page(Path(replay_path), handle)
     return out

@@ -7,10 +7,35 @@
   window.addEventListener("error", (e) => viewer.errors.push(String(e.message)));
   viewer.ready = load().then(start).catch((e) => {
     viewer.errors.push(String(e && e.stack ? e.stack : e));
-    document.getElementById("panel").innerHTML = "<h2>Cannot read the replay</h2><p>" +
-      escapeHtml(String(e)) + "</p>";
+    fill(document.getElementById("panel"), node("h2", {}, "Cannot read the replay"),
+      node("p", {}, String(e)));
     throw e;
   });
+
+  // ------------------------------------------------------------------ the page's nodes
+  // Every string from the replay reaches the page as text (a text node), never as markup.
+
+  function node(tag, props, ...children) {
+    // an element with its properties (class, dataset, style as objects) and children:
+    // strings become text nodes, null and false are left out
+    const el = document.createElement(tag);
+    for (const [key, value] of Object.entries(props || {})) {
+      if (key === "dataset" || key === "style") Object.assign(el[key], value);
+      else if (key === "class") el.className = value;
+      else el.setAttribute(key, value);
+    }
+    for (const child of children.flat()) {
+      if (child === null || child === undefined || child === false) continue;
+      el.append(child instanceof Node ? child : document.createTextNode(String(child)));
+    }
+    return el;
+  }
+
+  function fill(el, ...children) {
+    // `el` holding `children` only
+    el.replaceChildren(...children.flat().filter((c) => c !== null && c !== undefined));
+    return el;
+  }
 
   // ------------------------------------------------------------------ the replay
 
@@ -56,7 +81,7 @@
     frames.forEach((frame, index) => {
       for (const event of frame.events || []) {
         if (["goal", "pass", "free_ball", "fault", "shot_clock"].includes(event.kind)) {
-          out.push(Object.assign({ frame: index }, event));
+          out.push(Object.assign({}, event, { frame: index }));  // (the frame is the index)
         }
       }
     });
@@ -89,9 +114,9 @@
     const heat = heatMap(frames, rules);
     const goalAt = new Map(events.filter((e) => e.kind === "goal").map((e) => [e.frame, e]));
 
-    document.getElementById("legend").innerHTML = ["west", "east"].map((side) =>
-      `<span class="team"><span class="swatch" style="background:${colours[side]}"></span>` +
-      `${escapeHtml(names[side])} (${side === "west" ? "west, kicks off" : "east"})</span>`).join("");
+    fill(document.getElementById("legend"), ["west", "east"].map((side) =>
+      node("span", { class: "team" }, node("span", { class: "swatch", style: { background: colours[side] } }),
+        `${names[side]} (${side === "west" ? "west, kicks off" : "east"})`)));
 
     function teamOf(i) { return teams[robots[i].side === "west" ? 0 : 1]; }
 
@@ -347,10 +372,10 @@
     // -------------------------------------------------------------- events and marks
 
     const list = document.getElementById("events");
-    list.innerHTML = events.map((event, k) => `<li data-frame="${event.frame}" data-k="${k}" ` +
-      `class="kind-${event.kind === "goal" && event.own_goal ? "own_goal" : event.kind}">` +
-      `${clock(frames[event.frame].t)} ${escapeHtml(describe(event))}</li>`).join("") ||
-      "<li>no events</li>";
+    fill(list, events.length ? events.map((event, k) => node("li", {
+      dataset: { frame: String(event.frame), k: String(k) },
+      class: `kind-${event.kind === "goal" && event.own_goal ? "own_goal" : event.kind}`,
+    }, `${clock(frames[event.frame].t)} ${describe(event)}`)) : node("li", {}, "no events"));
     list.addEventListener("click", (e) => {
       const li = e.target.closest("li[data-frame]");
       if (li) seek(Number(li.dataset.frame));
@@ -361,10 +386,11 @@
       ? `${marks.length} stretch${marks.length === 1 ? "" : "es"} (marked in orange on the timeline); ` +
         `the longest ${longest.seconds.toFixed(2)} s, ${names[longest.side]}'s ${longest.role} from ${clock(frames[longest.start].t)}.`
       : "";
-    markList.innerHTML = marks.slice(0, 500).map((m) => `<li data-frame="${m.start}" class="warn">` +
-      `${clock(frames[m.start].t)} ${escapeHtml(names[m.side])}: ${escapeHtml(m.role)} held by ` +
-      `#${m.players.join(" and #")} for ${m.seconds.toFixed(2)} s</li>`).join("") ||
-      "<li>none: every role meant for one robot had one</li>";
+    fill(markList, marks.length ? marks.slice(0, 500).map((m) => node("li", {
+      dataset: { frame: String(m.start) }, class: "warn",
+    }, `${clock(frames[m.start].t)} ${names[m.side]}: ${m.role} held by ` +
+      `#${m.players.join(" and #")} for ${m.seconds.toFixed(2)} s`))
+      : node("li", {}, "none: every role meant for one robot had one"));
     markList.addEventListener("click", (e) => {
       const li = e.target.closest("li[data-frame]");
       if (li) seek(Number(li.dataset.frame));
@@ -484,7 +510,8 @@
     function select(i) {
       state.selected = i;
       if (i < 0) {
-        document.getElementById("panel").innerHTML = '<h2>Robot</h2><p class="hint">Click a robot on the field.</p>';
+        fill(document.getElementById("panel"), node("h2", {}, "Robot"),
+          node("p", { class: "hint" }, "Click a robot on the field."));
       }
       draw();
     }

@@ -11,6 +11,7 @@ import pytest
 from teamplay.apps.roles import doubled, single_roles
 from teamplay.cli.main import main
 from teamplay.engine.replay import read_replay
+from teamplay.engine.rules import Rules
 from tests.browser import browser
 
 FIXTURES = Path(__file__).parents[1] / "fixtures"
@@ -36,17 +37,19 @@ def _replay(tmp_path, roles_by_frame):
     """A hand-written version 2 replay: one side's roles frame by frame (indices)."""
     team = {
         "team": "T",
+        "file": "t.yaml",
         "roles": ["goalie", "striker", "mid"],
         "steps": [
-            {"kind": "player", "roles": ["goalie"]},
-            {"kind": "closest", "roles": ["striker"], "count": 1},
-            {"kind": "rest", "roles": ["mid"]},
+            {"kind": "player", "roles": ["goalie"], "at": "t.yaml:3"},
+            {"kind": "closest", "roles": ["striker"], "at": "t.yaml:4", "count": 1},
+            {"kind": "rest", "roles": ["mid"], "at": "t.yaml:5"},
         ],
         "branches": [],
         "learn": None,
+        "broadcast": [],
     }
-    robots = [{"side": "west", "player": p} for p in range(3)]
-    rules = {"step": 0.05, "field_length": 2.74}
+    robots = [{"team": "T", "side": "west", "player": p} for p in range(3)]
+    rules = Rules().as_dict()
     lines = [{"format": "teamplay-replay", "version": 2, "seed": 1, "home": "T", "away": "U"}]
     lines[0] |= {"rules": rules, "robots": robots, "teams": [team, None]}
     for k, roles in enumerate(roles_by_frame):

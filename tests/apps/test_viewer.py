@@ -95,7 +95,7 @@ def test_keys_step_and_play(viewer):
     page.keyboard.press("]")
     assert page.locator("#speed").input_value() == "2"
     page.keyboard.press(" ")
-    page.wait_for_function("window.teamplayViewer.frame() > 40")
+    page.wait_for_function("() => window.teamplayViewer.frame() > 40")  # (no eval: the CSP)
     page.keyboard.press(" ")
     paused = _state(page)["frame"]
     page.wait_for_timeout(200)

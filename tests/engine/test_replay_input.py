@@ -56,43 +56,67 @@ def _frame(lines, number, **changes):
 
 
 CASES = {
-    "a header without rules": (lambda ls: _header(ls, rules=None), 1, "the header has no `rules`"),
+    "a header without rules": (
+        lambda ls: _header(ls, rules=None),
+        1,
+        "the header: object missing required field `rules`",
+    ),
     "a negative field": (
         lambda ls: _rule(ls, field_length=-3),
         1,
         "rule `field_length`: must be a number from 0.5",
     ),
     "a huge field": (lambda ls: _rule(ls, field_width=1e300), 1, "rule `field_width`"),
-    "a string rule": (lambda ls: _rule(ls, step="fast"), 1, "the header's rule `step` is 'fast'"),
+    "a string rule": (
+        lambda ls: _rule(ls, step="fast"),
+        1,
+        "the header: `rules.step`: expected `float`, got `str`",
+    ),
     "teams a number": (
         lambda ls: _header(ls, teams=1e308),
         1,
-        "the header's `teams` is not two team descriptions",
+        "the header: `teams`: expected `array`, got `float`",
     ),
     "a role its team lacks": (
         lambda ls: _frame(ls, 2, trace={"0": {"role": 99}}),
         2,
-        "naming a role or branch",
+        "frame 0: `trace.0`: it names a role or branch its team does not have",
     ),
     "a trace for robot 12": (
         lambda ls: _frame(ls, 2, trace={"12": {"role": 0}}),
         2,
         "for robot '12', which the header",
     ),
-    "no robots": (lambda ls: _header(ls, robots=None), 1, "the header needs `robots`: a list"),
-    "a string time": (lambda ls: _frame(ls, 3, t="soon"), 3, "a frame needs `t`"),
+    "no robots": (
+        lambda ls: _header(ls, robots=None),
+        1,
+        "the header: object missing required field `robots`",
+    ),
+    "a string time": (
+        lambda ls: _frame(ls, 3, t="soon"),
+        3,
+        "frame 1: `t`: expected `float`, got `str`",
+    ),
     "a string robot": (
         lambda ls: _frame(ls, 4, robots=[["x", 0, 0]] * 10),
         4,
-        "each robot as [x, y, heading]",
+        "frame 2: `robots[0][0]`: expected `float`, got `str`",
     ),
     "a robot far away": (
         lambda ls: _frame(ls, 4, robots=[[1e9, 0, 0]] * 10),
         4,
-        "each within 1000",
+        "frame 2: `robots[0][0]`: expected `float` <= 1000.0",
     ),
-    "a ball of three": (lambda ls: _frame(ls, 2, ball=[0, 0, 0]), 2, "needs `ball` as [x, y]"),
-    "nine robots": (lambda ls: _frame(ls, 2, robots=[[0, 0, 0]] * 9), 2, "`robots`: 10 of them"),
+    "a ball of three": (
+        lambda ls: _frame(ls, 2, ball=[0, 0, 0]),
+        2,
+        "frame 0: `ball`: expected `array` of length <= 2",
+    ),
+    "nine robots": (
+        lambda ls: _frame(ls, 2, robots=[[0, 0, 0]] * 9),
+        2,
+        "frame 0: `robots` has 9; the header lists 10",
+    ),
     "NaN in a frame": (
         lambda ls: [*ls[:2], re.sub(r'"t":[0-9.]+', '"t":NaN', ls[2]), *ls[3:]],
         3,
@@ -101,9 +125,13 @@ CASES = {
     "deeply nested JSON": (
         lambda ls: [*ls[:2], '{"t": ' + "[" * 5000 + "]" * 5000 + "}", *ls[2:]],
         3,
-        "not JSON",
+        "frame 1: `t`: expected `float`, got `array`",
     ),
-    "a list for a frame": (lambda ls: [*ls[:2], "[1, 2]", *ls[2:]], 3, "a frame needs `t`"),
+    "a list for a frame": (
+        lambda ls: [*ls[:2], "[1, 2]", *ls[2:]],
+        3,
+        "frame 1: expected `object`, got `array`",
+    ),
     "the result line twice": (lambda ls: [*ls, ls[-1]], 24, "a result line that is not the last"),
     "more frames than steps": (
         lambda ls: [*ls[:-1], *[ls[2]] * 30, ls[-1]],
