@@ -24,7 +24,7 @@
       else if (key === "class") el.className = value;
       else el.setAttribute(key, value);
     }
-    for (const child of children.flat()) {
+    for (const child of children.flat(Infinity)) {
       if (child === null || child === undefined || child === false) continue;
       el.append(child instanceof Node ? child : document.createTextNode(String(child)));
     }
@@ -33,7 +33,7 @@
 
   function fill(el, ...children) {
     // `el` holding `children` only
-    el.replaceChildren(...children.flat().filter((c) => c !== null && c !== undefined));
+    el.replaceChildren(...children.flat(Infinity).filter((c) => c !== null && c !== undefined));
     return el;
   }
 
@@ -299,42 +299,44 @@
     // -------------------------------------------------------------- the robot panel
 
     function panel() {
+      // built from nodes: every name, line and value from the replay is a text node
       const i = state.selected, frame = state.frame;
       const robot = robots[i], team = teamOf(i), record = decisions[frame][i];
       const el = document.getElementById("panel");
-      const head = `<h2><span class="swatch" style="background:${colours[robot.side]}"></span> ` +
-        `${escapeHtml(names[robot.side])} #${robot.player}</h2>`;
+      const head = node("h2", {}, node("span", { class: "swatch", style: { background: colours[robot.side] } }),
+        ` ${names[robot.side]} #${robot.player}`);
       if (!team || !record) {
-        el.innerHTML = head + `<p class="hint">${record === null && team
-          ? "Stopped, or no decision recorded at this step." : "This replay has no decision trace (record it with teamplay match --replay)."}</p>`;
+        fill(el, head, node("p", { class: "hint" }, record === null && team
+          ? "Stopped, or no decision recorded at this step."
+          : "This replay has no decision trace (record it with teamplay match --replay)."));
         return;
       }
       const role = team.roles[record.role];
-      const rows = [["role", `<b id="panel-role">${escapeHtml(role)}</b>`]];
-      rows.push(["why", whyHtml(record, team, robot, role)]);
+      const rows = [["role", node("b", { id: "panel-role" }, role)]];
+      rows.push(["why", whyNodes(record, team, robot, role)]);
       if (record.branch !== undefined && record.branch >= 0 && team.branches[record.branch]) {
         const [path, file, line] = team.branches[record.branch];
-        rows.push(["branch", `${escapeHtml(path)}<br><code>${escapeHtml(file)}:${line}</code>`]);
+        rows.push(["branch", [path, node("br"), node("code", {}, `${file}:${line}`)]]);
       }
       if (record.sent) {
         const sent = Object.entries(record.sent).map(([k, v]) =>
-          `${escapeHtml(k)} = ${typeof v === "number" ? (v / 1000).toFixed(3) : escapeHtml(String(v))}`);
-        rows.push(["broadcast", sent.join("<br>") || "—"]);
+          `${k} = ${typeof v === "number" ? (v / 1000).toFixed(3) : String(v)}`);
+        rows.push(["broadcast", sent.length ? sent.flatMap((line, k) => (k ? [node("br"), line] : [line])) : "—"]);
       }
       if (record.values && record.values.length && team.learn) {
-        const cells = team.learn.map((action, k) =>
-          `<tr class="${action === role ? "chosen" : ""}"><td>${escapeHtml(action)}</td>` +
-          `<td>${record.values[k] === null ? "—" : (record.values[k] / 1000).toFixed(3)}</td></tr>`);
-        rows.push(["learned", `<table>${cells.join("")}</table>`]);
+        const cells = team.learn.map((action, k) => node("tr", { class: action === role ? "chosen" : "" },
+          node("td", {}, action),
+          node("td", {}, record.values[k] === null ? "—" : (record.values[k] / 1000).toFixed(3))));
+        rows.push(["learned", node("table", {}, cells)]);
       }
-      el.innerHTML = head + "<dl>" + rows.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("") + "</dl>";
+      fill(el, head, node("dl", {}, rows.map(([k, v]) => [node("dt", {}, k), node("dd", {}, v)])));
     }
 
     function number(thousandths) {
       return thousandths === null || thousandths === undefined ? "—" : (thousandths / 1000).toFixed(3);
     }
 
-    function whyHtml(record, team, robot, role) {
+    function whyNodes(record, team, robot, role) {
       const parts = [];
       let explained = false;
       for (const entry of record.why || []) {
@@ -345,28 +347,31 @@
           const mine = entry[2].map((c, k) => `${step.by[k]} ${number(c)}`).join(", ");
           const got = entry[1].some(([, q]) => q === robot.player);
           explained = explained || got;
-          parts.push(`<div class="why ${got ? "won" : "lost"}" data-step="${entry[0]}">step ${entry[0]}, ` +
-            `optimal (${escapeHtml(step.at)}): ${escapeHtml(given)}; my costs ${escapeHtml(mine)}</div>`);
+          parts.push(node("div", { class: `why ${got ? "won" : "lost"}`, dataset: { step: String(entry[0]) } },
+            `step ${entry[0]}, optimal (${step.at}): ${given}; my costs ${mine}`));
           continue;
         }
         const [index, winners, winnerKeys, rival, rivalKey, mine, held, margin, sensed] = entry;
         const won = winners.includes(robot.player);
         explained = explained || won;
         const by = sensed ? "(sensed: no teammate heard) distance" : step.by;
-        const against = rival >= 0 ? ` against #${rival} at <span class="rival-key">${number(rivalKey)}</span>` : " with no rival";
+        const against = rival >= 0
+          ? [` against #${rival} at `, node("span", { class: "rival-key" }, number(rivalKey))] : [" with no rival"];
         const winner = winners.length
-          ? `${won ? "won" : `#${winners.join(", #")} won`} at <span class="winner-key">${number(winnerKeys[0])}</span>${won ? against : ""}`
-          : "nobody won";
-        const hysteresis = margin ? `; hysteresis ${number(margin)} off ${held.length ? "#" + held.join(", #") : "nobody"}` : "";
-        parts.push(`<div class="why ${won ? "won" : "lost"}" data-step="${index}">step ${index}, ` +
-          `${escapeHtml(step.kind)} ${escapeHtml(String(by))} for ${escapeHtml(step.roles.join("/"))} ` +
-          `(<code>${escapeHtml(step.at)}</code>): ${winner}; my own ${escapeHtml(String(by))} <span class="my-key">${number(mine)}</span>${hysteresis}</div>`);
+          ? [`${won ? "won" : `#${winners.join(", #")} won`} at `,
+            node("span", { class: "winner-key" }, number(winnerKeys[0])), won ? against : []]
+          : ["nobody won"];
+        const hysteresis = margin
+          ? `; hysteresis ${number(margin)} off ${held.length ? "#" + held.join(", #") : "nobody"}` : "";
+        parts.push(node("div", { class: `why ${won ? "won" : "lost"}`, dataset: { step: String(index) } },
+          `step ${index}, ${step.kind} ${String(by)} for ${step.roles.join("/")} (`, node("code", {}, step.at),
+          "): ", winner, `; my own ${String(by)} `, node("span", { class: "my-key" }, number(mine)), hysteresis));
       }
       if (!explained) {
         const step = team.steps.find((s) => s.roles.includes(role));
-        if (step) parts.push(`<div class="why won">${escapeHtml(step.kind)} step gives ${escapeHtml(role)} (${escapeHtml(step.at)})</div>`);
+        if (step) parts.push(node("div", { class: "why won" }, `${step.kind} step gives ${role} (${step.at})`));
       }
-      return parts.join("") || "—";
+      return parts.length ? parts : "—";
     }
 
     // -------------------------------------------------------------- events and marks
@@ -554,9 +559,5 @@
   function clock(t) {
     const minutes = Math.floor(t / 60), seconds = t - 60 * minutes;
     return `${String(minutes).padStart(2, "0")}:${seconds.toFixed(1).padStart(4, "0")}`;
-  }
-
-  function escapeHtml(text) {
-    return String(text).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
   }
 })();
