@@ -160,6 +160,14 @@ class ReplayWriter:
         self._keys: list[str] = []
 
     def start(self, header: dict[str, Any], world: World) -> None:
+        frames, cells = world.rules.steps + 1, world.count + FRAME_COST
+        if frames * cells > MAX_CELLS:  # (a file no reader would take: refused before play)
+            raise ReplayError(
+                f"a replay of {frames:,} frames of {world.count} robots is more than a replay "
+                f"may hold ({MAX_CELLS:,} robot-frames, each frame counting {FRAME_COST} more: "
+                f"{MAX_CELLS // cells:,} frames); record a shorter match",
+                Place(str(self.path)),
+            )
         self._out = _Output(self.path)
         self._write({"format": FORMAT, "version": VERSION, **header})
         self._last = [None] * world.count
@@ -442,7 +450,7 @@ class _Reader:
         except msgspec.DecodeError as exc:
             raise ReplayError(f"not JSON: {exc}", place) from None
         except RecursionError:
-            raise ReplayError("not JSON this reader takes: nested too deeply", place) from None
+            raise ReplayError("the header: JSON nested too deeply for this reader", place) from None
         if envelope.format != FORMAT:
             raise ReplayError(f"not a {FORMAT} file (line 1 has no matching `format`)", place)
         version = envelope.version
@@ -479,11 +487,11 @@ class _Reader:
         self.most = rules.steps + 1 if version >= 2 else rules.steps
         self.frame_cells = len(robots) + FRAME_COST
         if self.most * self.frame_cells > MAX_CELLS:
+            robots_text = f"{len(robots)} robot{'s' * (len(robots) != 1)}"
             raise ReplayError(
-                f"the header's match is {self.most:,} frames of {len(robots)} robots; a "
-                f"replay holds at most {MAX_CELLS:,} robot-frames (each frame counting "
-                f"{FRAME_COST} more: {MAX_CELLS // self.frame_cells:,} frames of "
-                f"{len(robots)} robots)",
+                f"the header's match is {self.most:,} frames of {robots_text}; a replay holds "
+                f"at most {MAX_CELLS:,} robot-frames (each frame counting {FRAME_COST} more: "
+                f"{MAX_CELLS // self.frame_cells:,} frames of {robots_text})",
                 place,
             )
         teams = header.teams
@@ -527,7 +535,7 @@ def _decode(line: bytes, kind: type[Any], place: Place, what: str) -> Any:
     except msgspec.DecodeError as exc:
         raise ReplayError(f"not JSON: {exc}", place) from None
     except RecursionError:
-        raise ReplayError("not JSON this reader takes: nested too deeply", place) from None
+        raise ReplayError(f"{what}: JSON nested too deeply for this reader", place) from None
 
 
 def _invalid(exc: msgspec.ValidationError) -> str:

@@ -329,3 +329,90 @@ SCHEMAS: dict[int, tuple[type[Record], type[Record]]] = {
     1: (HeaderV1, FrameV1),
     2: (HeaderV2, FrameV2),
 }
+
+
+# ------------------------------------------------------------------ the schema as text
+
+
+def _type_text(info: Any) -> str:
+    """A msgspec type as docs/engine.md shows it."""
+    from msgspec import inspect as mi
+
+    def shown(value: Any) -> str:
+        return "…" if value is None else f"{value:,}" if isinstance(value, int) else f"{value:g}"
+
+    def bounds(lo: Any, hi: Any) -> str:
+        return "" if lo is None and hi is None else f" {shown(lo)} to {shown(hi)}"
+
+    if isinstance(info, mi.IntType):
+        return "int" + bounds(info.ge, info.le)
+    if isinstance(info, mi.FloatType):
+        return "number" + bounds(info.ge, info.le)
+    if isinstance(info, mi.StrType):
+        if info.pattern:
+            return "string `" + info.pattern.replace("|", "\\|") + "`"
+        return "string" if info.max_length is None else f"string (≤ {info.max_length:,})"
+    if isinstance(info, mi.BoolType):
+        return "bool"
+    if isinstance(info, mi.NoneType):
+        return "null"
+    if isinstance(info, mi.LiteralType):
+        return " or ".join(f"`{msgspec.json.encode(v).decode()}`" for v in info.values)
+    if isinstance(info, mi.ListType):
+        size = ""
+        if info.min_length is not None and info.min_length == info.max_length:
+            size = f"{info.min_length} "
+        elif info.min_length is not None or info.max_length is not None:
+            size = f"{info.min_length or 0} to {info.max_length or '…'} "
+        return f"[{size}{_type_text(info.item_type)}]"
+    if isinstance(info, mi.TupleType):
+        return "[" + ", ".join(_type_text(t) for t in info.item_types) + "]"
+    if isinstance(info, mi.DictType):
+        return f"{{{_type_text(info.key_type)}: {_type_text(info.value_type)}}}"
+    if isinstance(info, mi.RawType):
+        return "any JSON (a decision record)"
+    if isinstance(info, mi.StructType):
+        return f"`{info.cls.__name__}`"
+    if isinstance(info, mi.UnionType):
+        if all(isinstance(t, mi.StructType) and t.tag for t in info.types):
+            return "an event (by `kind`)"
+        return " or ".join(_type_text(t) for t in info.types)
+    return type(info).__name__
+
+
+def markdown() -> str:
+    """Every record of every version as tables (docs/engine.md holds this text, between
+    `<!-- replay schema -->` marks; tests/engine/test_replay_schema.py checks it)."""
+    from msgspec import inspect as mi
+
+    records: list[type[msgspec.Struct]] = [
+        HeaderV1,
+        HeaderV2,
+        RulesRecord,
+        RobotEntry,
+        TeamRecord,
+        StepRecord,
+        FrameV1,
+        FrameV2,
+        *EVENTS,
+        ResultLine,
+        ResultRecord,
+        SideResult,
+    ]
+    out = []
+    for record in records:
+        info = mi.type_info(record)
+        assert isinstance(info, mi.StructType)
+        name = record.__name__ + (f" (`kind`: `{info.tag}`)" if info.tag else "")
+        doc = " ".join((record.__doc__ or "").split())
+        if record is RulesRecord:
+            out.append(f"**{name}**: {doc}\n")
+            continue
+        out.append(f"**{name}**: {doc}\n\n| field | type | |\n|---|---|---|")
+        for field in info.fields:
+            out.append(
+                f"| `{field.encode_name}` | {_type_text(field.type)} | "
+                f"{'required' if field.required else 'optional'} |"
+            )
+        out.append("")
+    return "\n".join(out).rstrip() + "\n"
