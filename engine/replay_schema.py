@@ -166,7 +166,7 @@ class RobotEntry(Record):
 class StepRecord(Record):
     """One assign step of a team, as its description in the header gives it."""
 
-    kind: Annotated[str, Meta(min_length=1, max_length=64)]
+    kind: Name
     roles: list[Name]
     at: Name
     count: Annotated[int, Meta(ge=1, le=11)] | UnsetType = UNSET

@@ -14,7 +14,7 @@ import pytest
 import teamplay
 from teamplay.cli.main import main
 from teamplay.engine.match import Match
-from teamplay.engine.replay import MAX_CELLS, ReplayWriter, read_replay
+from teamplay.engine.replay import MAX_CELLS, ReplayWriter
 from teamplay.engine.replay_schema import FrameV2, Goal, HeaderV2, markdown
 from teamplay.engine.rules import Fault, Rules
 from teamplay.util.errors import ReplayError
@@ -145,7 +145,7 @@ def test_every_record_the_writer_writes_reads_back_typed(tmp_path):
     assert all(isinstance(f, FrameV2) and len(f.robots) == 10 for f in replay.frames)
     kinds = {e["kind"] for f in replay.frames for e in f.events}
     assert {"kick", "fault", "free_ball", "shot_clock"} <= kinds
-    raw = [json.loads(line) for line in gzip.open(path, "rt")]
+    raw = [json.loads(line) for line in gzip.decompress(path.read_bytes()).splitlines()]
     assert [f.to_json() for f in replay.frames] == raw[1:-1]  # what the file says, typed
     assert replay.result is not None and replay.result.to_json() == raw[-1]["result"]
     goals = [e for f in replay.frames for e in f.events if isinstance(e, Goal)]
@@ -215,7 +215,7 @@ def _budget_replay(path: Path, shape: str) -> int:
     per_side = (robots + 1) // 2
     spots = [[0.1 * (k + 1), 0.0] for k in range(per_side)]
     rules = Rules().as_dict() | {"kickoff_positions": spots, "receiving_positions": spots}
-    cells = robots + 3 + {"events": 20, "trace": robots}.get(shape, 0)
+    cells = robots + 3 + {"events": 20, "trace": robots + 1}.get(shape, 0)  # (+1: its bytes)
     frames = MAX_CELLS // cells - 2
     rules["duration"] = (frames - 1) * rules["step"]
     roster = [
@@ -240,9 +240,7 @@ def _budget_replay(path: Path, shape: str) -> int:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("shape", ["poses", "frames", "events", "trace"])
-def test_a_replay_as_big_as_the_reader_takes_stays_under_300_mb_in_every_command(
-    tmp_path, shape
-):
+def test_a_replay_as_big_as_the_reader_takes_stays_under_300_mb_in_every_command(tmp_path, shape):
     path = tmp_path / f"{shape}.jsonl.gz"
     frames = _budget_replay(path, shape)
     outputs = {
