@@ -47,8 +47,8 @@ def frame_size(rules: JsonLike, scale: float, margin: float = 0.12) -> tuple[int
     length, width = rules["field_length"], rules["field_width"]
     size = (round((length + 2 * margin) * scale), round((width + 2 * margin) * scale))
     if max(size) > MAX_SIDE or size[0] * size[1] > MAX_PIXELS:
-        most = min(MAX_SIDE / max(length, width), math.sqrt(MAX_PIXELS / (length * width)))
-        most = math.floor(min(most, MAX_SIDE / (max(length, width) + 2 * margin)))
+        long, short = max(length, width) + 2 * margin, min(length, width) + 2 * margin
+        most = math.floor(min(MAX_SIDE / long, math.sqrt(MAX_PIXELS / (long * short))))
         raise TeamplayError(
             f"--scale {scale:g} makes frames of {size[0]:,} x {size[1]:,} pixels; at most "
             f"{MAX_SIDE:,} a side and {MAX_PIXELS:,} in all (for this field, a scale of at "

@@ -513,7 +513,7 @@
     }
 
     function select(i) {
-      state.selected = i;
+      state.selected = i = Number.isInteger(i) && i >= 0 && i < robots.length ? i : -1;
       if (i < 0) {
         fill(document.getElementById("panel"), node("h2", {}, "Robot"),
           node("p", { class: "hint" }, "Click a robot on the field."));

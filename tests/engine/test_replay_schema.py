@@ -252,3 +252,57 @@ def test_a_replay_as_big_as_the_reader_takes_stays_under_300_mb_in_every_command
         code, err, peak = run_bounded([command, str(path), *extra])
         assert code == 0 or (command == "trace" and "no decision trace" in err[-1]), err
         assert peak < 300, f"{command} on {shape}: peak memory {peak} MB"
+
+
+# ------------------------------------------------------------------ outputs of the readers
+
+
+@pytest.fixture
+def replay_file(tmp_path, lines):
+    path = tmp_path / "r.jsonl"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["view", "{r}", "-o", "{r}"],
+        ["view", "{r}", "-o", "{link}"],
+        ["render", "{r}", "--gif", "{r}"],
+        ["render", "{r}", "--mp4", "{link}"],
+        ["render", "{r}", "--png", "{r}"],
+    ],
+    ids=["view-o-R", "view-o-a-link-to-R", "render-gif-R", "render-mp4-a-link-to-R", "png-R"],
+)
+def test_an_output_over_the_commands_own_replay_is_refused_before_any_work(
+    tmp_path, replay_file, argv, capsys
+):
+    link = tmp_path / "link.jsonl"
+    link.symlink_to(replay_file)
+    before = replay_file.read_bytes()
+    assert main([a.format(r=replay_file, link=link) for a in argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "would be written over its input" in err[0], err
+    assert replay_file.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.jsonl", "r.jsonl"]
+
+
+def test_render_at_a_scale_of_20000_is_refused_before_anything_is_drawn(replay_file, tmp_path):
+    argv = ["render", str(replay_file), "--gif", str(tmp_path / "r.gif"), "--scale", "20000"]
+    code, err, peak = run_bounded(argv)
+    assert code == 2 and len(err) == 1 and "--scale 20000: at most 1000" in err[0], err
+    assert peak < 150 and not (tmp_path / "r.gif").exists()
+
+
+def test_render_of_a_large_field_is_held_to_the_largest_frame(tmp_path, lines, capsys):
+    """A 100 m field at 1000 px/m would be 100,000 pixels wide: refused, saying what scale the
+    field takes."""
+    path = tmp_path / "big.jsonl"
+    big = _changed(lines, 1, lambda h: h["rules"].update(field_length=100.0, field_width=60.0))
+    path.write_text("\n".join(big) + "\n")
+    argv = ["render", str(path), "--gif", str(tmp_path / "r.gif"), "--scale", "1000"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "a scale of at most 39 pixels per metre" in err[0], err
+    assert main([*argv[:-1], "39", "--every", "1000", "--quiet"]) == 0

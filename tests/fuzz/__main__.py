@@ -1,6 +1,7 @@
 """`python -m tests.fuzz [--inputs N] [TARGET ...]` (`make fuzz`): each target in a process of
-its own, N inputs each; prints per target the inputs, tracebacks, hangs (over 5 s) and memory
-blow-ups (a process over 500 MB), and exits 1 unless all are 0."""
+its own, N inputs each; prints per target the inputs, tracebacks, hangs (over 5 s), memory
+blow-ups (a process over 300 MB) and, for `replay-view`, the pages loaded in Chromium and those
+that ran a script of the replay's, and exits 1 unless all are 0."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import subprocess
 import sys
 import time
 
-MEMORY_MB = 500
+MEMORY_MB = 300
 
 
 def main() -> int:
@@ -28,8 +29,8 @@ def main() -> int:
         print(json.dumps(fuzz(names[0], args.inputs)))
         return 0
     print(
-        f"{'target':<10} {'inputs':>7} {'tracebacks':>10} {'hangs':>6} {'memory':>7}  "
-        f"{'peak MB':>7} {'slowest s':>9} {'minutes':>7}",
+        f"{'target':<13} {'inputs':>7} {'tracebacks':>10} {'hangs':>6} {'memory':>7}  "
+        f"{'peak MB':>7} {'slowest s':>9} {'pages':>5} {'scripts':>7} {'minutes':>7}",
         flush=True,
     )
     bad = 0
@@ -50,13 +51,14 @@ def main() -> int:
         blowups = int(found["peak_mb"] > MEMORY_MB)
         minutes = (time.monotonic() - started) / 60
         print(
-            f"{name:<10} {found['inputs']:>7} {found['tracebacks']:>10} {found['hangs']:>6} "
-            f"{blowups:>7}  {found['peak_mb']:>7} {found['slowest_s']:>9} {minutes:>7.1f}",
+            f"{name:<13} {found['inputs']:>7} {found['tracebacks']:>10} {found['hangs']:>6} "
+            f"{blowups:>7}  {found['peak_mb']:>7} {found['slowest_s']:>9} {found['pages']:>5} "
+            f"{found['scripts']:>7} {minutes:>7.1f}",
             flush=True,
         )
         for failure in found["failures"]:
             print(f"  {name}: {failure['what']}\n    input: {failure['input']!r}", file=sys.stderr)
-        bad += found["tracebacks"] + found["hangs"] + blowups
+        bad += found["tracebacks"] + found["hangs"] + blowups + found["scripts"]
     return 1 if bad else 0
 
 

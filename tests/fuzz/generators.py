@@ -225,10 +225,184 @@ def rules_files(draw) -> str:
 # ------------------------------------------------------------------ replays
 
 
+# strings a hostile replay carries: markup that would run a script if it reached the page
+# as markup (each sets window.__pwned, which the view target checks), terminal escapes
+HOSTILE = [
+    '<img src=x onerror="window.__pwned=1">',
+    "<!--<script>",
+    "</script><script>window.__pwned=2</script>",
+    "<svg onload=window.__pwned=3>",
+    "\u2028\u2029",
+    "\x1b]0;title\x07\x1b[31m",
+    "{{TITLE}}",
+    "²",
+    "١",
+    "",
+]
+
+
 def _edge_json():
     return st.sampled_from(
-        [None, "x", -1, 0, 1e308, -1e308, 1e9, [], {}, [1], [[1]], True, "NaN", 2**70]
+        [None, "x", -1, 0, 1e308, -1e308, 1e9, [], {}, [1], [[1]], True, "NaN", 2**70, *HOSTILE]
     )
+
+
+def _hostile_text():
+    return st.one_of(st.sampled_from(HOSTILE), st.text(max_size=12))
+
+
+def _json_values():
+    """Any JSON value, small: what a trace record or a mutated field may hold."""
+    leaves = st.one_of(
+        st.none(),
+        st.booleans(),
+        st.integers(-(2**70), 2**70),
+        st.floats(allow_nan=False, allow_infinity=False),
+        _hostile_text(),
+    )
+    return st.recursive(
+        leaves,
+        lambda inner: st.one_of(
+            st.lists(inner, max_size=4), st.dictionaries(_hostile_text(), inner, max_size=3)
+        ),
+        max_leaves=12,
+    )
+
+
+def _record_values():
+    """A decision record's changed fields: mostly the fields a record has, at times anything."""
+    fields = {
+        "role": st.one_of(st.integers(-2, 12), _json_values()),
+        "branch": st.one_of(st.integers(-2, 40), _json_values()),
+        "why": st.one_of(
+            st.lists(st.lists(_json_values(), max_size=9), max_size=3), _json_values()
+        ),
+        "values": st.one_of(
+            st.lists(st.one_of(st.none(), st.integers()), max_size=4), _json_values()
+        ),
+        "sent": st.one_of(
+            st.dictionaries(_hostile_text(), _json_values(), max_size=3), _json_values()
+        ),
+        "stopped": st.just(True),
+    }
+    return st.one_of(
+        st.fixed_dictionaries({}, optional=fields),
+        _json_values(),
+    )
+
+
+def from_schema(info, edges: bool = True):
+    """A hypothesis strategy for values of a msgspec type (`msgspec.inspect.type_info` of the
+    replay schema's records, engine/replay_schema.py): within its constraints mostly, at and
+    past them at times (`edges`), with hostile strings wherever a string goes."""
+    from msgspec import inspect as mi
+
+    def edged(strategy, *edge_values):
+        if not edges or not edge_values:
+            return strategy
+        return st.one_of(strategy, strategy, strategy, st.sampled_from(edge_values))
+
+    if isinstance(info, mi.IntType):
+        lo = -(2**31) if info.ge is None else info.ge
+        hi = 2**31 if info.le is None else info.le
+        return edged(st.integers(lo, min(hi, lo + 1000)), lo - 1, hi + 1, 2**64, True)
+    if isinstance(info, mi.FloatType):
+        lo = -1e9 if info.ge is None else info.ge
+        hi = 1e9 if info.le is None else info.le
+        return edged(st.floats(lo, hi), lo - 1.0, hi + 1.0, 1e308, "0")
+    if isinstance(info, mi.StrType):
+        if info.pattern:
+            return edged(st.from_regex(info.pattern, fullmatch=True), *HOSTILE[-3:])
+        return _hostile_text()
+    if isinstance(info, mi.BoolType):
+        return edged(st.booleans(), 0, "true")
+    if isinstance(info, mi.NoneType):
+        return edged(st.none(), 0, "")
+    if isinstance(info, mi.LiteralType):
+        return edged(st.sampled_from(info.values), *HOSTILE[:2], True)
+    if isinstance(info, mi.ListType):
+        small = info.min_length or 0
+        big = min(info.max_length if info.max_length is not None else small + 3, small + 3)
+        return edged(st.lists(from_schema(info.item_type, edges), min_size=small, max_size=big), {})
+    if isinstance(info, mi.TupleType):
+        return edged(st.tuples(*(from_schema(t, edges) for t in info.item_types)).map(list), [])
+    if isinstance(info, mi.DictType):
+        keys = from_schema(info.key_type, edges)
+        return st.dictionaries(keys, from_schema(info.value_type, edges), max_size=3)
+    if isinstance(info, mi.RawType):
+        return _record_values()
+    if isinstance(info, mi.UnionType):
+        return st.one_of(*(from_schema(t, edges) for t in info.types))
+    if isinstance(info, mi.StructType):
+        required = {f.encode_name: from_schema(f.type, edges) for f in info.fields if f.required}
+        optional = {
+            f.encode_name: from_schema(f.type, edges) for f in info.fields if not f.required
+        }
+        if info.tag_field is not None:
+            required[info.tag_field] = st.just(info.tag)
+        made = st.fixed_dictionaries(required, optional=optional)
+        if edges:  # a field left out, or one the record does not have
+            made = st.one_of(
+                made,
+                made,
+                made,
+                st.tuples(made, st.sampled_from(sorted(required) or ["x"])).map(
+                    lambda pair: {k: v for k, v in pair[0].items() if k != pair[1]}
+                ),
+                made.map(lambda record: {**record, "frame": 999}),
+            )
+        return made
+    return _json_values()
+
+
+@st.composite
+def schema_replays(draw, lines: list[str]) -> bytes:
+    """A replay generated from the schema (engine/replay_schema.py): a header of the format's
+    types (with a real match's rules and roster most of the time, so that frames get read),
+    frames of the format's types (with the header's robots, mostly), a result line; each
+    value within the schema mostly, at its edges and past them at times."""
+    from msgspec import inspect as mi
+
+    from teamplay.engine import replay_schema as schema
+
+    real = json.loads(lines[0])
+    version = draw(st.sampled_from([2, 2, 2, 1]))
+    header_type, frame_type = schema.SCHEMAS[version]
+    # every record within the schema (a third of the files), one frame past it (a third), or
+    # any record with values at and past its edges
+    mode = draw(st.integers(0, 2))
+    header = draw(from_schema(mi.type_info(header_type), edges=mode == 2))
+    mostly = st.sampled_from([True, True, True, True, False])  # (integers(0, n) favours 0)
+    if draw(mostly):  # the real rules, roster and format: the frames are read
+        header.update(format=real["format"], version=version, rules=real["rules"])
+        header["robots"] = real["robots"][: draw(st.integers(1, len(real["robots"])))]
+    robots = header.get("robots") if isinstance(header.get("robots"), list) else []
+    frames = []
+    frame_info = mi.type_info(frame_type)
+    clean, edged = from_schema(frame_info, edges=False), from_schema(frame_info)
+    count = draw(st.integers(1, 6))
+    odd = draw(st.integers(0, count - 1)) if mode == 1 else -1
+    for k in range(count):
+        frame = draw(edged if k == odd or mode == 2 and draw(st.booleans()) else clean)
+        if draw(mostly) and isinstance(frame, dict):
+            frame["robots"] = [[0.1 * k, 0.0, 0.0] for k in range(len(robots))]
+            if isinstance(frame.get("trace"), dict):
+                frame["trace"] = {
+                    str(draw(st.integers(0, max(0, len(robots) - 1)))): record
+                    for record in frame["trace"].values()
+                }
+        frames.append(frame)
+    records = [header, *frames]
+    if draw(st.booleans()):
+        result = from_schema(mi.type_info(schema.ResultRecord), edges=mode == 2)
+        records.append({"result": draw(result)})
+    raw = b"".join(json.dumps(r, ensure_ascii=False).encode() + b"\n" for r in records)
+    return gzip.compress(raw, mtime=0) if draw(st.booleans()) else raw
+
+
+def replays(lines: list[str]):
+    """Hostile replays: a real one mutated, or one generated from the schema."""
+    return st.one_of(replay_files(lines), schema_replays(lines))
 
 
 @st.composite

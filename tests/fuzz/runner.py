@@ -82,6 +82,9 @@ def fuzz(name: str, inputs: int, derandomize: bool = False) -> dict:
         signal.signal(signal.SIGALRM, previous)
     found["slowest_s"] = round(slowest, 2)
     found["peak_mb"] = peak_mb()
+    from .targets import PAGE_COUNTS
+
+    found["pages"], found["scripts"] = PAGE_COUNTS["loaded"], PAGE_COUNTS["scripts"]
     return found
 
 

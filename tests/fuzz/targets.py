@@ -4,9 +4,11 @@ for lint's findings) or 2 with clear lines, never an exception out of the comman
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import functools
 import io
+import os
 import re
 import shutil
 import tempfile
@@ -92,15 +94,76 @@ def check_rules(text: str, work: Path) -> None:
         raise Misbehaved(f"match --rules: a line that is not an error line:\n{err}")
 
 
-def check_replay(raw: bytes, work: Path) -> None:
+def _replay_command(raw: bytes, work: Path, command: str, *extra: str) -> tuple[Path, int]:
+    """`teamplay COMMAND REPLAY EXTRA...` on a replay: 0, or 2 with one error line."""
     path = work / ("replay.jsonl.gz" if raw[:2] == b"\x1f\x8b" else "replay.jsonl")
     path.write_bytes(raw)
-    code, out, err = run(["trace", str(path)])
+    code, out, err = run([command, str(path), *extra])
     if code not in (0, 2):
-        raise Misbehaved(f"trace exit {code}:\n{err}")
-    _clear_error(code, err, "trace")
+        raise Misbehaved(f"{command} exit {code}:\n{err}")
+    _clear_error(code, err, command)
     if code == 2 and len(err.strip().splitlines()) != 1:
-        raise Misbehaved(f"trace: more than one line:\n{err}")
+        raise Misbehaved(f"{command}: more than one line:\n{err}")
+    return path, code
+
+
+def check_replay(raw: bytes, work: Path) -> None:
+    _replay_command(raw, work, "trace")
+
+
+def check_replay_render(raw: bytes, work: Path) -> None:
+    _replay_command(raw, work, "render", "--png", str(work / "frames"), "--every", "5", "--quiet")
+
+
+# the view target loads pages in headless Chromium: every PAGE_EVERY-th page written, at most
+# PAGES a process (FUZZ_PAGES), in one browser; what it found
+PAGE_EVERY = 2
+PAGES = int(os.environ.get("FUZZ_PAGES", "300"))
+PAGE_COUNTS = {"written": 0, "loaded": 0, "scripts": 0}
+_BROWSER: list[Any] = []
+
+
+def _chromium() -> Any:
+    if not _BROWSER:
+        stack = contextlib.ExitStack()
+        from tests.browser import browser
+
+        _BROWSER.append(stack.enter_context(browser()))
+        atexit.register(stack.close)
+    return _BROWSER[0]
+
+
+def check_replay_view(raw: bytes, work: Path) -> None:
+    """`teamplay view`; each page it writes (some of them) loaded in Chromium: it must start
+    and run no script but its own (a payload sets window.__pwned)."""
+    out = work / "page.html"
+    _, code = _replay_command(raw, work, "view", "-o", str(out))
+    if code != 0:
+        return
+    PAGE_COUNTS["written"] += 1
+    if PAGE_COUNTS["written"] % PAGE_EVERY or PAGE_COUNTS["loaded"] >= PAGES:
+        return
+    PAGE_COUNTS["loaded"] += 1
+    page = _chromium().new_page()
+    problems: list[str] = []
+    page.on("pageerror", lambda e: problems.append(f"page error: {e}"))
+    page.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
+    try:
+        page.goto(out.resolve().as_uri())
+        page.wait_for_function("() => window.teamplayViewer && window.teamplayViewer.ready")
+        started = page.evaluate(
+            "window.teamplayViewer.ready.then(() => true, (e) => String(e && e.stack || e))"
+        )
+        for i in range(3):
+            page.evaluate(f"window.teamplayViewer.select && window.teamplayViewer.select({i})")
+        ran = page.evaluate("window.__pwned")
+    finally:
+        page.close()
+    if ran is not None:
+        PAGE_COUNTS["scripts"] += 1
+        raise Misbehaved(f"the page ran the replay's script ({ran})")
+    if started is not True or problems:
+        raise Misbehaved(f"the page did not start: {started} {problems}")
 
 
 def check_model(raw: bytes, work: Path) -> None:
@@ -142,6 +205,12 @@ TARGETS = {
     ),
     "rules": Target("rules", g.rules_files, check_rules),
     "scenario": Target("scenario", lambda: g.scenario_files, check_scenario),
-    "replay": Target("replay", lambda: g.replay_files(_replay_lines()), check_replay),
+    "replay": Target("replay", lambda: g.replays(_replay_lines()), check_replay),
+    "replay-view": Target(  # (the browser started first: not counted against an input)
+        "replay-view", lambda: (_chromium(), g.replays(_replay_lines()))[1], check_replay_view
+    ),
+    "replay-render": Target(
+        "replay-render", lambda: g.replays(_replay_lines()), check_replay_render
+    ),
     "model": Target("model", g.model_files, check_model),
 }

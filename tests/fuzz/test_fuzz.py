@@ -10,7 +10,16 @@ import pytest
 from tests.fuzz.runner import fuzz
 from tests.fuzz.targets import TARGETS
 
-FAST = {"strategy": 40, "formula": 40, "rules": 60, "scenario": 8, "replay": 60, "model": 80}
+FAST = {
+    "strategy": 40,
+    "formula": 40,
+    "rules": 60,
+    "scenario": 8,
+    "replay": 60,
+    "replay-view": 30,
+    "replay-render": 30,
+    "model": 80,
+}
 
 
 def _report(found: dict) -> str:
