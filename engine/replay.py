@@ -440,6 +440,8 @@ class _Reader:
     def finish(self) -> Replay:
         if self.header is None:
             raise ReplayError("empty file, not a replay", Place(self.name))
+        if not self.count:  # (the writer writes the kick-off's frame before any step)
+            raise ReplayError("a header and no frame: not a replay of a match", Place(self.name))
         return Replay(header=self.header, frames=self.frames, result=self.result)
 
     def _header(self, line: bytes, place: Place) -> Header:

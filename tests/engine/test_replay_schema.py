@@ -306,3 +306,16 @@ def test_render_of_a_large_field_is_held_to_the_largest_frame(tmp_path, lines, c
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "a scale of at most 39 pixels per metre" in err[0], err
     assert main([*argv[:-1], "39", "--every", "1000", "--quiet"]) == 0
+
+
+@pytest.mark.parametrize("command", ["trace", "view", "render"])
+def test_a_header_without_frames_is_one_line(tmp_path, lines, command, capsys):
+    """The viewer drew frame 0 of a replay that had none and never started."""
+    path = tmp_path / "h.jsonl"
+    path.write_text(lines[0] + "\n")
+    argv = [command, str(path), *{"view": ["-o", str(tmp_path / "p.html")]}.get(command, [])]
+    if command == "render":
+        argv += ["--gif", str(tmp_path / "r.gif")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"teamplay: error: {path}: a header and no frame: not a replay of a match"]
