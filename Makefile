@@ -41,8 +41,9 @@ test-slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
 
 # the long fuzz (docs/reliability.md): 10,000 inputs per target, each target in a process of
-# its own; prints inputs, tracebacks, hangs (over 5 s) and memory blow-ups (over 500 MB) per
-# target and fails unless all are 0. FUZZ_INPUTS=N for another count.
+# its own; prints inputs, tracebacks, hangs (over 5 s), memory blow-ups (over 300 MB) and, for
+# replay-view, pages that ran a replay's script, per target, and fails unless all are 0.
+# FUZZ_INPUTS=N for another count.
 FUZZ_INPUTS ?= 10000
 fuzz: $(STAMP)
 	nice -n 10 $(BIN)/python -m tests.fuzz --inputs $(FUZZ_INPUTS)
