@@ -9,6 +9,11 @@ in `.gz` is gzip-compressed. The file is written to a temporary name and moved i
 the match ends, so an interrupted match never leaves a half-written replay under its name.
 
 Version 1 files (one frame per step, after it, without a trace) still load.
+
+Reading: `read_replay` reads every line through the format's schema (`replay_schema.py`, the
+typed records of each version), with limits on bytes, lines and the records kept (MAX_CELLS),
+so every reader gets records the writer could have written, or one ReplayError naming the
+file, the line, the frame and the field.
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ from .replay_schema import (
     ResultRecord,
     RobotEntry,
     RulesRecord,
+    record_problem,
 )
 from .rules import SIDES, Rules, validate_rules
 from .world import World
@@ -318,7 +324,7 @@ class Decisions:
         current = self.current
         for key, raw in getattr(frame, "trace", {}).items():
             i = int(key)
-            change = _RECORD.decode(raw)
+            change = msgspec.json.decode(raw)
             if change.get("stopped"):
                 current[i] = None
             else:
@@ -565,46 +571,3 @@ def _rules_of(record: RulesRecord) -> Rules:
     rules = Rules(**values)
     validate_rules(rules)
     return rules
-
-
-_RECORD = msgspec.json.Decoder()
-
-
-def record_problem(raw: msgspec.Raw, limits: tuple[int, int] | None) -> str | None:
-    """What is wrong with one robot's decision record (its changed fields) in a version 2
-    frame, or None: a mapping whose `role` and `branch` are whole numbers its team has (-1: no
-    branch), whose `why` and `values` are lists (`sent` is whatever the robot broadcast).
-    `limits` is (roles, branches) of the robot's team, None when it is not described."""
-    try:
-        change = _RECORD.decode(raw)
-    except msgspec.DecodeError as exc:
-        return f"not JSON: {exc}"
-    except RecursionError:
-        return "nested too deeply"
-    if not isinstance(change, dict):
-        return "not a mapping of a decision record's fields"
-    if change.get("stopped") is True and len(change) == 1:
-        return None
-    unknown = sorted(set(change) - RECORD_FIELDS)
-    if unknown:
-        return f"a field `{unknown[0]}` a decision record does not have"
-    role, branch = change.get("role", 0), change.get("branch", 0)
-    if not (_whole(role) and isinstance(branch, int) and not isinstance(branch, bool)):
-        return "its role or branch is not a whole number"
-    if branch < -1:
-        return f"branch {branch}: -1 (none) or an index into the team's branches"
-    if limits is not None:
-        roles, branches = limits
-        if "role" in change and role >= roles or "branch" in change and branch >= branches:
-            return "it names a role or branch its team does not have"
-    for key in ("why", "values"):
-        if not isinstance(change.get(key, []), list):
-            return f"its `{key}` is not a list"
-    return None
-
-
-RECORD_FIELDS = frozenset(("role", "why", "branch", "values", "sent"))
-
-
-def _whole(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool) and value >= 0

@@ -331,6 +331,52 @@ SCHEMAS: dict[int, tuple[type[Record], type[Record]]] = {
 }
 
 
+# ------------------------------------------------------------------ decision records
+
+
+_RECORD = msgspec.json.Decoder()  # (any JSON: a decision record, as the trace holds it)
+
+
+def record_problem(raw: msgspec.Raw, limits: tuple[int, int] | None) -> str | None:
+    """What is wrong with one robot's decision record (its changed fields) in a version 2
+    frame, or None: a mapping whose `role` and `branch` are whole numbers its team has (-1: no
+    branch), whose `why` and `values` are lists (`sent` is whatever the robot broadcast).
+    `limits` is (roles, branches) of the robot's team, None when it is not described."""
+    try:
+        change = _RECORD.decode(raw)
+    except msgspec.DecodeError as exc:
+        return f"not JSON: {exc}"
+    except RecursionError:
+        return "nested too deeply"
+    if not isinstance(change, dict):
+        return "not a mapping of a decision record's fields"
+    if change.get("stopped") is True and len(change) == 1:
+        return None
+    unknown = sorted(set(change) - RECORD_FIELDS)
+    if unknown:
+        return f"a field `{unknown[0]}` a decision record does not have"
+    role, branch = change.get("role", 0), change.get("branch", 0)
+    if not (_whole(role) and isinstance(branch, int) and not isinstance(branch, bool)):
+        return "its role or branch is not a whole number"
+    if branch < -1:
+        return f"branch {branch}: -1 (none) or an index into the team's branches"
+    if limits is not None:
+        roles, branches = limits
+        if "role" in change and role >= roles or "branch" in change and branch >= branches:
+            return "it names a role or branch its team does not have"
+    for key in ("why", "values"):
+        if not isinstance(change.get(key, []), list):
+            return f"its `{key}` is not a list"
+    return None
+
+
+RECORD_FIELDS = frozenset(("role", "why", "branch", "values", "sent"))
+
+
+def _whole(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
+
+
 # ------------------------------------------------------------------ the schema as text
 
 
