@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, Phase, given, seed, settings
 
 from tests.bounded import peak_mb
 
-from .targets import TARGETS
+from .targets import PAGE_COUNTS, TARGETS
 
 HANG = 5.0  # seconds: an input that takes longer is a hang
 STOP = 60.0  # seconds: an input still running is interrupted (and counted as a hang)
@@ -80,11 +80,13 @@ def fuzz(name: str, inputs: int, derandomize: bool = False) -> dict:
             batch(number, min(BATCH, inputs - start))()
     finally:
         signal.signal(signal.SIGALRM, previous)
+        from .targets import close_browser
+
+        close_browser()
     found["slowest_s"] = round(slowest, 2)
     found["peak_mb"] = peak_mb()
-    from .targets import PAGE_COUNTS
-
     found["pages"], found["scripts"] = PAGE_COUNTS["loaded"], PAGE_COUNTS["scripts"]
+    PAGE_COUNTS.update(written=0, loaded=0, scripts=0)
     return found
 
 

@@ -120,17 +120,30 @@ def check_replay_render(raw: bytes, work: Path) -> None:
 PAGE_EVERY = 2
 PAGES = int(os.environ.get("FUZZ_PAGES", "300"))
 PAGE_COUNTS = {"written": 0, "loaded": 0, "scripts": 0}
-_BROWSER: list[Any] = []
+_BROWSER: list[Any] = []  # (the page every input's page is loaded in, what it said, the stack)
 
 
-def _chromium() -> Any:
+def _chromium() -> tuple[Any, list[str]]:
+    """One page of a headless Chromium, reused by every input (a new page takes seconds)."""
     if not _BROWSER:
-        stack = contextlib.ExitStack()
         from tests.browser import browser
 
-        _BROWSER.append(stack.enter_context(browser()))
-        atexit.register(stack.close)
-    return _BROWSER[0]
+        stack = contextlib.ExitStack()
+        tab = stack.enter_context(browser()).new_page()
+        problems: list[str] = []
+        tab.on("pageerror", lambda e: problems.append(f"page error: {e}"))
+        tab.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
+        _BROWSER[:] = [tab, problems, stack]
+        atexit.register(close_browser)
+    return _BROWSER[0], _BROWSER[1]
+
+
+def close_browser() -> None:
+    """Close the view target's browser (the fuzz run's end: another may start in-process)."""
+    if _BROWSER:
+        stack = _BROWSER[2]
+        _BROWSER.clear()
+        stack.close()
 
 
 def check_replay_view(raw: bytes, work: Path) -> None:
@@ -144,21 +157,17 @@ def check_replay_view(raw: bytes, work: Path) -> None:
     if PAGE_COUNTS["written"] % PAGE_EVERY or PAGE_COUNTS["loaded"] >= PAGES:
         return
     PAGE_COUNTS["loaded"] += 1
-    page = _chromium().new_page()
-    problems: list[str] = []
-    page.on("pageerror", lambda e: problems.append(f"page error: {e}"))
-    page.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
-    try:
-        page.goto(out.resolve().as_uri())
-        page.wait_for_function("() => window.teamplayViewer && window.teamplayViewer.ready")
-        started = page.evaluate(
-            "window.teamplayViewer.ready.then(() => true, (e) => String(e && e.stack || e))"
-        )
-        for i in range(3):
-            page.evaluate(f"window.teamplayViewer.select && window.teamplayViewer.select({i})")
-        ran = page.evaluate("window.__pwned")
-    finally:
-        page.close()
+    page, problems = _chromium()
+    problems.clear()
+    page.goto(out.resolve().as_uri())
+    page.wait_for_function("() => window.teamplayViewer && window.teamplayViewer.ready")
+    started = page.evaluate(
+        "window.teamplayViewer.ready.then(() => true, (e) => String(e && e.stack || e))"
+    )
+    for i in range(3):
+        page.evaluate(f"window.teamplayViewer.select && window.teamplayViewer.select({i})")
+    ran = page.evaluate("window.__pwned")
+    page.goto("about:blank")  # (the next input's page starts afresh)
     if ran is not None:
         PAGE_COUNTS["scripts"] += 1
         raise Misbehaved(f"the page ran the replay's script ({ran})")
