@@ -131,9 +131,9 @@ class FieldPainter:
     def paint(
         self,
         frame: JsonLike,
-        decisions: list | None = None,
+        decisions: list[Record | None] | None = None,
         goal: JsonLike | None = None,
-    ):
+    ) -> PilImage:
         """The frame; `decisions` (each robot's record) labels roles, `goal` shows a banner."""
         image = self._field.copy()
         draw = self.ImageDraw.Draw(image)
@@ -159,7 +159,7 @@ class FieldPainter:
             return ""
         return str(roles[record["role"]])
 
-    def _banner(self, draw, frame: JsonLike, goal: JsonLike | None) -> None:
+    def _banner(self, draw: Any, frame: JsonLike, goal: JsonLike | None) -> None:
         west, east = frame.get("score", [0, 0])
         t = frame.get("t", 0.0)
         text = (
@@ -200,7 +200,7 @@ def _font(ImageFont: ModuleType, size: int) -> Any:
 
 def chosen_frames(
     replay: Replay, every: int = 10, start: float = 0.0, end: float | None = None
-) -> Iterator[tuple[int, Frame, list | None, Goal | None]]:
+) -> Iterator[tuple[int, Frame, list[Record | None] | None, Goal | None]]:
     """(index, frame, decisions, goal on show) for every `every`-th frame between start and
     end."""
     goal = None

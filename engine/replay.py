@@ -27,7 +27,7 @@ import zlib
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Any, cast
+from typing import IO, Any, TypeVar, cast
 
 import msgspec
 import orjson
@@ -71,6 +71,8 @@ TRACE_BYTES = 200
 MAX_SEED = 2**64 - 1  # what the writer (and numpy's SeedSequence) takes
 COMPRESSION = 3  # gzip level: a fifth of level 9's time for a tenth more bytes
 BATCH = 256  # lines written to the file at a time
+
+_T = TypeVar("_T")
 
 
 def _plain(value: Any) -> Any:
@@ -471,7 +473,7 @@ class _Reader:
             )
         header_type, frame_type = SCHEMAS[version]
         self.frame_type = frame_type  # type: ignore[assignment]
-        header: Header = _decode(line, header_type, place, "the header")
+        header = cast(Header, _decode(line, header_type, place, "the header"))
         if header.seed > MAX_SEED:
             raise ReplayError(f"the header: `seed` is past 64 bits (at most {MAX_SEED})", place)
         try:
@@ -534,7 +536,7 @@ class _Reader:
             trace[key] = raw.copy()  # (not the whole line it was read from)
 
 
-def _decode(line: bytes, kind: type[Any], place: Place, what: str) -> Any:
+def _decode(line: bytes, kind: type[_T], place: Place, what: str) -> _T:
     """`line` as a `kind`, or the ReplayError that says which field is wrong."""
     try:
         return msgspec.json.decode(line, type=kind)
