@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 from typing import Any
 
+import orjson
+
+from teamplay.dsl.trace import Decision, TeamInfo, read_trace, text
 from teamplay.util.errors import TeamplayError
 
 from .common import EXIT_OK
@@ -41,7 +44,7 @@ def _robots(specs: list[str] | None, robots: list[dict[str, Any]]) -> list[int]:
     out = []
     for spec in specs:
         side, _, number = spec.partition(":")
-        if side not in sides or not number.isdigit():
+        if side not in sides or not (number.isascii() and number.isdigit()):
             raise TeamplayError(f"--robot takes SIDE:N such as home:3 or east:0, not {spec!r}")
         found = [
             i
@@ -58,66 +61,44 @@ def _thousandths(value: Any) -> str:
     return "-" if value is None else f"{value / 1000:.3f}"
 
 
-def why_text(record: dict[str, Any], team: dict[str, Any], player: int) -> str:
-    """The auction steps of a record, one short phrase each."""
-    parts = []
-    for entry in record.get("why") or []:
-        step = team["steps"][entry[0]]
-        if step["kind"] == "optimal":
-            given = ", ".join(f"{team['roles'][r]} #{q}" for r, q in entry[1])
-            parts.append(f"optimal: {given}")
-            continue
-        _, winners, keys, rival, rival_key, mine, held, margin, sensed = entry
-        role = "/".join(step["roles"])
-        by = "sensed" if sensed else step.get("by", "")
-        if player in winners:
-            against = f" v #{rival} {_thousandths(rival_key)}" if rival >= 0 else ""
-            parts.append(f"{role}: won {by} {_thousandths(keys[0])}{against}")
-        elif winners:
-            parts.append(
-                f"{role}: #{winners[0]} {_thousandths(keys[0])}, mine {_thousandths(mine)}"
-            )
-        if margin and held:
-            parts[-1] += f" (hyst {_thousandths(margin)} #{','.join(map(str, held))})"
-    return "; ".join(parts)
+def why_text(decision: Decision, team: TeamInfo, player: int) -> str:
+    """The auction steps of a record, one short phrase each (as each step's kind says it)."""
+    return "; ".join(filter(None, (text(record, team, player) for record in decision.why)))
 
 
 def run(args: argparse.Namespace) -> int:
-    from teamplay.engine.replay import read_replay
-
-    replay = read_replay(args.replay)
+    trace = read_trace(args.replay)
+    replay = trace.replay
     if not replay.traced:
         raise TeamplayError(
             f"{args.replay} holds no decision trace: record one with teamplay match --replay"
         )
     robots = replay.robots
     chosen = _robots(args.robot, robots)
-    teams = {"west": replay.header["teams"][0], "east": replay.header["teams"][1]}
     last: dict[int, Any] = {}
     rows = [("t", "robot", "role", "auctions", "branch", "broadcast")]
-    for frame, records in zip(replay.frames, replay.decisions()):
+    for frame, records in zip(replay.frames, trace.frames):
         t = frame["t"]
         if t < args.start or (args.end is not None and t > args.end):
             continue
         for i in chosen:
-            record, info = records[i], robots[i]
-            team = teams[info["side"]]
+            record, info, team = records[i], robots[i], trace.team_of(i)
             if record is None or team is None:
                 continue
-            role = team["roles"][record["role"]] if "role" in record else ""
-            branch = team["branches"][record["branch"]] if record.get("branch", -1) >= 0 else None
+            role = team.roles[record.role] if record.role is not None else ""
+            branch = team.branches[record.branch] if record.branch >= 0 else None
             if args.json:
-                line = {"t": t, "side": info["side"], "player": info["player"]}
-                print(json.dumps({**line, **record, "role": role, "branch": branch}))
+                line = {"t": t, "side": info["side"], "player": info["player"], "role": role}
+                line.update(why=record.why, branch=branch, values=record.values, sent=record.sent)
+                sys.stdout.write(orjson.dumps(line, option=orjson.OPT_APPEND_NEWLINE).decode())
                 continue
-            winners = [tuple(e[1]) for e in record.get("why") or []]
-            key = (role, record.get("branch"), tuple(winners))
+            key = (role, record.branch, tuple(e.outcome for e in record.why))
             if not args.every_step and last.get(i) == key:
                 continue
             last[i] = key
             sent = ", ".join(
                 f"{k}={_thousandths(v) if isinstance(v, int) and not isinstance(v, bool) else v}"
-                for k, v in (record.get("sent") or {}).items()
+                for k, v in (record.sent or {}).items()
             )
             where = f"{branch[0]} ({branch[1]}:{branch[2]})" if branch else ""
             rows.append(

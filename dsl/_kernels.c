@@ -19,9 +19,12 @@
 #include <errno.h>
 #include <math.h>
 
-enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, CLAIMS, KERNELS };
+/* the kernels' Python references, and (RANKED_RECORD) the record type a ranked step's
+   decision is written as (runtime/records.RankedRecord), registered by name */
+enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, CLAIMS, RANKED_RECORD, KERNELS };
 static const char *const kernel_names[KERNELS] = {
     "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign", "claims",
+    "ranked_record",
 };
 static PyObject *fallbacks[KERNELS];
 static int strict = 0;
@@ -549,14 +552,22 @@ players_of(unsigned long long set)
             Py_CLEAR(out);
         Py_XDECREF(number);
     }
-    return out;
+    PyObject *tuple = out == NULL ? NULL : PyList_AsTuple(out);
+    Py_XDECREF(out);
+    return tuple;
 }
 
 /* append to `why` what each explained keys step decided, as runtime/auction._why_keys builds
-   it: [step, winners, their keys, rival, its key, mine, last winners, margin, False] */
+   it: RankedRecord(step, winners, their keys, rival, its key, mine, last winners, margin,
+   False), each sequence a tuple */
 static int
 explain(PyObject *why, const struct decision *decided, const int *explained, Py_ssize_t count)
 {
+    PyObject *record_type = fallbacks[RANKED_RECORD];
+    if (record_type == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "teamplay kernels: no ranked_record registered");
+        return -1;
+    }
     for (Py_ssize_t index = 0; index < count; index++) {
         if (!explained[index])
             continue;
@@ -564,8 +575,8 @@ explain(PyObject *why, const struct decision *decided, const int *explained, Py_
         int won = d->winner >= 0;
         PyObject *items[9] = {
             PyLong_FromSsize_t(index),
-            won ? Py_BuildValue("[l]", d->winner) : PyList_New(0),
-            won ? PyList_New(1) : PyList_New(0),
+            won ? Py_BuildValue("(l)", d->winner) : PyTuple_New(0),
+            won ? NULL : PyTuple_New(0),
             PyLong_FromLong(d->rival),
             milli(d->rival_key),
             milli(d->mine),
@@ -573,24 +584,19 @@ explain(PyObject *why, const struct decision *decided, const int *explained, Py_
             milli(d->margin),
             Py_NewRef(Py_False),
         };
-        PyObject *entry = PyList_New(9);
-        int failed = entry == NULL;
+        if (won) {
+            PyObject *key = milli(d->winner_key);
+            items[2] = key == NULL ? NULL : PyTuple_Pack(1, key);
+            Py_XDECREF(key);
+        }
+        int failed = 0;
         for (int k = 0; k < 9; k++)
             failed |= items[k] == NULL;
-        if (!failed && won) {
-            PyObject *key = milli(d->winner_key);
-            failed = key == NULL;
-            if (!failed)
-                PyList_SET_ITEM(items[2], 0, key);
-        }
-        if (failed) {
-            for (int k = 0; k < 9; k++)
-                Py_XDECREF(items[k]);
-            Py_XDECREF(entry);
-            return -1;
-        }
+        PyObject *entry = failed ? NULL : PyObject_Vectorcall(record_type, items, 9, NULL);
         for (int k = 0; k < 9; k++)
-            PyList_SET_ITEM(entry, k, items[k]);
+            Py_XDECREF(items[k]);
+        if (entry == NULL)
+            return -1;
         int appended = PyList_Append(why, entry);
         Py_DECREF(entry);
         if (appended < 0)

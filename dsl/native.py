@@ -19,7 +19,7 @@ _kernels = load("teamplay.dsl._kernels") if sys.version_info < (3, 14) else None
 
 ACTIVE = _kernels is not None
 
-__all__ = ["ACTIVE", "native", "strict", "total"]
+__all__ = ["ACTIVE", "native", "provide", "strict", "total"]
 
 
 def total(reference):
@@ -33,3 +33,9 @@ def native(name: str, reference):
         return reference
     _kernels.register(name, reference)
     return getattr(_kernels, name)
+
+
+def provide(name: str, value: object) -> None:
+    """Give the kernels a Python object they build their results with (a record type)."""
+    if _kernels is not None:
+        _kernels.register(name, value)

@@ -8,22 +8,19 @@ from __future__ import annotations
 
 from typing import Any
 
-from teamplay.learn.qlambda import Settings
-
+from .kinds.base import KINDS, step_keys
 from .load.fields import (
-    ASSIGN_KEYS,
     BEHAVIOUR_KEYS,
-    FEATURE_KEYS,
-    LEARN_KEYS,
+    FORMULA_SCHEMA,
+    NAME_SCHEMA,
     PARAM_KEYS,
-    REWARD_KEYS,
     TOP_LEVEL,
     UNITS,
 )
 from .load.reader import SIGNED_PATTERN
 
-_FORMULA = {"type": ["string", "number", "boolean"], "description": "a formula"}
-_NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
+_FORMULA = FORMULA_SCHEMA
+_NAME = NAME_SCHEMA
 # a name, or a name with parameters: `in_our_half(r)`, `hold(zone)`
 _SIGNED = {"type": "string", "pattern": SIGNED_PATTERN}
 # a behaviour to run: a name, or a call with arguments: `hold(north_zone)`
@@ -64,98 +61,13 @@ _BEHAVIOUR: dict[str, Any] = {
     ]
 }
 
+# every key of a `role: {...}` step, from the assign-step kinds' entries (a key two kinds share
+# is one field object, so it is described once)
 _STEP_MODES: dict[str, Any] = {
-    "player": {"type": "integer", "minimum": 0, "description": "this player number"},
-    "players": {"type": "array", "items": {"type": "integer", "minimum": 0}},
-    "closest": {**_FORMULA, "description": "the robot(s) closest to this point (by sensing)"},
-    "lowest": {**_NAME, "description": "the robot(s) with the lowest broadcast value"},
-    "rest": {"const": True, "description": "every robot not yet assigned"},
-    "match": {
-        **_FORMULA,
-        "description": "a robot set: each winner matched to a distinct one, least total distance",
-    },
-    "at": {**_FORMULA, "description": "`match`: the point of each target `it` (default: it)"},
-    "count": {"type": "integer", "minimum": 1, "description": "how many robots win"},
-    "hysteresis": {
-        **_FORMULA,
-        "minimum": 0,
-        "description": "a margin the holder keeps: off the cost of the robot that claimed the role",
-    },
-    "fallback": {**_FORMULA, "description": "`lowest`: when a cost is unheard, closest to this"},
-    "below": {**_FORMULA, "description": "only robots whose value is below this"},
+    f.name: {**f.schema, "description": f.doc} for kind in KINDS.values() for f in kind.fields
 }
-assert set(_STEP_MODES) == ASSIGN_KEYS
+assert set(_STEP_MODES) == step_keys()
 
-_SETTING_KINDS = {float: {"type": "number"}, int: {"type": "integer"}, str: {"type": "string"}}
-_LEARN: dict[str, Any] = {
-    "type": "object",
-    "additionalProperties": False,
-    "required": ["actions", "state"],
-    "description": "Q(λ) chooses a role for each robot the steps before it leave",
-    "properties": {
-        "actions": {
-            "type": "array",
-            "minItems": 2,
-            "items": _NAME,
-            "description": LEARN_KEYS["actions"],
-        },
-        "state": {
-            "type": "object",
-            "minProperties": 1,
-            "propertyNames": _NAME,
-            "description": LEARN_KEYS["state"],
-            "additionalProperties": {
-                "oneOf": [
-                    _FORMULA,
-                    {
-                        "type": "object",
-                        "additionalProperties": False,
-                        "required": ["value"],
-                        "properties": {
-                            "value": {**_FORMULA, "description": FEATURE_KEYS["value"]},
-                            "each": {**_NAME, "description": FEATURE_KEYS["each"]},
-                            "range": {
-                                "type": "array",
-                                "items": {"type": "number"},
-                                "minItems": 2,
-                                "maxItems": 2,
-                                "description": FEATURE_KEYS["range"],
-                            },
-                            "tiles": {
-                                "type": "integer",
-                                "minimum": 1,
-                                "description": FEATURE_KEYS["tiles"],
-                            },
-                        },
-                    },
-                ]
-            },
-        },
-        "reward": {
-            "type": "object",
-            "additionalProperties": False,
-            "description": LEARN_KEYS["reward"],
-            "properties": {
-                "goal_for": {"type": "number", "description": REWARD_KEYS["goal_for"]},
-                "goal_against": {"type": "number", "description": REWARD_KEYS["goal_against"]},
-                "shaping": {**_FORMULA, "description": REWARD_KEYS["shaping"]},
-            },
-        },
-        "every": {"type": "number", "exclusiveMinimum": 0, "description": LEARN_KEYS["every"]},
-        "learner": {
-            "type": "object",
-            "additionalProperties": False,
-            "description": LEARN_KEYS["learner"],
-            "properties": {
-                name: _SETTING_KINDS[type(getattr(Settings(), name))]
-                for name in Settings.__dataclass_fields__
-            },
-        },
-        "model": {"type": "string", "description": LEARN_KEYS["model"]},
-    },
-}
-assert set(_LEARN["properties"]) == set(LEARN_KEYS)
-assert set(_LEARN["properties"]["reward"]["properties"]) == set(REWARD_KEYS)
 
 SCHEMA: dict[str, Any] = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -240,14 +152,9 @@ SCHEMA: dict[str, Any] = {
             "minProperties": 1,
             "maxProperties": 1,
             "properties": {
-                "optimal": {
-                    "type": "object",
-                    "description": "roles to broadcast cost lets: least total cost wins",
-                    "propertyNames": _NAME,
-                    "properties": {"hysteresis": _FORMULA},
-                    "additionalProperties": _NAME,
-                },
-                "learn": _LEARN,
+                kind.section: kind.schema
+                for kind in KINDS.values()
+                if kind.section is not None and kind.schema is not None
             },
             "additionalProperties": {"$ref": "#/$defs/how"},
         },

@@ -185,6 +185,12 @@ class PlayerStep:
     players_span: Span
     span: Span
 
+    def roles_given(self) -> tuple[Ref, ...]:
+        return (self.role,)
+
+    def formulas(self) -> Iterator[Formula]:
+        return iter(())
+
 
 @dataclass(frozen=True, slots=True)
 class ClosestStep:
@@ -196,6 +202,13 @@ class ClosestStep:
     count: int | None = None
     below: Formula | None = None
     hysteresis: Formula | None = None
+
+    def roles_given(self) -> tuple[Ref, ...]:
+        return (self.role,)
+
+    def formulas(self) -> Iterator[Formula]:
+        yield self.point
+        yield from (f for f in (self.below, self.hysteresis) if f is not None)
 
 
 @dataclass(frozen=True, slots=True)
@@ -210,6 +223,12 @@ class LowestStep:
     hysteresis: Formula | None = None
     fallback: Formula | None = None
 
+    def roles_given(self) -> tuple[Ref, ...]:
+        return (self.role,)
+
+    def formulas(self) -> Iterator[Formula]:
+        yield from (f for f in (self.below, self.hysteresis, self.fallback) if f is not None)
+
 
 @dataclass(frozen=True, slots=True)
 class RestStep:
@@ -217,6 +236,12 @@ class RestStep:
 
     role: Ref
     span: Span
+
+    def roles_given(self) -> tuple[Ref, ...]:
+        return (self.role,)
+
+    def formulas(self) -> Iterator[Formula]:
+        return iter(())
 
 
 @dataclass(frozen=True, slots=True)
@@ -226,6 +251,13 @@ class OptimalStep:
     roles: tuple[tuple[Ref, Ref], ...]  # (role, its broadcast cost let)
     span: Span
     hysteresis: Formula | None = None
+
+    def roles_given(self) -> tuple[Ref, ...]:
+        return tuple(role for role, _ in self.roles)
+
+    def formulas(self) -> Iterator[Formula]:
+        if self.hysteresis is not None:
+            yield self.hysteresis
 
 
 @dataclass(frozen=True, slots=True)
@@ -240,6 +272,12 @@ class MatchStep:
     at: Formula | None = None
     count: int | None = None
     hysteresis: Formula | None = None
+
+    def roles_given(self) -> tuple[Ref, ...]:
+        return (self.role,)
+
+    def formulas(self) -> Iterator[Formula]:
+        yield from (f for f in (self.hysteresis, self.targets, self.at) if f is not None)
 
 
 @dataclass(frozen=True, slots=True)
@@ -286,34 +324,21 @@ class LearnStep:
     def settings(self) -> dict[str, object]:
         return {s.key: s.value for s in self.learner}
 
+    def roles_given(self) -> tuple[Ref, ...]:
+        return self.actions
+
+    def formulas(self) -> Iterator[Formula]:
+        yield from (f.formula for f in self.state)
+        if self.reward.shaping is not None:
+            yield self.reward.shaping
+
 
 AssignStep = PlayerStep | ClosestStep | LowestStep | RestStep | OptimalStep | MatchStep | LearnStep
-RANKED = (ClosestStep, LowestStep, OptimalStep, MatchStep)  # steps a hysteresis applies to
 
 
 def step_roles(step: AssignStep) -> tuple[Ref, ...]:
     """The roles a step can give."""
-    if isinstance(step, OptimalStep):
-        return tuple(role for role, _ in step.roles)
-    if isinstance(step, LearnStep):
-        return step.actions
-    return (step.role,)
-
-
-def step_kind(step: AssignStep) -> str:
-    """The step's kind as written: player, closest, lowest, rest, optimal or learn."""
-    return _KINDS[type(step)]
-
-
-_KINDS: dict[type, str] = {
-    PlayerStep: "player",
-    ClosestStep: "closest",
-    LowestStep: "lowest",
-    RestStep: "rest",
-    OptimalStep: "optimal",
-    MatchStep: "match",
-    LearnStep: "learn",
-}
+    return step.roles_given()
 
 
 # ------------------------------------------------------------------ the whole file
@@ -356,17 +381,4 @@ class Strategy:
         for b in [*self.behaviours.values(), *self.roles.values()]:
             yield from b.formulas()
         for step in self.assign:
-            if isinstance(step, ClosestStep):
-                yield step.point
-            if isinstance(step, ClosestStep | LowestStep):
-                yield from (f for f in (step.below, step.hysteresis) if f is not None)
-            if isinstance(step, LowestStep) and step.fallback is not None:
-                yield step.fallback
-            if isinstance(step, OptimalStep | MatchStep) and step.hysteresis is not None:
-                yield step.hysteresis
-            if isinstance(step, MatchStep):
-                yield from (f for f in (step.targets, step.at) if f is not None)
-            if isinstance(step, LearnStep):
-                yield from (f.formula for f in step.state)
-                if step.reward.shaping is not None:
-                    yield step.reward.shaping
+            yield from step.formulas()

@@ -36,8 +36,8 @@ from .rules import SIDES, Rules, validate_rules
 from .world import World
 
 FORMAT = "teamplay-replay"
-VERSION = 2
-READS = (1, 2)
+VERSION = 3  # 3: a decision record's `why` entries are objects of named fields
+READS = (1, 2, 3)
 _DIGITS = 5  # 10 micrometres and 10 microradians: far below anything a robot can sense
 MAX_BYTES = 128 << 20  # what a replay may hold, uncompressed: a traced 10-minute match is ~20 MB
 MAX_LINE = 4 << 20  # one frame
@@ -458,7 +458,9 @@ def _trace_problem(trace: Any, limits: tuple) -> str | None:
     if not isinstance(trace, dict):
         return "has a `trace` that is not a mapping"
     for key, change in trace.items():
-        if not (key.isdigit() and int(key) < len(limits) and isinstance(change, dict)):
+        if not (
+            key.isascii() and key.isdigit() and int(key) < len(limits) and isinstance(change, dict)
+        ):
             return f"has a `trace` record for robot {key!r}, which the header does not list"
         roles, branches, described = limits[int(key)]
         role, branch = change.get("role", 0), change.get("branch", 0)

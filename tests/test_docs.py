@@ -34,8 +34,8 @@ def test_every_rule_and_name_is_on_its_page():
 def test_language_reference_mentions_every_section():
     import re
 
+    from teamplay.dsl.kinds.base import step_keys
     from teamplay.dsl.load.fields import (
-        ASSIGN_KEYS,
         BEHAVIOUR_KEYS,
         FEATURE_KEYS,
         LEARN_KEYS,
@@ -45,7 +45,7 @@ def test_language_reference_mentions_every_section():
 
     prose = re.sub(r"```.*?```", "", (DOCS / "language.md").read_text(), flags=re.S)
     spans = " ".join(re.findall(r"`[^`\n]+`", prose))
-    keys = [*TOP_LEVEL, *BEHAVIOUR_KEYS, *ASSIGN_KEYS, *LEARN_KEYS, *FEATURE_KEYS, *REWARD_KEYS]
+    keys = [*TOP_LEVEL, *BEHAVIOUR_KEYS, *step_keys(), *LEARN_KEYS, *FEATURE_KEYS, *REWARD_KEYS]
     for key in keys:
         assert re.search(rf"\b{key}\b", spans), f"docs/language.md does not explain `{key}`"
 

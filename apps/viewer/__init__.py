@@ -18,7 +18,8 @@ import re
 from importlib import resources
 from pathlib import Path
 
-from teamplay.engine.replay import read_replay
+from teamplay.dsl.trace import as_version, read_trace
+from teamplay.engine.replay import VERSION
 from teamplay.util.files import write_text_atomically
 
 from ..roles import doubled
@@ -31,9 +32,13 @@ def _asset(name: str) -> str:
 def page(replay_path: str | Path) -> str:
     """The viewer page of a replay file, as HTML text."""
     path = Path(replay_path)
-    replay = read_replay(path)  # checks the file before it goes into the page
-    raw = path.read_bytes()
-    packed = raw if path.suffix == ".gz" else gzip.compress(raw, mtime=0)
+    trace = read_trace(path)  # checks the file, its decision records too, before the page
+    replay = trace.replay
+    if replay.version == VERSION or not replay.traced:
+        raw = path.read_bytes()
+        packed = raw if path.suffix == ".gz" else gzip.compress(raw, mtime=0)
+    else:  # an older trace: its records as the page reads them
+        packed = gzip.compress(as_version(trace, VERSION), mtime=0)
     step = replay.rules["step"]
     marks = [
         {

@@ -274,74 +274,123 @@
     // -------------------------------------------------------------- the robot panel
 
     function panel() {
+      // built from DOM nodes, text as text: nothing of the replay is read as HTML
       const i = state.selected, frame = state.frame;
       const robot = robots[i], team = teamOf(i), record = decisions[frame][i];
       const el = document.getElementById("panel");
-      const head = `<h2><span class="swatch" style="background:${colours[robot.side]}"></span> ` +
-        `${escapeHtml(names[robot.side])} #${robot.player}</h2>`;
+      const swatch = node("span", "swatch");
+      swatch.style.background = colours[robot.side];
+      const head = node("h2", null, swatch, ` ${names[robot.side]} #${robot.player}`);
       if (!team || !record) {
-        el.innerHTML = head + `<p class="hint">${record === null && team
-          ? "Stopped, or no decision recorded at this step." : "This replay has no decision trace (record it with teamplay match --replay)."}</p>`;
+        const hint = record === null && team
+          ? "Stopped, or no decision recorded at this step."
+          : "This replay has no decision trace (record it with teamplay match --replay).";
+        el.replaceChildren(head, node("p", "hint", hint));
         return;
       }
       const role = team.roles[record.role];
-      const rows = [["role", `<b id="panel-role">${escapeHtml(role)}</b>`]];
-      rows.push(["why", whyHtml(record, team, robot, role)]);
+      const shownRole = node("b", null, String(role));
+      shownRole.id = "panel-role";
+      const rows = [["role", [shownRole]], ["why", whyNodes(record, team, robot, role)]];
       if (record.branch !== undefined && record.branch >= 0 && team.branches[record.branch]) {
         const [path, file, line] = team.branches[record.branch];
-        rows.push(["branch", `${escapeHtml(path)}<br><code>${escapeHtml(file)}:${line}</code>`]);
+        rows.push(["branch", [String(path), node("br"), node("code", null, `${file}:${line}`)]]);
       }
       if (record.sent) {
-        const sent = Object.entries(record.sent).map(([k, v]) =>
-          `${escapeHtml(k)} = ${typeof v === "number" ? (v / 1000).toFixed(3) : escapeHtml(String(v))}`);
-        rows.push(["broadcast", sent.join("<br>") || "—"]);
+        const sent = [];
+        for (const [k, v] of Object.entries(record.sent)) {
+          if (sent.length) sent.push(node("br"));
+          sent.push(`${k} = ${typeof v === "number" ? (v / 1000).toFixed(3) : String(v)}`);
+        }
+        rows.push(["broadcast", sent.length ? sent : ["—"]]);
       }
       if (record.values && record.values.length && team.learn) {
-        const cells = team.learn.map((action, k) =>
-          `<tr class="${action === role ? "chosen" : ""}"><td>${escapeHtml(action)}</td>` +
-          `<td>${record.values[k] === null ? "—" : (record.values[k] / 1000).toFixed(3)}</td></tr>`);
-        rows.push(["learned", `<table>${cells.join("")}</table>`]);
+        const cells = team.learn.map((action, k) => {
+          const row = node("tr", action === role ? "chosen" : "", node("td", null, String(action)),
+            node("td", null, number(record.values[k])));
+          return row;
+        });
+        rows.push(["learned", [node("table", null, ...cells)]]);
       }
-      el.innerHTML = head + "<dl>" + rows.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("") + "</dl>";
+      const list = node("dl");
+      for (const [k, v] of rows) list.append(node("dt", null, k), node("dd", null, ...v));
+      el.replaceChildren(head, list);
+    }
+
+    function node(tag, className, ...children) {
+      // an element with these children: strings become text nodes
+      const el = document.createElement(tag);
+      if (className) el.className = className;
+      el.append(...children.map((c) => (typeof c === "string" ? document.createTextNode(c) : c)));
+      return el;
     }
 
     function number(thousandths) {
       return thousandths === null || thousandths === undefined ? "—" : (thousandths / 1000).toFixed(3);
     }
 
-    function whyHtml(record, team, robot, role) {
+    // how each kind of assign step's record reads (dsl/runtime/records.py): [the nodes of its
+    // line, whether this robot got its role from it]
+    const recordViews = {
+      closest: rankedView,
+      lowest: rankedView,
+      optimal(entry, step, team, robot) {
+        const given = entry.given.map(([r, q]) => `${team.roles[r]} to #${q}`).join(", ");
+        const mine = entry.costs.map((c, k) => `${(step.by || [])[k]} ${number(c)}`).join(", ");
+        const got = entry.given.some(([, q]) => q === robot.player);
+        return [[`optimal (${step.at}): ${given}; my costs ${mine}`], got];
+      },
+      match(entry, step, team, robot) {
+        const pairs = entry.pairs.map(([q, t]) => `#${q} on #${t}`).join(", ") || "nobody";
+        const mine = entry.pairs.find(([q]) => q === robot.player);
+        const own = mine ? `; I mark #${mine[1]} at ` : "";
+        const far = mine ? [node("span", "my-key", number(entry.distances[mine[1]]))] : [];
+        return [[`match ${step.by} for ${step.roles.join("/")} to ${step.to} (`,
+          node("code", null, String(step.at)), `): ${pairs}${own}`, ...far], Boolean(mine)];
+      },
+    };
+
+    function rankedView(entry, step, team, robot) {
+      const won = entry.winners.includes(robot.player);
+      const by = entry.sensed ? "(sensed: no teammate heard) distance" : String(step.by);
+      const parts = [`${step.kind} ${by} for ${step.roles.join("/")} (`, node("code", null, String(step.at)), "): "];
+      if (entry.winners.length) {
+        parts.push(won ? "won at " : `#${entry.winners.join(", #")} won at `,
+          node("span", "winner-key", number(entry.keys[0])));
+        if (won) {
+          parts.push(...(entry.rival >= 0
+            ? [` against #${entry.rival} at `, node("span", "rival-key", number(entry.rival_key))]
+            : [" with no rival"]));
+        }
+      } else {
+        parts.push("nobody won");
+      }
+      parts.push(`; my own ${by} `, node("span", "my-key", number(entry.mine)));
+      if (entry.margin) {
+        const held = entry.held.length ? "#" + entry.held.join(", #") : "nobody";
+        parts.push(`; hysteresis ${number(entry.margin)} off ${held}`);
+      }
+      return [parts, won];
+    }
+
+    function whyNodes(record, team, robot, role) {
       const parts = [];
       let explained = false;
       for (const entry of record.why || []) {
-        const step = team.steps[entry[0]];
-        if (!step) continue;
-        if (step.kind === "optimal") {
-          const given = entry[1].map(([r, q]) => `${team.roles[r]} to #${q}`).join(", ");
-          const mine = entry[2].map((c, k) => `${step.by[k]} ${number(c)}`).join(", ");
-          const got = entry[1].some(([, q]) => q === robot.player);
-          explained = explained || got;
-          parts.push(`<div class="why ${got ? "won" : "lost"}" data-step="${entry[0]}">step ${entry[0]}, ` +
-            `optimal (${escapeHtml(step.at)}): ${escapeHtml(given)}; my costs ${escapeHtml(mine)}</div>`);
-          continue;
-        }
-        const [index, winners, winnerKeys, rival, rivalKey, mine, held, margin, sensed] = entry;
-        const won = winners.includes(robot.player);
-        explained = explained || won;
-        const by = sensed ? "(sensed: no teammate heard) distance" : step.by;
-        const against = rival >= 0 ? ` against #${rival} at <span class="rival-key">${number(rivalKey)}</span>` : " with no rival";
-        const winner = winners.length
-          ? `${won ? "won" : `#${winners.join(", #")} won`} at <span class="winner-key">${number(winnerKeys[0])}</span>${won ? against : ""}`
-          : "nobody won";
-        const hysteresis = margin ? `; hysteresis ${number(margin)} off ${held.length ? "#" + held.join(", #") : "nobody"}` : "";
-        parts.push(`<div class="why ${won ? "won" : "lost"}" data-step="${index}">step ${index}, ` +
-          `${escapeHtml(step.kind)} ${escapeHtml(String(by))} for ${escapeHtml(step.roles.join("/"))} ` +
-          `(<code>${escapeHtml(step.at)}</code>): ${winner}; my own ${escapeHtml(String(by))} <span class="my-key">${number(mine)}</span>${hysteresis}</div>`);
+        const step = team.steps[entry.step];
+        const view = step && recordViews[step.kind];
+        if (!view) continue;
+        const [line, got] = view(entry, step, team, robot);
+        explained = explained || got;
+        const div = node("div", `why ${got ? "won" : "lost"}`, `step ${entry.step}, `, ...line);
+        div.dataset.step = String(entry.step);
+        parts.push(div);
       }
       if (!explained) {
         const step = team.steps.find((s) => s.roles.includes(role));
-        if (step) parts.push(`<div class="why won">${escapeHtml(step.kind)} step gives ${escapeHtml(role)} (${escapeHtml(step.at)})</div>`);
+        if (step) parts.push(node("div", "why won", `${step.kind} step gives ${role} (${step.at})`));
       }
-      return parts.join("") || "—";
+      return parts.length ? parts : ["—"];
     }
 
     // -------------------------------------------------------------- events and marks

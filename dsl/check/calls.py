@@ -16,7 +16,7 @@ from .kinds import ANY, Env, Typed, signature
 if TYPE_CHECKING:
     from ..ast import Span
     from ..strategy import Strategy
-    from .expressions import Checked
+    from .kinds import Checked
 from .units import WEIGHTED
 
 

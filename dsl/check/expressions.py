@@ -7,39 +7,16 @@ is reported once, not again by every expression around it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from teamplay.util.names import did_you_mean
 
 from .. import ast
 from ..ast import Span
-from ..diagnostics import ERROR, Diagnostic, diagnostic
+from ..diagnostics import Diagnostic, diagnostic
 from ..strategy import Formula, Strategy
 from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, ROLE, VALUES, VECTOR
 from .calls import CallChecker
-from .kinds import ANY, Env, Typed, vectorish
+from .kinds import ANY, Checked, Env, Typed, vectorish
 from .units import WEIGHTED, product_unit, real_unit
-
-
-@dataclass
-class Checked:
-    """What the compiler needs: the strategy, node types, robot-set kinds and the let order."""
-
-    strategy: Strategy
-    diagnostics: list[Diagnostic]
-    types: dict[int, str] = field(default_factory=dict)
-    sets: dict[int, str] = field(default_factory=dict)  # id(node) -> "teammates" | "opponents"
-    let_order: list[str] = field(default_factory=list)
-    let_types: dict[str, str] = field(default_factory=dict)
-    # id(call of a let-function) -> its expansion: the function's formula, arguments bound
-    expanded: dict[int, ast.Node] = field(default_factory=dict)
-    # a behaviour's parameters: name -> (type, unit), as its uses give them
-    behaviour_params: dict[str, dict[str, Typed]] = field(default_factory=dict)
-
-    @property
-    def ok(self) -> bool:
-        return not any(d.severity == ERROR for d in self.diagnostics)
-
 
 # The compiler writes each let-function out where it is called: these bound what that makes
 MAX_EXPANDED_DEPTH = 200

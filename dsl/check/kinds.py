@@ -1,10 +1,16 @@
 """What the checker's parts share: the type of a mistake, a formula's (type, unit), the names
-in scope where a formula is typed."""
+in scope where a formula is typed, the checker's result (`Checked`), and what the parts that
+check one section (the assign-step kinds, the `learn` step) ask of the checker (`Checks`)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Protocol
 
+from .. import ast
+from ..ast import Span
+from ..diagnostics import ERROR, Diagnostic
+from ..strategy import Formula, Ref, Strategy
 from ..vocabulary import ROBOT, VECTOR, Function
 
 ANY = "error"  # the type of an expression that already has a diagnostic: no cascades
@@ -38,3 +44,52 @@ class Env:
 
     def inside(self, it: str | None) -> Env:
         return Env(it, self.bound)
+
+
+@dataclass
+class Checked:
+    """What the compiler needs: the strategy, node types, robot-set kinds and the let order."""
+
+    strategy: Strategy
+    diagnostics: list[Diagnostic]
+    types: dict[int, str] = field(default_factory=dict)
+    sets: dict[int, str] = field(default_factory=dict)  # id(node) -> "teammates" | "opponents"
+    let_order: list[str] = field(default_factory=list)
+    let_types: dict[str, str] = field(default_factory=dict)
+    # id(call of a let-function) -> its expansion: the function's formula, arguments bound
+    expanded: dict[int, ast.Node] = field(default_factory=dict)
+    # a behaviour's parameters: name -> (type, unit), as its uses give them
+    behaviour_params: dict[str, dict[str, Typed]] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.severity == ERROR for d in self.diagnostics)
+
+
+class Checks(Protocol):
+    """What checking one assign step asks of the team's checker."""
+
+    s: Strategy
+    out: list[Diagnostic]
+    team_size: int
+    checked: Checked
+
+    def report(self, code: str, message: str, span: Span, hint: str | None = None) -> None: ...
+
+    def role(self, ref: Ref) -> None:
+        """TP108 when the step names a role the team does not define."""
+        ...
+
+    def formula(
+        self, f: Formula | None, want: str | None, what: str = "", env: Env | None = None
+    ) -> Typed: ...
+
+    def expr(self, node: ast.Node, env: Env) -> Typed: ...
+
+    def broadcast_let(self, ref: Ref, step: str) -> None:
+        """The let a step ranks by must be broadcast."""
+        ...
+
+    def hysteresis(self, f: Formula | None) -> None:
+        """A margin: a number, and never a negative constant."""
+        ...

@@ -4,7 +4,6 @@ learner settings the learner takes, and a model file that exists."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from teamplay.learn.qlambda import Settings
 from teamplay.learn.tiles import Feature
@@ -12,15 +11,12 @@ from teamplay.util.names import did_you_mean
 
 from ..strategy import LearnStep
 from ..vocabulary import BOOLEAN, NUMBER, ROBOTS, VALUES
-from .expressions import ANY, Env
-
-if TYPE_CHECKING:
-    from .team import TeamChecker
+from .kinds import ANY, Checks, Env
 
 _KINDS = {float: "a number", int: "a whole number", str: "a word"}
 
 
-def check_learn(checker: TeamChecker, step: LearnStep, last: bool) -> None:
+def check_learn(checker: Checks, step: LearnStep, last: bool) -> None:
     if not last:
         checker.report(
             "TP116",
@@ -54,7 +50,7 @@ def check_learn(checker: TeamChecker, step: LearnStep, last: bool) -> None:
             _model(checker, step, path)
 
 
-def _model(checker: TeamChecker, step: LearnStep, path: Path) -> None:
+def _model(checker: Checks, step: LearnStep, path: Path) -> None:
     """TP120 when the model file does not fit the step (what a match would refuse)."""
     from teamplay.learn.qlambda import QLambda
     from teamplay.util.errors import ModelError
@@ -111,7 +107,7 @@ def model_misfit(step: LearnStep, learner, team_size: int) -> str | None:
     return None
 
 
-def _settings(checker: TeamChecker, step: LearnStep) -> dict[str, object]:
+def _settings(checker: Checks, step: LearnStep) -> dict[str, object]:
     """The settings that are valid, each checked against `Settings`."""
     defaults = Settings()
     known = set(Settings.__dataclass_fields__)
@@ -143,7 +139,7 @@ def _settings(checker: TeamChecker, step: LearnStep) -> dict[str, object]:
     return values
 
 
-def _features(checker: TeamChecker, step: LearnStep, cmac: bool) -> None:
+def _features(checker: Checks, step: LearnStep, cmac: bool) -> None:
     for feature in step.state:
         env = Env()
         if feature.each is not None:

@@ -10,15 +10,12 @@ from teamplay.util.names import did_you_mean
 from .. import ast
 from ..ast import Span
 from ..diagnostics import Diagnostic
+from ..kinds.base import kind_of
 from ..parser import KEYWORDS
 from ..strategy import (
     Behaviour,
-    ClosestStep,
-    LearnStep,
-    LowestStep,
-    MatchStep,
+    Formula,
     Move,
-    OptimalStep,
     PlayerStep,
     Ref,
     RestStep,
@@ -27,9 +24,8 @@ from ..strategy import (
     Table,
     Use,
 )
-from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR
+from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, VALUES, VECTOR
 from .expressions import ANY, Checked, Env, ExpressionChecker, real_unit
-from .learn import check_learn
 
 
 class TeamChecker(ExpressionChecker):
@@ -363,32 +359,9 @@ class TeamChecker(ExpressionChecker):
                 players |= set(step.players)
                 if players >= set(range(self.team_size)):
                     everyone_given = everyone_given or step
-            if isinstance(step, LearnStep):
-                check_learn(self, step, index == len(s.assign) - 1)
-                assigned.update(a.name for a in step.actions)
-                continue
-            if isinstance(step, OptimalStep):
-                for role, cost in step.roles:
-                    self.role(role)
-                    assigned.add(role.name)
-                    self.broadcast_let(cost, "optimal")
-                self._hysteresis(step.hysteresis)
-                continue
-            self.role(step.role)
-            assigned.add(step.role.name)
-            if isinstance(step, PlayerStep):
-                self._players(step)
-            if isinstance(step, ClosestStep):
-                self.formula(step.point, VECTOR, "`closest`")
-            if isinstance(step, LowestStep):
-                self.broadcast_let(step.cost, "lowest")
-                self.formula(step.fallback, VECTOR, "`fallback`")
-            if isinstance(step, ClosestStep | LowestStep):
-                self.formula(step.below, NUMBER, "`below`")
-            if isinstance(step, MatchStep):
-                self._match(step)
-            if isinstance(step, ClosestStep | LowestStep | MatchStep):
-                self._hysteresis(step.hysteresis)
+            kind = kind_of(step)
+            kind.check(self, step, index, index == len(s.assign) - 1)
+            assigned.update(r.name for r in kind.roles(step))
         self._never_assigned(assigned)
 
     def _never_assigned(self, assigned: set[str]) -> None:
@@ -412,7 +385,7 @@ class TeamChecker(ExpressionChecker):
             else:
                 self.report("TP109", f"role `{name}` is never assigned", behaviour.span)
 
-    def _hysteresis(self, f) -> None:
+    def hysteresis(self, f: Formula | None) -> None:
         """A margin: a number, and never a negative constant."""
         if f is None:
             return
@@ -424,41 +397,6 @@ class TeamChecker(ExpressionChecker):
                 f"`hysteresis` must be 0 or more (a margin the holder keeps), not {value:g}",
                 f.node.span,
             )
-
-    def _match(self, step: MatchStep) -> None:
-        t, _ = self.formula(step.targets, None)
-        if t not in (ROBOTS, ANY):
-            self.report(
-                "TP105",
-                f"`match` takes a robot set to match to (opponents, ... where ...), not a {t}",
-                step.targets.node.span,
-            )
-            return
-        kind = self.checked.sets.get(id(step.targets.node), "unknown")
-        if step.at is not None:
-            self.formula(step.at, VECTOR, "`at`", Env(it=kind))
-        if kind != "opponents" and kind != "unknown":
-            self.report(
-                "TP105",
-                "`match` matches robots to opponents (filtered with `where` as needed)",
-                step.targets.node.span,
-            )
-
-    def _players(self, step: PlayerStep) -> None:
-        place = step.players_span
-        for number in step.players:
-            if not 0 <= number < self.team_size:
-                self.report(
-                    "TP113",
-                    f"player {number} does not exist: players are 0 to {self.team_size - 1}",
-                    Span(
-                        place.path,
-                        place.line,
-                        place.column,
-                        place.line,
-                        place.column + len(str(number)),
-                    ),
-                )
 
 
 def constant_value(node: ast.Node, params) -> float | None:

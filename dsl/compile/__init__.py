@@ -19,7 +19,7 @@ from typing import Any
 
 from teamplay.engine.rules import Rules
 
-from ..check import Checked
+from ..check.kinds import Checked
 from ..runtime import auction
 from ..runtime.helpers import clamp_index, held_for, keep, marked, recall, reward, since
 from ..vocabulary import FUNCTIONS, HELPERS, OPERATORS

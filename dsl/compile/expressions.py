@@ -15,7 +15,7 @@ from teamplay.engine.rules import Rules
 
 from .. import ast as tp
 from ..ast import Span
-from ..check import Checked
+from ..check.kinds import Checked
 from ..runtime.auction import CLAIM
 from ..vocabulary import FUNCTIONS, INF, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
 from . import pyast as a

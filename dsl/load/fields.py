@@ -30,8 +30,6 @@ BEHAVIOUR_KEYS = {
     "select": "a list of cases {when, ...}; the first whose `when` holds runs",
     "table": "{state: formula, actions: [behaviour, ...]}: the action at index state",
 }
-ASSIGN_MODES = ("player", "players", "closest", "lowest", "rest", "match")
-ASSIGN_KEYS = {*ASSIGN_MODES, "count", "below", "hysteresis", "fallback", "at"}
 PARAM_KEYS = {"value", "range", "unit", "doc"}
 LEARN_KEYS = {
     "actions": "the roles the learner chooses between (its actions)",
@@ -53,6 +51,12 @@ REWARD_KEYS = {
     "goal_against": "reward when they score (default -1)",
     "shaping": "a formula added to the reward at every decision (default none)",
 }
+# the JSON Schema of a formula and of a name (dsl/schema.py, the assign-step kinds' fields)
+FORMULA_SCHEMA: dict[str, object] = {
+    "type": ["string", "number", "boolean"],
+    "description": "a formula",
+}
+NAME_SCHEMA: dict[str, object] = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
 UNITS = ("m", "s", "rad", "m/s", "rad/s")
 # the numbers the numeric fields take (docs/language.md): a day is the longest match there is
 MEMORY = Range(0.0, 86_400.0, "s")

@@ -16,9 +16,10 @@ from typing import Any, NamedTuple
 
 from teamplay.util.numbers import milli
 
-from ..native import native
+from ..native import native, provide
 from ..vocabulary import INF
 from ..vocabulary.numbers import length
+from .records import MatchRecord, OptimalRecord, RankedRecord, StepRecord
 from .state import RobotState
 
 BIG = 1e12  # an unknown (inf) cost in a team-profit sum: never chosen over a known one
@@ -155,11 +156,12 @@ def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previou
     return tuple(q for _, q in ranked[: step.winners]), keys, sensed
 
 
-def _why_keys(index, winners, keys, everyone, free, below, previous, margin, sensed):
-    """What a "keys" step decided, as the trace records it: [step, winners, their keys, the best
-    robot that did not win (-1: none), its key, my own key, last time's winners, the margin they
-    had, whether the keys were sensed distances to the fallback point]. Keys are the ranked
-    ones (a last winner's with the margin off), in thousandths (`milli`: None for inf)."""
+def _why_keys(
+    index, winners, keys, everyone, free, below, previous, margin, sensed
+) -> RankedRecord:
+    """What a "keys" step decided, as the trace records it (`RankedRecord`). Keys are the
+    ranked ones (a last winner's with the margin off), in thousandths (`milli`: None for
+    inf)."""
     adjusted = {
         q: (k - margin if q in previous else k)
         for k, q in zip(keys, everyone)
@@ -167,20 +169,29 @@ def _why_keys(index, winners, keys, everyone, free, below, previous, margin, sen
     }
     rivals = sorted((k, q) for q, k in adjusted.items() if q not in winners)
     rival, rival_key = (rivals[0][1], rivals[0][0]) if rivals else (-1, INF)
-    return [
+    return RankedRecord(
         index,
-        list(winners),
-        [milli(adjusted[q]) for q in winners],
+        tuple(winners),
+        tuple(milli(adjusted[q]) for q in winners),
         rival,
         milli(rival_key),
         milli(keys[0]),
-        sorted(previous),
+        tuple(sorted(previous)),
         milli(margin),
         sensed,
-    ]
+    )
 
 
-def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, robots=(), why=None):
+def _assign(
+    me,
+    mates,
+    plan: Plan,
+    values: Sequence,
+    memory=None,
+    state=None,
+    robots=(),
+    why: list[StepRecord] | None = None,
+):
     """Ordered assignment over this robot's view of the team; returns the index of my role.
 
     Each step works over the robots not yet assigned (see `PlanStep`); a robot whose key is
@@ -190,8 +201,8 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
     step (`_claims`): the lowest-numbered free ones get the step's margin off (hysteresis). A
     robot that no step assigns takes the last step's role. A "match" step sets `state.marked`
     (the player matched to me, or -1). `why`, a list, receives what each ranked step decided
-    (`_why_keys`; for an "optimal" step [step, [[role, player], ...], my costs in thousandths];
-    for a "match" step [step, [[player, target], ...], my distances]): the decision trace.
+    (a `RankedRecord`, `OptimalRecord` or `MatchRecord` of `runtime/records.py`): the decision
+    trace.
     """
     everyone = (me, *mates)
     context = (me, mates, everyone, state, robots)
@@ -213,8 +224,8 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
             held = _held_pairs(claimed, free)
             chosen = _optimal(step.roles, costs, everyone, free, held, margin)
             if why is not None:
-                given = [[chosen[q], q] for q in sorted(chosen)]
-                why.append([index, given, [milli(c[0]) for c in costs]])
+                given = tuple((chosen[q], q) for q in sorted(chosen))
+                why.append(OptimalRecord(index, given, tuple(milli(c[0]) for c in costs)))
             if me in chosen and mine is None:
                 mine = chosen[me]
             free.difference_update(chosen)
@@ -224,7 +235,8 @@ def _assign(me, mates, plan: Plan, values: Sequence, memory=None, state=None, ro
         if step.kind == "match":
             winners, marks = _match(step, key, margin, fallback, context, free, memory, index)
             if why is not None:
-                why.append([index, [[q, marks[q]] for q in winners], [milli(k) for k in key]])
+                pairs = tuple((q, marks[q]) for q in winners)
+                why.append(MatchRecord(index, pairs, tuple(milli(k) for k in key)))
             if me in winners and mine is None:
                 mine = step.role
                 if state is not None:
@@ -328,6 +340,7 @@ def static_values(plan: Plan) -> tuple:
     return (None, INF, 0.0, None) * len(plan)
 
 
+provide("ranked_record", RankedRecord)  # the C twin writes its decisions as these
 claims = native("claims", _claims)
 heard = native("heard", _heard)
 listen = native("listen", _listen)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from .records import StepRecord
+
 
 class RobotState:
     """A robot's memory: what it heard and when, each assign step's last winners, its role."""
@@ -38,7 +40,7 @@ class RobotState:
         self.slots: list[Any] = []  # memory formulas' values: prev, held_for, since
         self.learn: Any = None  # a `learn` step: this robot's RobotLearner
         # traced only: what each ranked assign step decided, and where the command came from
-        self.why: list[tuple] = []
+        self.why: list[StepRecord] = []
         self.branch = -1
 
     def snapshot(self, learn: Any = None) -> RobotState:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import traceback
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -21,20 +21,23 @@ from teamplay.learn.qlambda import QLambda, Settings
 from teamplay.learn.tiles import Feature
 from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntimeError
 
-from ..check import Checked
+from ..check.kinds import Checked
 from ..check.learn import model_misfit, state_features
 from ..compile import Compiled, compile_step, source
-from ..strategy import (
-    ClosestStep,
-    LearnStep,
-    LowestStep,
-    MatchStep,
-    OptimalStep,
-    step_kind,
-    step_roles,
-)
+from ..kinds.base import kind_of
+from ..strategy import LearnStep
 from .learner import RobotLearner, probe
+from .records import StepRecord
 from .state import RobotState
+
+
+class Explanation(NamedTuple):
+    """A robot's decision at one step, as the trace records it (docs/engine.md)."""
+
+    role: int  # index into the team's roles: the role it gave itself
+    why: list[StepRecord]  # what each ranked assign step decided, in plan order
+    branch: int  # index into the compiled branches the command came from (-1: none)
+    values: tuple[float, ...]  # the learned action values of the last `learn` decision, or ()
 
 
 def shown(path: str) -> str:
@@ -87,12 +90,11 @@ class CompiledController:
             if self._state.learn is not None:
                 self._state.learn.tracing = True
 
-    def explain(self) -> tuple:
-        """(role, what each ranked assign step decided, the branch the command came from, the
-        learned action values of the last decision or ()) at the last step."""
+    def explain(self) -> Explanation:
+        """What this robot decided at its last step (the engine records it in replays)."""
         state = self._state
         learned = state.learn.values if state.learn is not None else ()
-        return (state.current, state.why, state.branch, learned)
+        return Explanation(state.current, state.why, state.branch, learned)
 
     def step(self, percept: Percept, inbox) -> Command:
         try:
@@ -224,21 +226,11 @@ class CompiledTeam:
         its roles, its assign steps, the branches a command can come from, its learn step."""
         steps = []
         for step in self.checked.strategy.assign:
-            roles = [r.name for r in step_roles(step)]
-            entry: dict[str, Any] = {"kind": step_kind(step), "roles": roles}
+            kind = kind_of(step)
+            entry: dict[str, Any] = {"kind": kind.name, "roles": [r.name for r in kind.roles(step)]}
             entry["at"] = f"{shown(step.span.path)}:{step.span.line}"
-            if isinstance(step, LowestStep | ClosestStep):
-                entry["count"] = step.count or 1
-            if isinstance(step, LowestStep):
-                entry["by"] = step.cost.name
-            elif isinstance(step, ClosestStep):
-                entry["by"] = f"dist({step.point.text})"
-            elif isinstance(step, OptimalStep):
-                entry["by"] = [cost.name for _, cost in step.roles]
-            elif isinstance(step, MatchStep):
-                entry["count"] = step.count or rules.team_size
-                entry["by"] = f"dist({step.at.text if step.at else 'it'})"
-                entry["to"] = step.targets.text
+            if kind.describe is not None:
+                entry.update(kind.describe(step, rules))
             steps.append(entry)
         branches = [
             [b.path, shown(b.file), b.line] for b in self.compiled(rules, trace=True).branches

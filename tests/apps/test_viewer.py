@@ -154,8 +154,9 @@ def test_clicking_a_robot_shows_its_role_and_its_auction_price(viewer, match):
     page.mouse.click(box["x"] + cx * ratio, box["y"] + cy * ratio)
     text = page.evaluate("window.teamplayViewer.panelText()")
     assert page.inner_text("#panel-role") == "attacker"
-    entry = next(e for e in records[attacker]["why"] if team["steps"][e[0]]["by"] == "c_es")
-    _, winners, keys, rival, rival_key, mine, *_ = entry
+    entry = next(e for e in records[attacker]["why"] if team["steps"][e["step"]]["by"] == "c_es")
+    winners, keys, mine = entry["winners"], entry["keys"], entry["mine"]
+    rival, rival_key = entry["rival"], entry["rival_key"]
     assert winners == [attacker]
     assert f"won at {keys[0] / 1000:.3f}" in text
     assert f"against #{rival} at {rival_key / 1000:.3f}" in text

@@ -9,6 +9,8 @@ import pytest
 from teamplay.dsl.pipeline import compile_file
 from teamplay.dsl.teams import shipped_teams
 from teamplay.engine.match import Match
+from teamplay.dsl.runtime.records import OptimalRecord, RankedRecord
+from teamplay.dsl.trace import read_trace
 from teamplay.engine.replay import ReplayWriter, read_replay
 from teamplay.engine.rules import Rules
 
@@ -65,21 +67,32 @@ def market_v_riy(tmp_path_factory):
     match.run()
     writer = Traced(path)
     Match(*_teams("market", "riy"), rules=RULES, seed=1, recorder=writer).run()
-    return log, writer, read_replay(path)
+    return log, writer, read_trace(path)
 
 
-def _roles(replay):
+def _roles(trace):
     """Each frame's role names, robot by robot, as the replay's trace gives them."""
-    teams = {"west": replay.header["teams"][0], "east": replay.header["teams"][1]}
     out = []
-    for records in replay.decisions():
+    for records in trace.frames:
         out.append(
-            [
-                None if r is None else teams[info["side"]]["roles"][r["role"]]
-                for r, info in zip(records, replay.robots)
-            ]
+            [None if r is None else trace.team_of(i).roles[r.role] for i, r in enumerate(records)]
         )
     return out
+
+
+def test_the_typed_records_are_the_records_the_replay_holds(market_v_riy):
+    """The reader's records, written back as the replay writes them, are the file's `why`."""
+    import orjson
+
+    _, _, trace = market_v_riy
+    current: list = [None] * 10
+    for frame, records in zip(trace.replay.frames, trace.frames):
+        for key, change in frame.get("trace", {}).items():
+            if "why" in change:
+                current[int(key)] = change["why"]
+        for i, record in enumerate(records):
+            if record is not None and current[i] is not None:
+                assert orjson.loads(orjson.dumps(record.why)) == current[i]
 
 
 def test_tracing_changes_nothing_the_match_does(market_v_riy):
@@ -98,31 +111,32 @@ def test_the_roles_in_the_replay_are_the_roles_the_controllers_gave_themselves(m
 
 def _winners_give_the_role(record, team, player):
     """The role the trace's auction steps give `player`, in plan order, or None."""
-    for entry in record["why"]:
-        step = team["steps"][entry[0]]
-        if step["kind"] == "optimal":
-            for role, q in entry[1]:
+    for entry in record.why:
+        step = team.steps[entry.step]
+        if isinstance(entry, OptimalRecord):
+            for role, q in entry.given:
                 if q == player:
-                    return team["roles"][role]
-        elif player in entry[1]:
-            return step["roles"][0]
+                    return team.roles[role]
+        elif isinstance(entry, RankedRecord) and player in entry.winners:
+            return step.roles[0]
     return None
 
 
 def test_every_role_is_the_one_its_auction_steps_gave(market_v_riy):
-    _, _, replay = market_v_riy
-    for side, team in zip(("west", "east"), replay.header["teams"]):
-        names = [s["kind"] for s in team["steps"]]
-        for records in list(replay.decisions())[1:]:
+    _, _, trace = market_v_riy
+    replay = trace.replay
+    for side, team in zip(("west", "east"), trace.teams):
+        names = [s.kind for s in team.steps]
+        for records in trace.frames[1:]:
             for record, info in zip(records, replay.robots):
                 if info["side"] != side:
                     continue
-                role = team["roles"][record["role"]]
+                role = team.roles[record.role]
                 given = _winners_give_the_role(record, team, info["player"])
                 if given is not None:
                     assert role == given
                 else:  # no ranked step chose it: a `player` or `rest` step did
-                    kinds = [names[k] for k, s in enumerate(team["steps"]) if role in s["roles"]]
+                    kinds = [names[k] for k, s in enumerate(team.steps) if role in s.roles]
                     assert set(kinds) & {"player", "rest"}, (side, info, role, record)
 
 
@@ -135,33 +149,37 @@ def test_the_prices_are_the_ones_broadcast_and_the_lowest_wins(market_v_riy):
     every price, mine too, is what that robot broadcast the step before (every message
     arrives: no loss), less the hysteresis for the robot that claimed the role: every robot
     ranks the same numbers."""
-    _, _, replay = market_v_riy
-    team = replay.header["teams"][0]
-    decisions = list(replay.decisions())
+    _, _, trace = market_v_riy
+    team = trace.teams[0]
+    decisions = trace.frames
     checked = 0
     for k in range(2, len(decisions)):
         before, now = decisions[k - 1], decisions[k]
         for player in range(5):
-            for entry in now[player]["why"]:
-                step = team["steps"][entry[0]]
-                if step["kind"] != "lowest":
+            for entry in now[player].why:
+                step = team.steps[entry.step]
+                if step.kind != "lowest":
                     continue
-                _, winners, keys, rival, rival_key, mine, held, margin, sensed = entry
-                assert not sensed
+                assert isinstance(entry, RankedRecord)
+                winners, keys = entry.winners, entry.keys
+                rival, rival_key = entry.rival, entry.rival_key
+                mine, held, margin = entry.mine, entry.held, entry.margin
+                assert not entry.sensed
                 assert _key(keys[0]) <= _key(rival_key)
-                cost = step["by"]
-                assert mine == before[player]["sent"][cost]
+                cost = step.by
+                assert mine == before[player].sent[cost]
                 for q, key in [
                     (q, k) for q, k in ((rival, rival_key), (winners[0], keys[0])) if q >= 0
                 ]:
-                    heard = before[q]["sent"][cost] - (margin if q in held else 0)
+                    heard = before[q].sent[cost] - (margin if q in held else 0)
                     assert abs(key - heard) <= TOLERANCE
                 checked += 1
     assert checked > 1000
 
 
 def test_the_header_describes_each_teams_decisions(market_v_riy):
-    _, _, replay = market_v_riy
+    _, _, trace = market_v_riy
+    replay = trace.replay
     market, riy = replay.header["teams"]
     assert market["team"] == "MarketTeam" and market["file"] == "strategies/market.yaml"
     assert [s["kind"] for s in market["steps"]] == ["player", "lowest", "lowest", "rest"]
