@@ -82,3 +82,13 @@ def test_every_complete_team_in_the_docs_lints_clean_and_plays(tmp_path):
             team = compile_file(path)
             assert Match(team, team, rules=Rules(duration=5)).run().steps == 101
     assert found >= 1
+
+
+def test_the_assign_kinds_and_their_records_are_documented_as_the_registry_says():
+    from teamplay.dsl.docgen import PARTS, with_part
+
+    for name, source, part in PARTS:
+        page = (DOCS / name).read_text()
+        assert with_part(page, source, part()) == page, (
+            f"docs/{name} is out of date: run `python -m teamplay.dsl.docgen`"
+        )

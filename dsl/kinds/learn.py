@@ -104,7 +104,7 @@ LEARN = register(
         doc="a role for each robot the steps before it leave, chosen by Q(λ) from its state "
         "(its action values are the record's `values`)",
         step=LearnStep,
-        written="learn: {actions, state, reward, every, learner, model}",
+        written="`learn: {actions, state, reward, every, learner, model}`",
         modes=(),
         fields=(),
         read=read_learn,

@@ -132,7 +132,7 @@ MATCH = register(
         doc="up to `count` robots, each matched to a distinct robot of the set, for the least "
         "total distance to the points `at` gives (`it` the target; default: the target itself)",
         step=MatchStep,
-        written="role: {match: SET, at: point}",
+        written="`role: {match: SET, at: point}`",
         modes=("match",),
         fields=(
             Field(

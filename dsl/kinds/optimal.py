@@ -86,7 +86,7 @@ OPTIMAL = register(
         doc="several roles together, each to a robot, for the least total of their broadcast "
         "costs (the team profit)",
         step=OptimalStep,
-        written="optimal: {role: cost_let, ...}",
+        written="`optimal: {role: cost_let, ...}`",
         modes=(),
         fields=(),
         read=_read,

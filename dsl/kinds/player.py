@@ -45,7 +45,7 @@ PLAYER = register(
         name="player",
         doc="those player numbers (static roles)",
         step=PlayerStep,
-        written="role: {player: 0}, or players: [1, 2] for several",
+        written="`role: {player: 0}`, or `players: [1, 2]` for several",
         modes=("player", "players"),
         fields=(
             Field(

@@ -141,7 +141,7 @@ CLOSEST = register(
         doc="the robot closest to a point: each robot's distance to it as that robot sensed "
         "it and broadcast it",
         step=ClosestStep,
-        written="role: {closest: point}",
+        written="`role: {closest: point}`",
         modes=("closest",),
         fields=(
             Field("closest", "the robot(s) closest to this point (by sensing)", dict(FORMULA)),
@@ -164,7 +164,7 @@ LOWEST = register(
         name="lowest",
         doc="the robot with the lowest value of a broadcast let",
         step=LowestStep,
-        written="role: {lowest: let}",
+        written="`role: {lowest: let}`",
         modes=("lowest",),
         fields=(
             Field("lowest", "the robot(s) with the lowest broadcast value", dict(NAME)),
