@@ -9,10 +9,9 @@ Tests fail when the committed files differ from what this writes.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
-
-import dataclasses
 
 from .diagnostics import RULES
 from .kinds import KINDS

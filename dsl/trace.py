@@ -114,7 +114,7 @@ def decode(replay: Replay, name: str) -> Trace:
         changes = frame.get("trace")
         if changes:
             try:
-                _apply(changes, current, described)
+                _apply(changes, current, described, replay.version >= 3)
             except _Bad as bad:
                 raise ReplayError(
                     f"frame {number}, `trace{bad.where}`: {bad.what}", Place(name, number + 2, 1)
@@ -206,7 +206,9 @@ def _step(raw: Any, where: str, roles: int) -> StepInfo:
 _FIELDS = ("role", "why", "branch", "values", "sent")
 
 
-def _apply(changes: Any, current: list[Decision | None], teams: Sequence[TeamInfo | None]) -> None:
+def _apply(
+    changes: Any, current: list[Decision | None], teams: Sequence[TeamInfo | None], named: bool
+) -> None:
     if not isinstance(changes, dict):
         raise _Bad("", "not a mapping of robots to records")
     for key, change in changes.items():
@@ -221,12 +223,14 @@ def _apply(changes: Any, current: list[Decision | None], teams: Sequence[TeamInf
             current[i] = None
             continue
         try:
-            current[i] = _decision(change, current[i], teams[i])
+            current[i] = _decision(change, current[i], teams[i], named)
         except _Bad as bad:
             raise _Bad(f"[{key!r}].{bad.where}", bad.what) from None
 
 
-def _decision(change: dict[str, Any], before: Decision | None, team: TeamInfo | None) -> Decision:
+def _decision(
+    change: dict[str, Any], before: Decision | None, team: TeamInfo | None, named: bool
+) -> Decision:
     unknown = [k for k in change if k not in _FIELDS]
     if unknown:
         raise _Bad(str(unknown[0]), f"not a field of a decision record ({', '.join(_FIELDS)})")
@@ -256,7 +260,7 @@ def _decision(change: dict[str, Any], before: Decision | None, team: TeamInfo | 
                 raise _Bad("why", "step records for a team the header does not describe")
             fields["why"] = ()
         else:
-            fields["why"] = tuple(_record(e, f"why[{k}]", team) for k, e in enumerate(why))
+            fields["why"] = tuple(_record(e, f"why[{k}]", team, named) for k, e in enumerate(why))
     return dataclasses.replace(before or Decision(), **fields)
 
 
@@ -277,14 +281,16 @@ def _plain(value: Any, depth: int = 0) -> bool:
     return isinstance(value, list) and depth < 4 and all(_plain(v, depth + 1) for v in value)
 
 
-def _record(raw: Any, where: str, team: TeamInfo) -> StepRecord:
-    """One `why` entry: an object of named fields (version 3) or a list of them in order."""
-    if isinstance(raw, dict):
+def _record(raw: Any, where: str, team: TeamInfo, named: bool) -> StepRecord:
+    """One `why` entry: an object of named fields (version 3) or a list of them in order
+    (versions 1 and 2)."""
+    if named and isinstance(raw, dict):
         index = raw.get("step")
-    elif isinstance(raw, list) and raw:
+    elif not named and isinstance(raw, list) and raw:
         index = raw[0]
     else:
-        raise _Bad(where, "not a step record (an object of its fields)")
+        shape = "an object of its fields" if named else "a list of its fields"
+        raise _Bad(where, f"not a step record ({shape})")
     if not (isinstance(index, int) and _whole(index) and index < len(team.steps)):
         raise _Bad(f"{where}.step", f"not one of the team's {len(team.steps)} steps")
     step = team.steps[index]

@@ -7,10 +7,10 @@ from pathlib import Path
 import pytest
 
 from teamplay.dsl.pipeline import compile_file
-from teamplay.dsl.teams import shipped_teams
-from teamplay.engine.match import Match
 from teamplay.dsl.runtime.records import OptimalRecord, RankedRecord
+from teamplay.dsl.teams import shipped_teams
 from teamplay.dsl.trace import read_trace
+from teamplay.engine.match import Match
 from teamplay.engine.replay import ReplayWriter, read_replay
 from teamplay.engine.rules import Rules
 
