@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from teamplay.dsl.runtime.team import CompiledTeam
+from teamplay.dsl.compiled import CompiledTeam
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 from teamplay.learn.qlambda import QLambda

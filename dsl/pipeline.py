@@ -13,9 +13,10 @@ from teamplay.util.errors import StrategyError, TeamplayError
 from teamplay.util.names import did_you_mean
 
 from .check import DEFAULT_TEAM_SIZE, Checked, check
+from .compiled import CompiledTeam
 from .diagnostics import ERROR, render
 from .load import load_strategy
-from .runtime.team import CompiledTeam
+from .shipped import find_strategy
 from .strategy import Strategy
 
 Overrides = tuple[tuple[str, float], ...]  # (param, value), as `--set NAME=VALUE` gives them
@@ -69,8 +70,6 @@ def compile_file(
 
     `model`: for a team with a `learn` step, the trained model to play with instead of the
     one its file names."""
-    from .teams import find_strategy
-
     if not Path(path).exists():
         path = find_strategy(str(path))
     checked = check_file(path, team_size, overrides)

@@ -1,35 +1,26 @@
-"""Team files by name: the shipped strategies, and specs such as `market-ql-grid=MODEL.npz`."""
+"""Team files by name: the shipped strategies (`shipped.py`), and specs such as
+`market-ql-grid=MODEL.npz`, resolved and compiled."""
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 from teamplay.util.errors import Place, TeamplayError
-from teamplay.util.files import find_file, shipped_files
 
+from .compiled import CompiledTeam
+from .load import load_strategy
 from .pipeline import Overrides, compile_file
-from .runtime.team import CompiledTeam
+from .shipped import find_strategy, shipped_teams, strategies_folder
 
-
-def strategies_folder() -> Path:
-    return Path(str(resources.files("teamplay.strategies")))
-
-
-def shipped_teams() -> dict[str, Path]:
-    """Every shipped team file by name (file stem); files under `base/` are building blocks."""
-    return shipped_files("teamplay.strategies")
-
-
-def find_strategy(spec: str) -> Path:
-    """A path to a strategy file, or the name of a shipped team."""
-    try:
-        return find_file(spec, shipped_teams(), "strategy", "team")
-    except OSError as exc:  # a name the system cannot look up (too long, say)
-        shown = spec if len(spec) <= 40 else f"{spec[:30]}… ({len(spec)} characters)"
-        raise TeamplayError(
-            f"no strategy file or shipped team named {shown!r}: {exc.strerror}"
-        ) from None
+__all__ = [
+    "canonical_spec",
+    "find_strategy",
+    "resolve_team",
+    "shipped_teams",
+    "split_spec",
+    "strategies_folder",
+    "team_params",
+]
 
 
 def split_spec(spec: str) -> tuple[str, str | None]:
@@ -64,7 +55,5 @@ def resolve_team(spec: str, overrides: Overrides = ()) -> CompiledTeam:
 
 def team_params(spec: str) -> set[str]:
     """The params a team file (with what it extends) defines."""
-    from .load import load_strategy
-
     path, _ = _resolve_spec(spec)
     return set(load_strategy(path)[0].params)

@@ -18,7 +18,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from teamplay.dsl.runtime.team import CompiledController, CompiledTeam
+from teamplay.dsl.compiled import CompiledController, CompiledTeam
 from teamplay.dsl.teams import resolve_team
 from teamplay.engine.match import Match
 from teamplay.engine.rules import SIDES, Fault, Rules

@@ -104,3 +104,120 @@ def test_the_contract_itself_has_no_cycle():
     ]
     for position, layer in enumerate(order):
         assert MAY_IMPORT[layer] <= set(order[:position]), layer
+
+
+# ------------------------------------------------------------------ inside the language
+
+DSL = "teamplay.dsl"
+# the order inside dsl/, lowest first: a part imports only the parts listed before it (and
+# itself); `runtime` is what generated code calls, so it sits below everything that compiles
+DSL_ORDER = [
+    {"native", "ast", "shipped"},
+    {"diagnostics"},
+    {"vocabulary"},
+    {"runtime"},
+    {"strategy"},
+    {"parser"},
+    {"load", "check", "compile", "kinds"},  # the stages and the kinds' registry: by file below
+    {"schema", "docgen", "compiled"},
+    {"pipeline", "trace"},
+    {"teams"},
+]
+DSL_MODULES: dict[str, Path] = {}  # every dsl file's module (an __init__ as `pkg.__init__`)
+
+
+def _dsl_target(name: str, alias: str | None) -> str | None:
+    """The dsl file an import reaches: `from X import y` is X.y when y is a module, else X."""
+    if not name.startswith(DSL):
+        return None
+    if alias is not None and f"{name}.{alias}" in DSL_MODULES:
+        return f"{name}.{alias}"
+    if name in DSL_MODULES:
+        return name
+    if f"{name}.__init__" in DSL_MODULES:
+        return f"{name}.__init__"
+    return None
+
+
+def _dsl_edges(module: str, path: Path):
+    """(the dsl module imported, line) of every import in a dsl file: at the top, inside a
+    function or under TYPE_CHECKING alike."""
+    tree = ast.parse(path.read_text(), str(path))
+    here = module.split(".")[:-1]  # the package a module (or an __init__) is in
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            pairs = [(alias.name, None) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = here[: len(here) - node.level + 1] if node.level else []
+            target = ".".join([*base, *(node.module.split(".") if node.module else [])])
+            pairs = [(target, alias.name) for alias in node.names]
+        else:
+            continue
+        for name, alias in pairs:
+            found = _dsl_target(name, alias)
+            if found is not None and found != module:
+                yield found, node.lineno
+
+
+def _graph() -> dict[str, set[str]]:
+    files = {}
+    for _, module, path in MODULES:
+        if module.startswith(DSL + ".") or module == DSL:
+            files[module] = path
+    DSL_MODULES.clear()
+    DSL_MODULES.update(files)
+    return {m: {t for t, _ in _dsl_edges(m, p)} for m, p in files.items()}
+
+
+def test_no_import_cycle_between_the_language_s_files():
+    """Tarjan's strongly connected components of the dsl files' imports: each one file."""
+    graph = _graph()
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    cycles: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                cycles.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    assert not cycles, "import cycles inside dsl/: " + "; ".join(" <-> ".join(c) for c in cycles)
+    assert len(graph) > 60
+
+
+def _part(module: str) -> str:
+    return module.removeprefix(DSL + ".").split(".")[0]
+
+
+def test_each_part_of_the_language_imports_only_the_parts_below_it():
+    graph = _graph()
+    rank = {part: k for k, parts in enumerate(DSL_ORDER) for part in parts}
+    assert {_part(m) for m in graph if m != f"{DSL}.__init__"} == set(rank)
+    wrong = [
+        f"{m} imports {t}"
+        for m, targets in graph.items()
+        for t in targets
+        if m != f"{DSL}.__init__"
+        and _part(t) != _part(m)
+        and rank[_part(t)] >= rank[_part(m)]
+        and not (rank[_part(t)] == rank[_part(m)] == rank["kinds"])
+    ]
+    assert not wrong, "\n".join(wrong)

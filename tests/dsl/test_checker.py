@@ -6,8 +6,8 @@ import random
 
 import pytest
 
+from teamplay.dsl.compiled import let_function
 from teamplay.dsl.pipeline import check_file, compile_file
-from teamplay.dsl.runtime.team import let_function
 from teamplay.engine.protocol import Percept
 from teamplay.engine.rules import Rules
 

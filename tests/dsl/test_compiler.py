@@ -8,8 +8,8 @@ import random
 
 import pytest
 
+from teamplay.dsl.compiled import let_function
 from teamplay.dsl.pipeline import compile_file
-from teamplay.dsl.runtime.team import let_function
 from teamplay.engine.match import Match
 from teamplay.engine.protocol import Percept
 from teamplay.engine.rules import Rules

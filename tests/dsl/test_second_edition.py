@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
+from teamplay.dsl.compiled import let_function
 from teamplay.dsl.pipeline import check_file, compile_file
-from teamplay.dsl.runtime.team import let_function
 from teamplay.engine.match import Match
 from teamplay.engine.rules import Rules
 from tests.dsl.test_compiler import random_percept

@@ -21,14 +21,15 @@ from teamplay.learn.qlambda import QLambda, Settings
 from teamplay.learn.tiles import Feature
 from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntimeError
 
-from ..check.kinds import Checked
-from ..check.learn import model_misfit, state_features
-from ..compile import Compiled, compile_step, source
-from ..kinds.base import kind_of
-from ..strategy import LearnStep
-from .learner import RobotLearner, probe
-from .records import StepRecord
-from .state import RobotState
+from .check.kinds import Checked
+from .check.learn import model_misfit, state_features
+from .compile import Compiled, Generator, compile_step, source
+from .kinds.base import kind_of
+from .runtime.learner import RobotLearner, probe
+from .runtime.records import StepRecord
+from .runtime.state import RobotState
+from .shipped import strategies_folder
+from .strategy import LearnStep, PlayerStep
 
 
 class Explanation(NamedTuple):
@@ -43,8 +44,6 @@ class Explanation(NamedTuple):
 def shown(path: str) -> str:
     """A file's name as a reader wants it: relative to the working folder when inside it, and
     `strategies/...` for a shipped file."""
-    from ..teams import strategies_folder
-
     full = Path(path).resolve()
     for base, prefix in ((Path.cwd(), ""), (strategies_folder().resolve(), "strategies/")):
         if full.is_relative_to(base):
@@ -247,9 +246,6 @@ class CompiledTeam:
         }
 
     def controllers(self, side: str, rules: Rules, rng: np.random.Generator) -> list[Any]:
-        from ..compile import Generator
-        from ..strategy import PlayerStep
-
         for step in self.checked.strategy.assign:
             missing = (
                 [q for q in step.players if q >= rules.team_size]
