@@ -8,6 +8,7 @@ from typing import Any
 
 import orjson
 
+from teamplay.dsl.runtime.records import encode
 from teamplay.dsl.trace import Decision, TeamInfo, read_trace, text
 from teamplay.util.errors import TeamplayError
 
@@ -89,7 +90,8 @@ def run(args: argparse.Namespace) -> int:
             branch = team.branches[record.branch] if record.branch >= 0 else None
             if args.json:
                 line = {"t": t, "side": info["side"], "player": info["player"], "role": role}
-                line.update(why=record.why, branch=branch, values=record.values, sent=record.sent)
+                why = [encode(r) for r in record.why]
+                line.update(why=why, branch=branch, values=record.values, sent=record.sent)
                 sys.stdout.write(orjson.dumps(line, option=orjson.OPT_APPEND_NEWLINE).decode())
                 continue
             key = (role, record.branch, tuple(e.outcome for e in record.why))

@@ -19,8 +19,8 @@
 #include <errno.h>
 #include <math.h>
 
-/* the kernels' Python references, and (RANKED_RECORD) the record type a ranked step's
-   decision is written as (runtime/records.RankedRecord), registered by name */
+/* the kernels' Python references, and (RANKED_RECORD) the field names of the record a
+   ranked step's decision is written as (runtime/records.RankedRecord), registered by name */
 enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, CLAIMS, RANKED_RECORD, KERNELS };
 static const char *const kernel_names[KERNELS] = {
     "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign", "claims",
@@ -558,14 +558,15 @@ players_of(unsigned long long set)
 }
 
 /* append to `why` what each explained keys step decided, as runtime/auction._why_keys builds
-   it: RankedRecord(step, winners, their keys, rival, its key, mine, last winners, margin,
-   False), each sequence a tuple */
+   it: a ranked step's record as the trace holds it, {field: value} with the field names
+   runtime/records.RankedRecord registers (step, winners, their keys, rival, its key, mine,
+   last winners, margin, sensed), each sequence a tuple */
 static int
 explain(PyObject *why, const struct decision *decided, const int *explained, Py_ssize_t count)
 {
-    PyObject *record_type = fallbacks[RANKED_RECORD];
-    if (record_type == NULL) {
-        PyErr_SetString(PyExc_RuntimeError, "teamplay kernels: no ranked_record registered");
+    PyObject *names = fallbacks[RANKED_RECORD];
+    if (names == NULL || !PyTuple_CheckExact(names) || PyTuple_GET_SIZE(names) != 9) {
+        PyErr_SetString(PyExc_RuntimeError, "teamplay kernels: no ranked_record fields registered");
         return -1;
     }
     for (Py_ssize_t index = 0; index < count; index++) {
@@ -589,14 +590,19 @@ explain(PyObject *why, const struct decision *decided, const int *explained, Py_
             items[2] = key == NULL ? NULL : PyTuple_Pack(1, key);
             Py_XDECREF(key);
         }
-        int failed = 0;
-        for (int k = 0; k < 9; k++)
+        PyObject *entry = PyDict_New();
+        int failed = entry == NULL;
+        for (int k = 0; k < 9; k++) {
             failed |= items[k] == NULL;
-        PyObject *entry = failed ? NULL : PyObject_Vectorcall(record_type, items, 9, NULL);
+            if (!failed)
+                failed = PyDict_SetItem(entry, PyTuple_GET_ITEM(names, k), items[k]) < 0;
+        }
         for (int k = 0; k < 9; k++)
             Py_XDECREF(items[k]);
-        if (entry == NULL)
+        if (failed) {
+            Py_XDECREF(entry);
             return -1;
+        }
         int appended = PyList_Append(why, entry);
         Py_DECREF(entry);
         if (appended < 0)

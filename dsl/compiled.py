@@ -26,7 +26,7 @@ from .check.learn import model_misfit, state_features
 from .compile import Compiled, Generator, compile_step, source
 from .kinds.base import kind_of
 from .runtime.learner import RobotLearner, probe
-from .runtime.records import StepRecord
+from .runtime.records import Encoded, StepRecord, decoded
 from .runtime.state import RobotState
 from .shipped import strategies_folder
 from .strategy import LearnStep, PlayerStep
@@ -36,9 +36,13 @@ class Explanation(NamedTuple):
     """A robot's decision at one step, as the trace records it (docs/engine.md)."""
 
     role: int  # index into the team's roles: the role it gave itself
-    why: list[StepRecord]  # what each ranked assign step decided, in plan order
+    why: list[Encoded]  # what each ranked assign step decided, in plan order
     branch: int  # index into the compiled branches the command came from (-1: none)
     values: tuple[float, ...]  # the learned action values of the last `learn` decision, or ()
+
+    def records(self) -> tuple[StepRecord, ...]:
+        """`why` as typed records."""
+        return tuple(decoded(entry) for entry in self.why)
 
 
 def shown(path: str) -> str:
@@ -245,7 +249,9 @@ class CompiledTeam:
             "broadcast": [b.name for b in self.checked.strategy.broadcast],
         }
 
-    def controllers(self, side: str, rules: Rules, rng: np.random.Generator) -> list[Any]:
+    def controllers(
+        self, side: str, rules: Rules, rng: np.random.Generator
+    ) -> list[CompiledController]:
         for step in self.checked.strategy.assign:
             missing = (
                 [q for q in step.players if q >= rules.team_size]

@@ -33,6 +33,7 @@ from .runtime.records import (
     STEP,
     Milli,
     StepRecord,
+    encode,
 )
 
 Sent = int | float | bool | str | None | list[Any]  # a broadcast value as the trace holds it
@@ -380,7 +381,7 @@ def as_version(trace: Trace, version: int = 3) -> bytes:
             for key, change in changes.items():
                 record = records[int(key)]
                 if "why" in change and record is not None:
-                    change = {**change, "why": record.why}
+                    change = {**change, "why": [encode(r) for r in record.why]}
                 rewritten[key] = change
             frame = {**frame, "trace": rewritten}
         lines.append(orjson.dumps(frame))

@@ -474,7 +474,3 @@ class ExpressionCompiler:
             return self.capture(node)
         finally:
             self.loop_depth -= 1
-
-
-def robot_sets() -> list[str]:
-    return [name for name, v in VALUES.items() if v.type == ROBOTS]

@@ -19,7 +19,7 @@ from teamplay.util.numbers import milli
 from ..native import native, provide
 from ..vocabulary import INF
 from ..vocabulary.numbers import length
-from .records import MatchRecord, OptimalRecord, RankedRecord, StepRecord
+from .records import FIELDS, Encoded, MatchRecord, OptimalRecord, RankedRecord, encoded
 from .state import RobotState
 
 BIG = 1e12  # an unknown (inf) cost in a team-profit sum: never chosen over a known one
@@ -156,10 +156,8 @@ def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previou
     return tuple(q for _, q in ranked[: step.winners]), keys, sensed
 
 
-def _why_keys(
-    index, winners, keys, everyone, free, below, previous, margin, sensed
-) -> RankedRecord:
-    """What a "keys" step decided, as the trace records it (`RankedRecord`). Keys are the
+def _why_keys(index, winners, keys, everyone, free, below, previous, margin, sensed) -> Encoded:
+    """What a "keys" step decided, as the trace records it (a `RankedRecord`). Keys are the
     ranked ones (a last winner's with the margin off), in thousandths (`milli`: None for
     inf)."""
     adjusted = {
@@ -169,16 +167,19 @@ def _why_keys(
     }
     rivals = sorted((k, q) for q, k in adjusted.items() if q not in winners)
     rival, rival_key = (rivals[0][1], rivals[0][0]) if rivals else (-1, INF)
-    return RankedRecord(
-        index,
-        tuple(winners),
-        tuple(milli(adjusted[q]) for q in winners),
-        rival,
-        milli(rival_key),
-        milli(keys[0]),
-        tuple(sorted(previous)),
-        milli(margin),
-        sensed,
+    return encoded(
+        RankedRecord,
+        (
+            index,
+            tuple(winners),
+            tuple(milli(adjusted[q]) for q in winners),
+            rival,
+            milli(rival_key),
+            milli(keys[0]),
+            tuple(sorted(previous)),
+            milli(margin),
+            sensed,
+        ),
     )
 
 
@@ -190,7 +191,7 @@ def _assign(
     memory=None,
     state=None,
     robots=(),
-    why: list[StepRecord] | None = None,
+    why: list[Encoded] | None = None,
 ):
     """Ordered assignment over this robot's view of the team; returns the index of my role.
 
@@ -201,8 +202,8 @@ def _assign(
     step (`_claims`): the lowest-numbered free ones get the step's margin off (hysteresis). A
     robot that no step assigns takes the last step's role. A "match" step sets `state.marked`
     (the player matched to me, or -1). `why`, a list, receives what each ranked step decided
-    (a `RankedRecord`, `OptimalRecord` or `MatchRecord` of `runtime/records.py`): the decision
-    trace.
+    (a `RankedRecord`, `OptimalRecord` or `MatchRecord` of `runtime/records.py`, as the trace
+    holds it): the decision trace.
     """
     everyone = (me, *mates)
     context = (me, mates, everyone, state, robots)
@@ -225,7 +226,8 @@ def _assign(
             chosen = _optimal(step.roles, costs, everyone, free, held, margin)
             if why is not None:
                 given = tuple((chosen[q], q) for q in sorted(chosen))
-                why.append(OptimalRecord(index, given, tuple(milli(c[0]) for c in costs)))
+                costed = tuple(milli(c[0]) for c in costs)
+                why.append(encoded(OptimalRecord, (index, given, costed)))
             if me in chosen and mine is None:
                 mine = chosen[me]
             free.difference_update(chosen)
@@ -236,7 +238,7 @@ def _assign(
             winners, marks = _match(step, key, margin, fallback, context, free, memory, index)
             if why is not None:
                 pairs = tuple((q, marks[q]) for q in winners)
-                why.append(MatchRecord(index, pairs, tuple(milli(k) for k in key)))
+                why.append(encoded(MatchRecord, (index, pairs, tuple(milli(k) for k in key))))
             if me in winners and mine is None:
                 mine = step.role
                 if state is not None:
@@ -340,7 +342,7 @@ def static_values(plan: Plan) -> tuple:
     return (None, INF, 0.0, None) * len(plan)
 
 
-provide("ranked_record", RankedRecord)  # the C twin writes its decisions as these
+provide("ranked_record", FIELDS[RankedRecord])  # the C twin writes its decisions so
 claims = native("claims", _claims)
 heard = native("heard", _heard)
 listen = native("listen", _listen)

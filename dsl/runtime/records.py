@@ -1,11 +1,12 @@
 """The decision records an assign step writes into the trace: one named, typed record per kind.
 
-The auction (and its C twin) builds them; `explain()` hands them to the replay, which writes
-each as the object of its fields (`{"step": 0, "winners": [2], ...}`: a record is a frozen
-dataclass, which orjson writes field by field, in order, and nothing else writes them); and
-`dsl/trace.py` reads them back, checked field by field against the shapes given here, for
-`teamplay trace`, the viewer and the Python API. Numbers that are keys, costs or distances are
-thousandths (`milli`: an int, None for an infinite one).
+A record is a frozen dataclass; in the trace it is the object of its fields, in order
+(`{"step": 0, "winners": [2], ...}`): `encode` gives that form, and the auction, which runs
+every step for every robot, builds it directly with `encoded` from the same field names (its
+C twin is handed them: `FIELDS`), so that the match compares and writes plain mappings.
+`dsl/trace.py` reads the trace back into these types, checked field by field against the
+shapes given here, for `teamplay trace`, the viewer and the Python API. Numbers that are keys,
+costs or distances are thousandths (`milli`: an int, None for an infinite one).
 
 Each kind of assign step names its record in its registry entry (`dsl/kinds/`); `player`,
 `rest` and `learn` steps rank nothing and write none.
@@ -13,8 +14,9 @@ Each kind of assign step names its record in its registry entry (`dsl/kinds/`); 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Final
+from collections.abc import Iterable
+from dataclasses import dataclass, field, fields
+from typing import Any, Final
 
 Milli = int | None  # thousandths; None: infinite or unknown
 
@@ -92,3 +94,30 @@ class MatchRecord:
 
 StepRecord = RankedRecord | OptimalRecord | MatchRecord
 RECORDS: tuple[type[StepRecord], ...] = (RankedRecord, OptimalRecord, MatchRecord)
+
+Encoded = dict[str, Any]  # a record as the trace holds it: {field: value}, in field order
+
+
+def names_of(record: type[StepRecord]) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(record))
+
+
+FIELDS: dict[type[StepRecord], tuple[str, ...]] = {r: names_of(r) for r in RECORDS}
+
+
+def encoded(record: type[StepRecord], values: Iterable[Any]) -> Encoded:
+    """The trace's form of a record of this type with these values, in field order."""
+    return dict(zip(FIELDS[record], values))
+
+
+def encode(record: StepRecord) -> Encoded:
+    """A record as the trace holds it."""
+    return encoded(type(record), (getattr(record, name) for name in FIELDS[type(record)]))
+
+
+def decoded(entry: Encoded) -> StepRecord:
+    """A record the auction built (`encoded`), as its type; its field names say which."""
+    for record, names in FIELDS.items():
+        if tuple(entry) == names:
+            return record(**entry)
+    raise ValueError(f"no decision record has the fields {tuple(entry)}")

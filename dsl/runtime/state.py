@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .records import StepRecord
+from .records import Encoded
 
 
 class RobotState:
@@ -40,7 +40,7 @@ class RobotState:
         self.slots: list[Any] = []  # memory formulas' values: prev, held_for, since
         self.learn: Any = None  # a `learn` step: this robot's RobotLearner
         # traced only: what each ranked assign step decided, and where the command came from
-        self.why: list[StepRecord] = []
+        self.why: list[Encoded] = []
         self.branch = -1
 
     def snapshot(self, learn: Any = None) -> RobotState:

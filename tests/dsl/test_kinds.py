@@ -14,6 +14,7 @@ from teamplay.cli.main import main
 from teamplay.dsl.kinds import KINDS, Kind, register
 from teamplay.dsl.kinds.base import kind_of
 from teamplay.dsl.pipeline import compile_file
+from teamplay.dsl.runtime.records import encode
 from teamplay.dsl.teams import shipped_teams
 from teamplay.dsl.trace import read_trace
 from tests.browser import browser
@@ -133,7 +134,7 @@ def test_each_kind_s_records_survive_the_replay(kind, played, capsys):
     for f in trace.replay.frames[: frame + 1]:
         change = f.get("trace", {}).get(str(robot), {})
         current = change.get("why", current)
-    assert orjson.loads(orjson.dumps(record.why)) == current
+    assert [orjson.loads(orjson.dumps(encode(r))) for r in record.why] == current
     old = path.with_name(f"old-{kind}.jsonl")
     old.write_bytes(_as_version_2(path))
     assert read_trace(old).frames == trace.frames

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from teamplay.dsl.pipeline import compile_file
-from teamplay.dsl.runtime.records import OptimalRecord, RankedRecord
+from teamplay.dsl.runtime.records import OptimalRecord, RankedRecord, encode
 from teamplay.dsl.teams import shipped_teams
 from teamplay.dsl.trace import read_trace
 from teamplay.engine.match import Match
@@ -92,7 +92,7 @@ def test_the_typed_records_are_the_records_the_replay_holds(market_v_riy):
                 current[int(key)] = change["why"]
         for i, record in enumerate(records):
             if record is not None and current[i] is not None:
-                assert orjson.loads(orjson.dumps(record.why)) == current[i]
+                assert [orjson.loads(orjson.dumps(encode(r))) for r in record.why] == current[i]
 
 
 def test_tracing_changes_nothing_the_match_does(market_v_riy):
