@@ -7,6 +7,7 @@ The strategy around the formulas (roles, behaviours, assign steps) is `dsl/strat
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from teamplay.util.errors import Place
@@ -218,7 +219,7 @@ def children(node: Node) -> tuple[Node, ...]:
     return ()
 
 
-def walk(node: Node):
+def walk(node: Node) -> Iterator[Node]:
     """Every node under `node`, itself first."""
     yield node
     for child in children(node):

@@ -15,7 +15,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from teamplay.engine.protocol import Command, Percept
+from teamplay.engine.protocol import Command, Inbox, Percept
 from teamplay.engine.rules import Rules
 from teamplay.learn.qlambda import QLambda, Settings
 from teamplay.learn.tiles import Feature
@@ -68,7 +68,7 @@ class CompiledController:
         compiled: Compiled,
         memory_steps: int,
         attack: float,
-        roles,
+        roles: tuple[str, ...],
         role: int = 0,
         traced: Callable[[], Compiled] | None = None,
     ):
@@ -83,7 +83,8 @@ class CompiledController:
     @property
     def role(self) -> str:
         """The role this robot gave itself at its last step."""
-        return self._roles[self._state.current]
+        role: str = self._roles[self._state.current]
+        return role
 
     def tracing(self, on: bool) -> None:
         """Record decisions from now on (a slower step function with the same commands)."""
@@ -99,18 +100,22 @@ class CompiledController:
         learned = state.learn.values if state.learn is not None else ()
         return Explanation(state.current, state.why, state.branch, learned)
 
-    def step(self, percept: Percept, inbox) -> Command:
+    def step(self, percept: Percept, inbox: Inbox) -> Command:
         try:
-            return self._fn(percept, inbox, self._state, self._attack)
+            command: Command = self._fn(percept, inbox, self._state, self._attack)
+            return command
         except Exception as exc:
             raise StrategyRuntimeError(_where(exc, self._lines)) from exc
 
     @property
     def learner(self) -> RobotLearner | None:
         """This robot's part of the team's `learn` step (None without one)."""
-        return self._state.learn
+        learner: RobotLearner | None = self._state.learn
+        return learner
 
-    def upcoming(self, percept: Percept, inbox) -> tuple[tuple, float, bool] | None:
+    def upcoming(
+        self, percept: Percept, inbox: Inbox
+    ) -> tuple[tuple[float, ...], float, bool] | None:
         """(state vector, shaping reward, whether it begins an episode) of the decision its
         `learn` step would make at a step with this percept and inbox, or None when it would
         make none; nothing of the robot changes (the step is played on a copy of its
@@ -296,7 +301,9 @@ class CompiledTeam:
         return source(self.checked, rules or Rules())
 
 
-def let_function(team: CompiledTeam, rules: Rules | None = None, side: str | None = None):
+def let_function(
+    team: CompiledTeam, rules: Rules | None = None, side: str | None = None
+) -> Callable[..., dict[str, Any]]:
     """`values(percept, inbox=None) -> {let: value}`: every let of the team for one percept,
     from the side the percept says (`side` overrides it).
 
@@ -308,8 +315,9 @@ def let_function(team: CompiledTeam, rules: Rules | None = None, side: str | Non
     state = RobotState(round(team.checked.strategy.memory / rules.step))
     state.slots = [None] * compiled.slots
 
-    def values(percept, inbox=None):
+    def values(percept: Percept, inbox: dict[int, Any] | None = None) -> dict[str, Any]:
         attack = 1.0 if (side or percept.side) == "west" else -1.0
-        return fn(percept, inbox or {}, state, attack)
+        got: dict[str, Any] = fn(percept, inbox or {}, state, attack)
+        return got
 
     return values

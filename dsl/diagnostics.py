@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from .ast import Span
 
@@ -34,10 +35,10 @@ class Diagnostic:
     span: Span
     hint: str | None = None
 
-    def sort_key(self):
+    def sort_key(self) -> tuple[str, int, int, str]:
         return (self.span.path, self.span.line, self.span.column, self.code)
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         out = {
             "path": self.span.path,
             "line": self.span.line,
@@ -56,7 +57,7 @@ class Diagnostic:
 RULES: dict[str, Rule] = {}
 
 
-def _rule(code, name, severity, what, why, example):
+def _rule(code: str, name: str, severity: str, what: str, why: str, example: str) -> None:
     if code in RULES:
         raise ValueError(f"lint rule {code} registered twice")
     RULES[code] = Rule(code, name, severity, what, why, example.strip("\n") + "\n")

@@ -12,27 +12,34 @@ imaginary part 0.0); Python 3.14 changed those rules, so there the references ru
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 from teamplay.engine.native import load, strict
 
 _kernels = load("teamplay.dsl._kernels") if sys.version_info < (3, 14) else None
 
 ACTIVE = _kernels is not None
+F = TypeVar("F", bound=Callable[..., Any])
 
 __all__ = ["ACTIVE", "native", "provide", "strict", "total"]
 
 
-def total(reference):
+def total(reference: Callable[[Any], float]) -> Callable[[Any], float]:
     """The kernel for `length` (abs() that does not overflow), or its Python `reference`."""
-    return reference if _kernels is None else _kernels.length
+    if _kernels is None:
+        return reference
+    fast: Callable[[Any], float] = _kernels.length
+    return fast
 
 
-def native(name: str, reference):
+def native(name: str, reference: F) -> F:
     """The kernel `name`, handing what it does not handle to `reference`; or `reference`."""
     if _kernels is None:
         return reference
     _kernels.register(name, reference)
-    return getattr(_kernels, name)
+    fast: F = getattr(_kernels, name)
+    return fast
 
 
 def provide(name: str, value: object) -> None:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from importlib import resources
+from typing import Any
 
 from lark import Lark, Token, Transformer, Tree, v_args
 from lark.exceptions import (
@@ -14,6 +16,7 @@ from lark.exceptions import (
     VisitError,
 )
 from lark.lexer import PatternStr
+from lark.tree import Meta
 
 from teamplay.util.numbers import too_large
 
@@ -101,45 +104,45 @@ def _span(origin: Origin, line: int, column: int, end_line: int, end_column: int
 
 
 @v_args(meta=True)
-class _ToAst(Transformer):
+class _ToAst(Transformer[Token, ast.Node]):
     """Turns lark's tree into AST nodes, and does nothing else."""
 
     def __init__(self, origin: Origin):
         super().__init__()
         self.origin = origin
 
-    def _s(self, meta) -> Span:
+    def _s(self, meta: Meta) -> Span:
         return _span(self.origin, meta.line, meta.column, meta.end_line, meta.end_column)
 
-    def number(self, meta, children):
+    def number(self, meta: Meta, children: list[Any]) -> ast.Node:
         value = float(children[0])
         problem = too_large(str(children[0]), value)
         if problem is not None:
             raise FormulaSyntaxError(problem, self._s(meta))
         return ast.Number(self._s(meta), value)
 
-    def true(self, meta, children):
+    def true(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Boolean(self._s(meta), True)
 
-    def false(self, meta, children):
+    def false(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Boolean(self._s(meta), False)
 
-    def name(self, meta, children):
+    def name(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Name(self._s(meta), str(children[0]))
 
-    def vector(self, meta, children):
+    def vector(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Vector(self._s(meta), children[0], children[1])
 
-    def attribute(self, meta, children):
+    def attribute(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Attribute(self._s(meta), children[0], str(children[1]))
 
-    def keyword(self, meta, children):
+    def keyword(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Keyword(self._s(meta), str(children[0]), children[1])
 
-    def arguments(self, meta, children):
+    def arguments(self, meta: Meta, children: list[Any]) -> list[Any]:
         return list(children)
 
-    def call(self, meta, children):
+    def call(self, meta: Meta, children: list[Any]) -> ast.Node:
         target = children[0]
         args = children[1] if len(children) > 1 else []
         if not isinstance(target, ast.Name):
@@ -156,36 +159,37 @@ class _ToAst(Transformer):
                 )
         return ast.Call(self._s(meta), target.name, target.span, positional, keywords)
 
-    def negate(self, meta, children):
+    def negate(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Unary(self._s(meta), "-", children[0])
 
-    def plus(self, meta, children):
-        return children[0]
+    def plus(self, meta: Meta, children: list[Any]) -> ast.Node:
+        first: ast.Node = children[0]
+        return first
 
-    def not_op(self, meta, children):
+    def not_op(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Unary(self._s(meta), "not", children[0])
 
-    def binary(self, meta, children):
+    def binary(self, meta: Meta, children: list[Any]) -> ast.Node:
         left, op, right = children
         return ast.Binary(self._s(meta), str(op), left, right)
 
-    def power(self, meta, children):
+    def power(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Binary(self._s(meta), "^", children[0], children[1])
 
-    def compare(self, meta, children):
+    def compare(self, meta: Meta, children: list[Any]) -> ast.Node:
         left, op, right = children
         return ast.Binary(self._s(meta), str(op), left, right)
 
-    def and_op(self, meta, children):
+    def and_op(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Binary(self._s(meta), "and", children[0], children[1])
 
-    def or_op(self, meta, children):
+    def or_op(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Binary(self._s(meta), "or", children[0], children[1])
 
-    def if_expr(self, meta, children):
+    def if_expr(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.IfElse(self._s(meta), children[0], children[1], children[2])
 
-    def where(self, meta, children):
+    def where(self, meta: Meta, children: list[Any]) -> ast.Node:
         return ast.Where(self._s(meta), children[0], children[1])
 
 
@@ -207,17 +211,18 @@ def parse_formula(text: str, origin: Origin) -> ast.Node:
         raise _translate(exc, text, origin) from None
     _check_depth(tree, origin)
     try:
-        return _ToAst(origin).transform(tree)
+        node: ast.Node = _ToAst(origin).transform(tree)
+        return node
     except VisitError as exc:
         if isinstance(exc.orig_exc, FormulaSyntaxError):
             raise exc.orig_exc from None
         raise
 
 
-def _check_depth(tree: Tree | Token, origin: Origin) -> None:
+def _check_depth(tree: Tree[Token] | Token, origin: Origin) -> None:
     """Refuse a formula whose operators nest deeper than `MAX_DEPTH`, walking the parse tree
     without recursion; the place is the operation that goes past the limit."""
-    stack: list[tuple[Tree | Token, int]] = [(tree, 1)]
+    stack: list[tuple[Tree[Token] | Token, int]] = [(tree, 1)]
     while stack:
         node, depth = stack.pop()
         if not isinstance(node, Tree):
@@ -264,8 +269,8 @@ _OPERATORS = {
 }
 
 
-def _words(names) -> str:
-    names = set(names)
+def _words(given: Iterable[str]) -> str:
+    names = set(given)
     lead = []
     if len(names) > 6 and names >= _OPERAND - {"IF", "NOT"}:
         lead.append("a value (a number, a name, a call, `(`, `[` or `-`)")

@@ -9,7 +9,7 @@ both, so a file that checks clean compiles.
 from __future__ import annotations
 
 from ..strategy import Strategy
-from .expressions import ANY, Checked
+from .kinds import ANY, Checked
 from .team import TeamChecker
 
 DEFAULT_TEAM_SIZE = 5

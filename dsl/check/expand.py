@@ -3,6 +3,7 @@ its parameters renamed for one call, and the parts of a formula outside its aggr
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import replace
 
 from .. import ast
@@ -51,7 +52,7 @@ def substitute(node: ast.Node, names: dict[str, str]) -> ast.Node:
     raise TypeError(node)  # pragma: no cover
 
 
-def free_nodes(node: ast.Node):
+def free_nodes(node: ast.Node) -> Iterator[ast.Node]:
     """The nodes of a formula outside the per-robot arguments of its aggregates and `where`
     conditions (where `it` is the inner robot, not the one around the formula)."""
     yield node

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from teamplay.learn.qlambda import Settings
+from teamplay.learn.qlambda import QLambda, Settings
 from teamplay.learn.tiles import Feature
 from teamplay.util.names import did_you_mean
 
@@ -52,7 +52,6 @@ def check_learn(checker: Checks, step: LearnStep, last: bool) -> None:
 
 def _model(checker: Checks, step: LearnStep, path: Path) -> None:
     """TP120 when the model file does not fit the step (what a match would refuse)."""
-    from teamplay.learn.qlambda import QLambda
     from teamplay.util.errors import ModelError
 
     problem: str | None
@@ -85,7 +84,7 @@ def state_features(step: LearnStep, team_size: int) -> list[Feature]:
 _STRUCTURE = ("approximator", "coding", "tilings", "table_size")  # what shapes a model
 
 
-def model_misfit(step: LearnStep, learner, team_size: int) -> str | None:
+def model_misfit(step: LearnStep, learner: QLambda, team_size: int) -> str | None:
     """Why a learner does not fit a `learn` step (None if it does): its actions, its state
     (features and their tiles) and the settings that shape its table."""
     actions = len(step.actions)

@@ -3,6 +3,7 @@ they `use`, broadcasts, the assignment steps, and what is never used."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 from teamplay.util.names import did_you_mean
@@ -16,20 +17,24 @@ from ..strategy import (
     Behaviour,
     Formula,
     Move,
+    Param,
     PlayerStep,
     Ref,
     RestStep,
     Select,
     Steer,
+    Strategy,
     Table,
     Use,
 )
 from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, VALUES, VECTOR
-from .expressions import ANY, Checked, Env, ExpressionChecker, real_unit
+from .expressions import ExpressionChecker
+from .kinds import ANY, Checked, Env
+from .units import real_unit
 
 
 class TeamChecker(ExpressionChecker):
-    def __init__(self, strategy, team_size: int):
+    def __init__(self, strategy: Strategy, team_size: int) -> None:
         super().__init__(strategy)
         self.team_size = team_size
 
@@ -399,19 +404,20 @@ class TeamChecker(ExpressionChecker):
             )
 
 
-def constant_value(node: ast.Node, params) -> float | None:
+def constant_value(node: ast.Node, params: Mapping[str, Param]) -> float | None:
     """A formula's value when it is a number written out (or a param, or minus one)."""
     if isinstance(node, ast.Number):
         return node.value
     if isinstance(node, ast.Name) and node.name in params:
-        return params[node.name].value
+        value: float = params[node.name].value
+        return value
     if isinstance(node, ast.Unary) and node.op == "-":
         inner = constant_value(node.operand, params)
         return None if inner is None else -inner
     return None
 
 
-def _walk_now(node: ast.Node):
+def _walk_now(node: ast.Node) -> Iterator[ast.Node]:
     """The nodes a formula needs this step: all but the inside of `prev(...)`, which was
     worked out at the last step (so `v: 0.8 * prev(v) + 0.2 * dist(ball)` is no cycle)."""
     if isinstance(node, ast.Call) and node.function == "prev":

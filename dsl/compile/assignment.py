@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import ast as py
 
+from teamplay.engine.rules import Rules
+
 from .. import ast
+from ..check.kinds import Checked
 from ..kinds.base import kind_of
 from ..runtime.auction import LEARN, Plan, static_values
 from ..strategy import AssignStep, LearnStep, PlayerStep, RestStep
@@ -15,7 +18,7 @@ from .behaviours import BehaviourCompiler
 
 
 class AssignmentCompiler(BehaviourCompiler):
-    def __init__(self, checked, rules, trace: bool = False) -> None:
+    def __init__(self, checked: Checked, rules: Rules, trace: bool = False) -> None:
         super().__init__(checked, rules, trace)
         self.sent: dict[str, py.expr] = {}  # what the assignment broadcasts beside the lets
         self.reads_sent = False  # the assignment ranks my own keys as I broadcast them
@@ -28,7 +31,7 @@ class AssignmentCompiler(BehaviourCompiler):
             kind_of(step).plan(index, step, roles, size) for index, step in enumerate(self.s.assign)
         )
 
-    def claimed(self) -> tuple:
+    def claimed(self) -> tuple[tuple[int, int | tuple[int, ...], str], ...]:
         """(step index, role(s), kind) of each ranked step with a hysteresis: whose claims
         the auction needs (`runtime/auction._claims`)."""
         roles = list(self.s.roles)
@@ -50,7 +53,8 @@ class AssignmentCompiler(BehaviourCompiler):
 
         mates = tuple(q for q in range(team_size) if q != player)
         plan = self.plan()
-        return _assign(player, mates, plan, static_values(plan))
+        role: int = _assign(player, mates, plan, static_values(plan))
+        return role
 
     def assignment(self) -> list[py.stmt]:
         """`ROLE = ...`: this robot's role this step."""

@@ -10,7 +10,11 @@ from __future__ import annotations
 import ast as py
 from typing import NamedTuple
 
+from teamplay.engine.rules import Rules
+
+from .. import ast
 from ..ast import Span
+from ..check.kinds import Checked
 from ..strategy import Behaviour, Case, Idle, Move, Select, Steer, Table, Use
 from ..vocabulary import ROBOTS
 from . import pyast as a
@@ -26,7 +30,7 @@ class Branch(NamedTuple):
 
 
 class BehaviourCompiler(ExpressionCompiler):
-    def __init__(self, checked, rules, trace: bool = False) -> None:
+    def __init__(self, checked: Checked, rules: Rules, trace: bool = False) -> None:
         super().__init__(checked, rules)
         self.tables = 0  # `table` behaviours compiled so far: each gets its own index local
         self.trace = trace
@@ -96,7 +100,7 @@ class BehaviourCompiler(ExpressionCompiler):
         finally:
             self.bound = saved
 
-    def capture_set(self, node) -> tuple[list[py.stmt], str]:
+    def capture_set(self, node: ast.Node) -> tuple[list[py.stmt], str]:
         saved, self.pending = self.pending, []
         try:
             holder = self.robot_set(node)

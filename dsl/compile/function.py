@@ -12,6 +12,9 @@ import ast as py
 import sys
 from typing import Any
 
+from teamplay.engine.rules import Rules
+
+from ..check.kinds import Checked
 from ..runtime.auction import CLAIM
 from ..vocabulary import VALUES
 from . import pyast as a
@@ -20,7 +23,7 @@ from .optimise import place_lets, prune
 
 
 class Generator(AssignmentCompiler):
-    def __init__(self, checked, rules, trace: bool = False) -> None:
+    def __init__(self, checked: Checked, rules: Rules, trace: bool = False) -> None:
         super().__init__(checked, rules, trace)
         self.needs_player = False  # the auction ranks by player number
 

@@ -116,11 +116,11 @@ class Kind:
     section: str | None = None  # written as `- name: {...}` (optimal, learn), not `role: {}`
     schema: JSON | None = None  # a section step's JSON Schema
 
-    def roles(self, step: Any) -> tuple[Ref, ...]:
+    def roles(self, step: AssignStep) -> tuple[Ref, ...]:
         """The roles a step of this kind can give."""
         return step.roles_given()
 
-    def formulas(self, step: Any) -> Iterator[Formula]:
+    def formulas(self, step: AssignStep) -> Iterator[Formula]:
         return step.formulas()
 
 

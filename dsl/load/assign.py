@@ -37,16 +37,21 @@ def read_assign(read: Reader, data: YamlMap) -> list[AssignStep]:
     return out
 
 
-def read_step(read: Reader, role: str, how: Any, place: Place, value_place: Place):
+def read_step(
+    read: Reader, role: str, how: Any, place: Place, value_place: Place
+) -> AssignStep | None:
     """One step, `role: {how}` (or a section step: `optimal: {...}`, `learn: {...}`)."""
     span = Span.at(place, len(role))
     for kind in KINDS.values():
         if kind.section == role:
-            return kind.read(read, how, span, value_place)
+            step: AssignStep | None = kind.read(read, how, span, value_place)
+            return step
     return _greedy(read, read.ref(role, place), how, span, value_place)
 
 
-def edit_assign(read: Reader, data: YamlMap, inherited: tuple[AssignStep, ...]):
+def edit_assign(
+    read: Reader, data: YamlMap, inherited: tuple[AssignStep, ...]
+) -> tuple[AssignStep, ...]:
     """`assign` as a mapping, in a file that extends another: each inherited step that gives
     the role named is replaced by the step given, or taken out (`role: remove`)."""
     edits = data["assign"]

@@ -11,7 +11,7 @@ worked out by the compiled code from this robot's view: (its key, the `below` th
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Collection, Iterable, Sequence
 from typing import Any, NamedTuple
 
 from teamplay.util.numbers import milli
@@ -50,9 +50,11 @@ class PlanStep(NamedTuple):
 
 
 Plan = tuple[PlanStep, ...]
+# (me, my teammates, everyone, my state, my teammates' vectors), as one auction sees them
+Context = tuple[int, Sequence[int], Sequence[int], Any, Sequence[complex]]
 
 
-def _heard(state: RobotState, player: int, name: str) -> float:
+def _heard(state: RobotState, player: int, name: str) -> Any:
     """A teammate's last broadcast value, or inf when it is unknown or older than `memory`."""
     entry = state.heard.get(player)
     if entry is None or state.step - entry[0] > state.memory_steps:
@@ -60,7 +62,7 @@ def _heard(state: RobotState, player: int, name: str) -> float:
     return entry[1].get(name, INF)
 
 
-def _listen(state: RobotState, percept: Any, inbox: dict) -> None:
+def _listen(state: RobotState, percept: Any, inbox: dict[int, Any]) -> None:
     step = state.step = percept.step
     heard = state.heard
     for player, message in inbox.items():
@@ -71,7 +73,9 @@ CLAIM = "@role"  # the key of a robot's broadcast that says which role it gave i
 MARK = "@mark"  # and, given by a `match` step, which robot it was matched to
 
 
-def _claims(state: RobotState, me: int, mates, steps) -> dict:
+def _claims(
+    state: RobotState, me: int, mates: Sequence[int], steps: Sequence[tuple[int, Any, str]]
+) -> dict[int, tuple[Any, ...]]:
     """What the team claims, as this robot heard it: for each `(step index, role)` of `steps`,
     the robots that gave themselves that role at their last step (my own last role, and each
     teammate's `@role` as last heard within `memory`), in player order; for a "match" step the
@@ -87,7 +91,7 @@ def _claims(state: RobotState, me: int, mates, steps) -> dict:
             role = message.get(CLAIM) if type(message) is dict else None
             if role is not None:
                 claim[q] = (role, message.get(MARK, -1))
-    out: dict = {}
+    out: dict[int, tuple[Any, ...]] = {}
     for index, role, kind in steps:
         if kind == "match":
             out[index] = tuple(sorted((q, m) for q, (r, m) in claim.items() if r == role))
@@ -98,13 +102,15 @@ def _claims(state: RobotState, me: int, mates, steps) -> dict:
     return out
 
 
-def _holders(claimed, free, count: int) -> tuple:
+def _holders(claimed: Iterable[int], free: set[int], count: int) -> tuple[int, ...]:
     """The claimers a step's hysteresis favours: the `count` lowest-numbered free ones (two
     robots claiming one role are resolved the same way by every robot that heard both)."""
     return tuple(q for q in claimed if q in free)[:count]
 
 
-def _keys(heard: str | None, key: Any, mates, state, robots) -> list:
+def _keys(
+    heard: str | None, key: Any, mates: Sequence[int], state: Any, robots: Sequence[complex]
+) -> list[Any]:
     """Every robot's key, aligned with [me, *mates]: mine and each teammate's as last heard
     of a broadcast let; or each robot's sensed distance to a point."""
     if heard is None:
@@ -112,7 +118,15 @@ def _keys(heard: str | None, key: Any, mates, state, robots) -> list:
     return [key, *(_heard(state, q, heard) for q in mates)]
 
 
-def _cheapest(keys, everyone, free, below, previous, margin, me):
+def _cheapest(
+    keys: Sequence[float],
+    everyone: Sequence[int],
+    free: set[int],
+    below: float,
+    previous: tuple[int, ...],
+    margin: float,
+    me: int,
+) -> tuple[tuple[int, ...], bool]:
     """(the free robot with the lowest key below `below`, or none; whether some free teammate's
     key is known). Last step's winners get `margin` off; ties go to the lower player number."""
     best_q, best_k, known = None, 0.0, False
@@ -128,7 +142,16 @@ def _cheapest(keys, everyone, free, below, previous, margin, me):
     return (() if best_q is None else (best_q,)), known
 
 
-def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previous):
+def _ranked(
+    step: PlanStep,
+    key: Any,
+    below: float,
+    margin: float,
+    fallback: Any,
+    context: Context,
+    free: set[int],
+    previous: tuple[int, ...],
+) -> tuple[tuple[int, ...], list[Any], bool]:
     """The winners of a "keys" step, the keys they were ranked by, and whether those were
     sensed distances to the fallback point (no free teammate heard)."""
     me, mates, everyone, state, robots = context
@@ -156,7 +179,17 @@ def _ranked(step: PlanStep, key, below, margin, fallback, context, free, previou
     return tuple(q for _, q in ranked[: step.winners]), keys, sensed
 
 
-def _why_keys(index, winners, keys, everyone, free, below, previous, margin, sensed) -> Encoded:
+def _why_keys(
+    index: int,
+    winners: tuple[int, ...],
+    keys: Sequence[float],
+    everyone: Sequence[int],
+    free: set[int],
+    below: float,
+    previous: tuple[int, ...],
+    margin: float,
+    sensed: bool,
+) -> Encoded:
     """What a "keys" step decided, as the trace records it (a `RankedRecord`). Keys are the
     ranked ones (a last winner's with the margin off), in thousandths (`milli`: None for
     inf)."""
@@ -184,15 +217,15 @@ def _why_keys(index, winners, keys, everyone, free, below, previous, margin, sen
 
 
 def _assign(
-    me,
-    mates,
+    me: int,
+    mates: Sequence[int],
     plan: Plan,
-    values: Sequence,
-    memory=None,
-    state=None,
-    robots=(),
+    values: Sequence[Any],
+    memory: dict[int, Any] | None = None,
+    state: Any = None,
+    robots: Sequence[complex] = (),
     why: list[Encoded] | None = None,
-):
+) -> int:
     """Ordered assignment over this robot's view of the team; returns the index of my role.
 
     Each step works over the robots not yet assigned (see `PlanStep`); a robot whose key is
@@ -253,7 +286,7 @@ def _assign(
         if step.kind == "players":
             winners = tuple(filter(free.__contains__, step.players))
         else:
-            previous = ()
+            previous: tuple[int, ...] = ()
             if memory is not None and margin:
                 previous = _holders(memory.get(index, ()), free, step.winners)
             winners, keys, sensed = _ranked(
@@ -269,7 +302,7 @@ def _assign(
     return last if mine is None else mine
 
 
-def _held_pairs(claimed, free) -> set:
+def _held_pairs(claimed: Iterable[tuple[int, int]], free: set[int]) -> set[tuple[int, int]]:
     """The (robot, role) pairs an "optimal" step's hysteresis favours: for each role, its
     lowest-numbered free claimer."""
     taken: dict[int, int] = {}
@@ -279,13 +312,20 @@ def _held_pairs(claimed, free) -> set:
     return {(q, role) for role, q in taken.items()}
 
 
-def _optimal(roles, costs, everyone, free, held=(), margin=0.0):
+def _optimal(
+    roles: Sequence[int],
+    costs: Sequence[Sequence[float]],
+    everyone: Sequence[int],
+    free: set[int],
+    held: Collection[tuple[int, int]] = (),
+    margin: float = 0.0,
+) -> dict[int, int]:
     """The injective roles-to-robots assignment of least total cost (the paper's team profit);
     the `held` (robot, role) pairs cost `margin` less."""
     position = {q: i for i, q in enumerate(everyone)}
     robots = sorted(free)
     size = min(len(roles), len(robots))
-    best: tuple = ()
+    best: tuple[int, ...] = ()
     best_cost = INF
     for chosen in itertools.permutations(robots, size):
         total = 0.0
@@ -300,7 +340,16 @@ def _optimal(roles, costs, everyone, free, held=(), margin=0.0):
     return {q: roles[r] for r, q in enumerate(best)}
 
 
-def _match(step: PlanStep, row, margin, points, context, free, memory, index):
+def _match(
+    step: PlanStep,
+    row: tuple[float, ...],
+    margin: float,
+    points: Sequence[complex | None],
+    context: Context,
+    free: set[int],
+    memory: dict[int, Any] | None,
+    index: int,
+) -> tuple[tuple[int, ...], dict[int, int]]:
     """A "match" step: up to `step.winners` free robots, each matched to a distinct target,
     for the least total distance. `row` is my distance to each target's point (inf: not a
     target), as I broadcast it under `step.heard`; a teammate's row is its broadcast one, or,
@@ -319,8 +368,8 @@ def _match(step: PlanStep, row, margin, points, context, free, memory, index):
     held = {(q, t) for q, t in claimed if q in free}
     robots_free = sorted(q for q in free if q in rows)
     size = min(step.winners, len(robots_free), len(targets))
-    best: tuple = ()
-    best_pairs: tuple = ()
+    best: tuple[int, ...] = ()
+    best_pairs: tuple[int, ...] = ()
     best_cost = INF
     for chosen in itertools.combinations(robots_free, size):
         for aimed in itertools.permutations(targets, size):
@@ -337,7 +386,7 @@ def _match(step: PlanStep, row, margin, points, context, free, memory, index):
     return best, marks
 
 
-def static_values(plan: Plan) -> tuple:
+def static_values(plan: Plan) -> tuple[Any, ...]:
     """The values of a plan whose steps are all `players` and `rest`: none are needed."""
     return (None, INF, 0.0, None) * len(plan)
 

@@ -15,9 +15,9 @@ class Decider(Protocol):
     active: bool
     learner: Any  # its action values are read for the trace
 
-    def start(self, state) -> int: ...
+    def start(self, state: Any) -> int: ...
 
-    def step(self, reward: float, state) -> int | None: ...
+    def step(self, reward: float, state: Any) -> int | None: ...
 
 
 class RobotLearner:
@@ -77,7 +77,7 @@ class RobotLearner:
         seen, self._seen = self._seen, step
         return seen != step - 1 or step - self._last >= self.every_steps or not self.agent.active
 
-    def decide(self, step: int, state: tuple, shaping: float) -> int:
+    def decide(self, step: int, state: tuple[float, ...], shaping: float) -> int:
         self._last = step
         agent = self.agent
         action = agent.step(shaping, state) if agent.active else agent.start(state)
@@ -95,15 +95,15 @@ class Decision:
 
     def __init__(self, active: bool):
         self.active = active
-        self.state: tuple | None = None
+        self.state: tuple[float, ...] | None = None
         self.shaping = 0.0
         self.starts = False  # the decision begins an episode (the first, or after a goal)
 
-    def start(self, state) -> int:
+    def start(self, state: Any) -> int:
         self.state, self.starts = tuple(state), True
         return 0
 
-    def step(self, reward: float, state) -> int | None:
+    def step(self, reward: float, state: Any) -> int | None:
         if state is None:  # (a goal: no decision)
             self.active = False
             return None

@@ -27,15 +27,17 @@ class RobotState:
     )
 
     def __init__(self, memory_steps: int, role: int = 0):
-        self.heard: dict[int, tuple[int, dict]] = {}  # player -> (step heard, its message)
+        self.heard: dict[
+            int, tuple[int, dict[str, Any]]
+        ] = {}  # player -> (step heard, its message)
         self.step = 0
         self.memory_steps = memory_steps
         self.role = role  # the role, when the assignment is fixed by player number
         # each ranked assign step's claimers, as heard this step (runtime/auction._claims)
-        self.winners: dict[int, tuple] = {}
+        self.winners: dict[int, tuple[Any, ...]] = {}
         self.current = role  # the role chosen at the last step
         self.marked = -1  # the robot a `match` step matched me to at the last step
-        self.sent: dict = {}  # what I broadcast at the last step (the team heard it)
+        self.sent: dict[str, Any] = {}  # what I broadcast at the last step (the team heard it)
         self.since = 0  # the step at which I took my current role
         self.slots: list[Any] = []  # memory formulas' values: prev, held_for, since
         self.learn: Any = None  # a `learn` step: this robot's RobotLearner

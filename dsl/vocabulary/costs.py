@@ -28,7 +28,9 @@ def _t_align(v: complex, then: complex | None, heading: float, turn_rate: float)
     return abs(wrap_angle(cmath.phase(then - v) - cmath.phase(v))) / turn_rate
 
 
-def _clearance(v: complex, robots: list, start: complex, radius: float, cap: float) -> float:
+def _clearance(
+    v: complex, robots: list[complex], start: complex, radius: float, cap: float
+) -> float:
     """Smallest gap between the path from `start` to v and the surface of any robot of the set."""
     v = v - start  # (z - 0j is z exactly, so no test for the common start at me)
     vx, vy = v.real, v.imag

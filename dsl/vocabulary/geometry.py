@@ -113,7 +113,7 @@ def _clip(v: complex, n: float) -> complex:
     return v
 
 
-def _closest(robots: list, to: complex) -> complex:
+def _closest(robots: list[complex], to: complex) -> complex:
     best, best_d = 0j, INF
     for r in robots:
         d = length(r - to)

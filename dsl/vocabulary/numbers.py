@@ -8,6 +8,7 @@ of stopping a match.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from teamplay.util.angles import wrap_angle
 
@@ -17,7 +18,7 @@ from .registry import NUMBER, functions_of, p
 INF = math.inf
 
 
-def divide(a, b):
+def divide(a: Any, b: Any) -> Any:
     """IEEE division: x/0 is ±inf (nan for 0/0) instead of stopping the match."""
     try:
         return a / b
@@ -33,9 +34,10 @@ def modulo(a: float, b: float) -> float:
     return math.fmod(a, b) if b and a - a == 0 else math.nan
 
 
-def _length(x):
+def _length(x: Any) -> float:
     try:
-        return abs(x)
+        size: float = abs(x)
+        return size
     except OverflowError:  # |v| of finite parts past the largest float
         return INF
 

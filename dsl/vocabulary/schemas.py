@@ -23,7 +23,7 @@ def _linear_attraction(v: complex, full: float, dead: float) -> complex:
     return v / d * strength
 
 
-def _avoid(robots: list, sphere: float, safety: float, radius: float) -> complex:
+def _avoid(robots: list[complex], sphere: float, safety: float, radius: float) -> complex:
     total = 0j
     biggest = 0.0
     for v in robots:
@@ -98,7 +98,9 @@ def _walls(strength: float, position: complex, half_length: float, half_width: f
     return complex(fx, fy) * strength
 
 
-def _blocked_arc(r: complex, target: complex, length: float, clearance: float):
+def _blocked_arc(
+    r: complex, target: complex, length: float, clearance: float
+) -> tuple[float, float]:
     """The angles a robot at `r` blocks on the way to `target`, as (right, left) bearings:
     within `clearance` of me, ±99° about its bearing; otherwise from its bearing shifted
     `clearance` across the path (the edge toward the path) to its bearing moved `clearance`
@@ -119,7 +121,7 @@ def _blocked_arc(r: complex, target: complex, length: float, clearance: float):
 
 
 def _free_direction(
-    target: complex, robots: list, reach: float, clearance: float, radius: float
+    target: complex, robots: list[complex], reach: float, clearance: float, radius: float
 ) -> complex:
     """`target` turned to the nearer edge of the blocked arc that holds it (same length).
 
