@@ -160,8 +160,3 @@ def step_keys() -> set[str]:
 def kind_of(step: AssignStep) -> Kind:
     """The registry entry of a step."""
     return _BY_STEP[type(step)]
-
-
-def options_of(name: str) -> set[str]:
-    """The keys a `role: {...}` step of kind `name` takes."""
-    return {f.name for f in KINDS[name].fields}

@@ -7,14 +7,13 @@ import ast as py
 
 from teamplay.util.yamlsource import YamlMap
 
-from ..check.kinds import Checks
 from ..compile import pyast as a
 from ..load.fields import FORMULA_SCHEMA, NAME_SCHEMA
 from ..load.reader import Reader, is_whole
 from ..strategy import Formula
 from .base import Field, Lowering
 
-COUNT = Field("count", "how many robots win", {"type": "integer", "minimum": 1, "description": ""})
+COUNT = Field("count", "how many robots win", {"type": "integer", "minimum": 1})
 BELOW = Field("below", "only robots whose value is below this", dict(FORMULA_SCHEMA))
 HYSTERESIS = Field(
     "hysteresis",
@@ -23,10 +22,6 @@ HYSTERESIS = Field(
 )
 NAME = NAME_SCHEMA
 FORMULA = FORMULA_SCHEMA
-
-
-def schema_of(f: Field) -> dict[str, object]:
-    return {**f.schema, "description": f.doc}
 
 
 def read_count(read: Reader, how: YamlMap) -> int | None:
@@ -40,10 +35,6 @@ def read_count(read: Reader, how: YamlMap) -> int | None:
 
 def read_optional(read: Reader, how: YamlMap, key: str) -> Formula | None:
     return read.formula(how, key, f"`{key}`") if key in how else None
-
-
-def check_hysteresis(checker: Checks, f: Formula | None) -> None:
-    checker.hysteresis(f)
 
 
 def margin(c: Lowering, f: Formula | None, body: list[py.stmt]) -> py.expr:
