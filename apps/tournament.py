@@ -24,8 +24,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Protocol
 
+from teamplay.dsl.compiled import CompiledTeam
 from teamplay.dsl.pipeline import Overrides
-from teamplay.dsl.runtime.team import CompiledTeam
 from teamplay.dsl.teams import find_strategy, resolve_team, split_spec
 from teamplay.engine.match import Match, Recorder
 from teamplay.engine.rules import Fault, Rules

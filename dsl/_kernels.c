@@ -21,9 +21,12 @@
 
 #include "../engine/_strict.h"
 
-enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, CLAIMS, KERNELS };
+/* the kernels' Python references, and (RANKED_RECORD) the field names of the record a
+   ranked step's decision is written as (runtime/records.RankedRecord), registered by name */
+enum { CLEARANCE, T_ALIGN, CELL, AVOID, HEARD, LISTEN, ASSIGN, CLAIMS, RANKED_RECORD, KERNELS };
 static const char *const kernel_names[KERNELS] = {
     "clearance", "t_align", "cell", "avoid", "heard", "listen", "assign", "claims",
+    "ranked_record",
 };
 static PyObject *fallbacks[KERNELS];
 
@@ -550,14 +553,23 @@ players_of(unsigned long long set)
             Py_CLEAR(out);
         Py_XDECREF(number);
     }
-    return out;
+    PyObject *tuple = out == NULL ? NULL : PyList_AsTuple(out);
+    Py_XDECREF(out);
+    return tuple;
 }
 
 /* append to `why` what each explained keys step decided, as runtime/auction._why_keys builds
-   it: [step, winners, their keys, rival, its key, mine, last winners, margin, False] */
+   it: a ranked step's record as the trace holds it, {field: value} with the field names
+   runtime/records.RankedRecord registers (step, winners, their keys, rival, its key, mine,
+   last winners, margin, sensed), each sequence a tuple */
 static int
 explain(PyObject *why, const struct decision *decided, const int *explained, Py_ssize_t count)
 {
+    PyObject *names = fallbacks[RANKED_RECORD];
+    if (names == NULL || !PyTuple_CheckExact(names) || PyTuple_GET_SIZE(names) != 9) {
+        PyErr_SetString(PyExc_RuntimeError, "teamplay kernels: no ranked_record fields registered");
+        return -1;
+    }
     for (Py_ssize_t index = 0; index < count; index++) {
         if (!explained[index])
             continue;
@@ -565,8 +577,8 @@ explain(PyObject *why, const struct decision *decided, const int *explained, Py_
         int won = d->winner >= 0;
         PyObject *items[9] = {
             PyLong_FromSsize_t(index),
-            won ? Py_BuildValue("[l]", d->winner) : PyList_New(0),
-            won ? PyList_New(1) : PyList_New(0),
+            won ? Py_BuildValue("(l)", d->winner) : PyTuple_New(0),
+            won ? NULL : PyTuple_New(0),
             PyLong_FromLong(d->rival),
             milli(d->rival_key),
             milli(d->mine),
@@ -574,24 +586,24 @@ explain(PyObject *why, const struct decision *decided, const int *explained, Py_
             milli(d->margin),
             Py_NewRef(Py_False),
         };
-        PyObject *entry = PyList_New(9);
-        int failed = entry == NULL;
-        for (int k = 0; k < 9; k++)
-            failed |= items[k] == NULL;
-        if (!failed && won) {
+        if (won) {
             PyObject *key = milli(d->winner_key);
-            failed = key == NULL;
-            if (!failed)
-                PyList_SET_ITEM(items[2], 0, key);
+            items[2] = key == NULL ? NULL : PyTuple_Pack(1, key);
+            Py_XDECREF(key);
         }
+        PyObject *entry = PyDict_New();
+        int failed = entry == NULL;
+        for (int k = 0; k < 9; k++) {
+            failed |= items[k] == NULL;
+            if (!failed)
+                failed = PyDict_SetItem(entry, PyTuple_GET_ITEM(names, k), items[k]) < 0;
+        }
+        for (int k = 0; k < 9; k++)
+            Py_XDECREF(items[k]);
         if (failed) {
-            for (int k = 0; k < 9; k++)
-                Py_XDECREF(items[k]);
             Py_XDECREF(entry);
             return -1;
         }
-        for (int k = 0; k < 9; k++)
-            PyList_SET_ITEM(entry, k, items[k]);
         int appended = PyList_Append(why, entry);
         Py_DECREF(entry);
         if (appended < 0)

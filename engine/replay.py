@@ -54,8 +54,8 @@ from .replay_schema import (
 from .rules import SIDES, Rules, validate_rules
 from .world import World
 
-VERSION = 2
-READS = (1, 2)
+VERSION = 3  # 3: a decision record's `why` entries are objects of named fields
+READS = (1, 2, 3)
 _DIGITS = 5  # 10 micrometres and 10 microradians: far below anything a robot can sense
 MAX_BYTES = 128 << 20  # what a replay may hold, uncompressed: a traced 10-minute match is ~20 MB
 MAX_LINE = 4 << 20  # one frame

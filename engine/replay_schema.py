@@ -328,6 +328,7 @@ class ResultLine(Record):
 SCHEMAS: dict[int, tuple[type[Record], type[Record]]] = {
     1: (HeaderV1, FrameV1),
     2: (HeaderV2, FrameV2),
+    3: (HeaderV2, FrameV2),  # (3 changes what the trace's records hold, not the frames)
 }
 
 

@@ -9,9 +9,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from teamplay.dsl.ast import Span
+from teamplay.dsl.compiled import CompiledTeam
 from teamplay.dsl.diagnostics import ERROR, Diagnostic, diagnostic
 from teamplay.dsl.pipeline import Overrides
-from teamplay.dsl.runtime.team import CompiledTeam
 from teamplay.dsl.vocabulary import BOOLEAN
 from teamplay.engine.rules import SIDES
 from teamplay.util.errors import TeamplayError

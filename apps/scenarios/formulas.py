@@ -18,8 +18,8 @@ from collections.abc import Callable
 from typing import Any, cast
 
 from teamplay.dsl import ast
-from teamplay.dsl.check.expressions import Checked, ExpressionChecker
-from teamplay.dsl.check.kinds import ANY, Env, Typed
+from teamplay.dsl.check.expressions import ExpressionChecker
+from teamplay.dsl.check.kinds import ANY, Checked, Env, Typed
 from teamplay.dsl.compile import namespace
 from teamplay.dsl.compile.expressions import ExpressionCompiler
 from teamplay.dsl.strategy import Strategy

@@ -27,7 +27,8 @@ from importlib import resources
 from pathlib import Path
 from typing import IO, Any
 
-from teamplay.engine.replay import Decisions, scan_replay
+from teamplay.dsl.trace import as_version, read_trace
+from teamplay.engine.replay import VERSION, Decisions, scan_replay
 from teamplay.engine.replay_schema import Frame, Header
 from teamplay.util.files import atomic_output
 
@@ -86,8 +87,19 @@ def policy(script: str, style: str) -> str:
 
 
 def _write_page(replay_path: Path, out: IO[str]) -> None:
+    # the decision records checked too, before the page (a ReplayError naming frame and
+    # field); an older trace is embedded as this version writes it, the records the page reads
+    trace = read_trace(replay_path)
+    older = trace.replay.traced and trace.replay.version != VERSION
+    converted = as_version(trace, VERSION) if older else None
+    del trace
     packer = zlib.compressobj(COMPRESSION, zlib.DEFLATED, 31)  # gzip, no name, no time
     packed: list[bytes] = []
+
+    def pack(line: bytes) -> None:
+        if converted is None:
+            packed.append(packer.compress(line))
+
     agreement: list[Agreement] = []
     carried: list[Decisions] = []
 
@@ -98,9 +110,9 @@ def _write_page(replay_path: Path, out: IO[str]) -> None:
         agreement[0].feed(index, carried[0].after(record))
 
     # one pass: the replay checked (frames not kept), the marks found, the lines packed
-    replay = scan_replay(
-        replay_path, frame, lambda line: packed.append(packer.compress(line)), keep=False
-    )
+    replay = scan_replay(replay_path, frame, pack, keep=False)
+    if converted is not None:
+        packed.append(packer.compress(converted))
     packed.append(packer.flush())
     header = replay.header
     step = header.rules.step

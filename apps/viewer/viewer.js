@@ -336,42 +336,67 @@
       return thousandths === null || thousandths === undefined ? "—" : (thousandths / 1000).toFixed(3);
     }
 
+    // how each kind of assign step's record reads (dsl/runtime/records.py): [the nodes of its
+    // line, whether this robot got its role from it]
+    const recordViews = {
+      closest: rankedView,
+      lowest: rankedView,
+      optimal(entry, step, team, robot) {
+        const given = entry.given.map(([r, q]) => `${team.roles[r]} to #${q}`).join(", ");
+        const mine = entry.costs.map((c, k) => `${(step.by || [])[k]} ${number(c)}`).join(", ");
+        const got = entry.given.some(([, q]) => q === robot.player);
+        return [[`optimal (${step.at}): ${given}; my costs ${mine}`], got];
+      },
+      match(entry, step, team, robot) {
+        const pairs = entry.pairs.map(([q, t]) => `#${q} on #${t}`).join(", ") || "nobody";
+        const mine = entry.pairs.find(([q]) => q === robot.player);
+        const own = mine ? `; I mark #${mine[1]} at ` : "";
+        const far = mine ? [node("span", { class: "my-key" }, number(entry.distances[mine[1]]))] : [];
+        return [[`match ${step.by} for ${step.roles.join("/")} to ${step.to} (`,
+          node("code", null, String(step.at)), `): ${pairs}${own}`, ...far], Boolean(mine)];
+      },
+    };
+
+    function rankedView(entry, step, team, robot) {
+      const won = entry.winners.includes(robot.player);
+      const by = entry.sensed ? "(sensed: no teammate heard) distance" : String(step.by);
+      const parts = [`${step.kind} ${by} for ${step.roles.join("/")} (`, node("code", null, String(step.at)), "): "];
+      if (entry.winners.length) {
+        parts.push(won ? "won at " : `#${entry.winners.join(", #")} won at `,
+          node("span", { class: "winner-key" }, number(entry.keys[0])));
+        if (won) {
+          parts.push(...(entry.rival >= 0
+            ? [` against #${entry.rival} at `, node("span", { class: "rival-key" }, number(entry.rival_key))]
+            : [" with no rival"]));
+        }
+      } else {
+        parts.push("nobody won");
+      }
+      parts.push(`; my own ${by} `, node("span", { class: "my-key" }, number(entry.mine)));
+      if (entry.margin) {
+        const held = entry.held.length ? "#" + entry.held.join(", #") : "nobody";
+        parts.push(`; hysteresis ${number(entry.margin)} off ${held}`);
+      }
+      return [parts, won];
+    }
+
     function whyNodes(record, team, robot, role) {
       const parts = [];
       let explained = false;
       for (const entry of record.why || []) {
-        const step = team.steps[entry[0]];
-        if (!step) continue;
-        if (step.kind === "optimal") {
-          const given = entry[1].map(([r, q]) => `${team.roles[r]} to #${q}`).join(", ");
-          const mine = entry[2].map((c, k) => `${step.by[k]} ${number(c)}`).join(", ");
-          const got = entry[1].some(([, q]) => q === robot.player);
-          explained = explained || got;
-          parts.push(node("div", { class: `why ${got ? "won" : "lost"}`, dataset: { step: String(entry[0]) } },
-            `step ${entry[0]}, optimal (${step.at}): ${given}; my costs ${mine}`));
-          continue;
-        }
-        const [index, winners, winnerKeys, rival, rivalKey, mine, held, margin, sensed] = entry;
-        const won = winners.includes(robot.player);
-        explained = explained || won;
-        const by = sensed ? "(sensed: no teammate heard) distance" : step.by;
-        const against = rival >= 0
-          ? [` against #${rival} at `, node("span", { class: "rival-key" }, number(rivalKey))] : [" with no rival"];
-        const winner = winners.length
-          ? [`${won ? "won" : `#${winners.join(", #")} won`} at `,
-            node("span", { class: "winner-key" }, number(winnerKeys[0])), won ? against : []]
-          : ["nobody won"];
-        const hysteresis = margin
-          ? `; hysteresis ${number(margin)} off ${held.length ? "#" + held.join(", #") : "nobody"}` : "";
-        parts.push(node("div", { class: `why ${won ? "won" : "lost"}`, dataset: { step: String(index) } },
-          `step ${index}, ${step.kind} ${String(by)} for ${step.roles.join("/")} (`, node("code", {}, step.at),
-          "): ", winner, `; my own ${String(by)} `, node("span", { class: "my-key" }, number(mine)), hysteresis));
+        const step = team.steps[entry.step];
+        const view = step && recordViews[step.kind];
+        if (!view) continue;
+        const [line, got] = view(entry, step, team, robot);
+        explained = explained || got;
+        parts.push(node("div", { class: `why ${got ? "won" : "lost"}`, dataset: { step: String(entry.step) } },
+          `step ${entry.step}, `, line));
       }
       if (!explained) {
         const step = team.steps.find((s) => s.roles.includes(role));
         if (step) parts.push(node("div", { class: "why won" }, `${step.kind} step gives ${role} (${step.at})`));
       }
-      return parts.length ? parts : "—";
+      return parts.length ? parts : ["—"];
     }
 
     // -------------------------------------------------------------- events and marks

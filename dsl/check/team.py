@@ -3,6 +3,7 @@ they `use`, broadcasts, the assignment steps, and what is never used."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 from teamplay.util.names import did_you_mean
@@ -10,30 +11,30 @@ from teamplay.util.names import did_you_mean
 from .. import ast
 from ..ast import Span
 from ..diagnostics import Diagnostic
+from ..kinds.base import kind_of
 from ..parser import KEYWORDS
 from ..strategy import (
     Behaviour,
-    ClosestStep,
-    LearnStep,
-    LowestStep,
-    MatchStep,
+    Formula,
     Move,
-    OptimalStep,
+    Param,
     PlayerStep,
     Ref,
     RestStep,
     Select,
     Steer,
+    Strategy,
     Table,
     Use,
 )
-from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR
-from .expressions import ANY, Checked, Env, ExpressionChecker, real_unit
-from .learn import check_learn
+from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, VALUES, VECTOR
+from .expressions import ExpressionChecker
+from .kinds import ANY, Checked, Env
+from .units import real_unit
 
 
 class TeamChecker(ExpressionChecker):
-    def __init__(self, strategy, team_size: int):
+    def __init__(self, strategy: Strategy, team_size: int) -> None:
         super().__init__(strategy)
         self.team_size = team_size
 
@@ -363,32 +364,9 @@ class TeamChecker(ExpressionChecker):
                 players |= set(step.players)
                 if players >= set(range(self.team_size)):
                     everyone_given = everyone_given or step
-            if isinstance(step, LearnStep):
-                check_learn(self, step, index == len(s.assign) - 1)
-                assigned.update(a.name for a in step.actions)
-                continue
-            if isinstance(step, OptimalStep):
-                for role, cost in step.roles:
-                    self.role(role)
-                    assigned.add(role.name)
-                    self.broadcast_let(cost, "optimal")
-                self._hysteresis(step.hysteresis)
-                continue
-            self.role(step.role)
-            assigned.add(step.role.name)
-            if isinstance(step, PlayerStep):
-                self._players(step)
-            if isinstance(step, ClosestStep):
-                self.formula(step.point, VECTOR, "`closest`")
-            if isinstance(step, LowestStep):
-                self.broadcast_let(step.cost, "lowest")
-                self.formula(step.fallback, VECTOR, "`fallback`")
-            if isinstance(step, ClosestStep | LowestStep):
-                self.formula(step.below, NUMBER, "`below`")
-            if isinstance(step, MatchStep):
-                self._match(step)
-            if isinstance(step, ClosestStep | LowestStep | MatchStep):
-                self._hysteresis(step.hysteresis)
+            kind = kind_of(step)
+            kind.check(self, step, index, index == len(s.assign) - 1)
+            assigned.update(r.name for r in kind.roles(step))
         self._never_assigned(assigned)
 
     def _never_assigned(self, assigned: set[str]) -> None:
@@ -412,7 +390,7 @@ class TeamChecker(ExpressionChecker):
             else:
                 self.report("TP109", f"role `{name}` is never assigned", behaviour.span)
 
-    def _hysteresis(self, f) -> None:
+    def hysteresis(self, f: Formula | None) -> None:
         """A margin: a number, and never a negative constant."""
         if f is None:
             return
@@ -425,55 +403,21 @@ class TeamChecker(ExpressionChecker):
                 f.node.span,
             )
 
-    def _match(self, step: MatchStep) -> None:
-        t, _ = self.formula(step.targets, None)
-        if t not in (ROBOTS, ANY):
-            self.report(
-                "TP105",
-                f"`match` takes a robot set to match to (opponents, ... where ...), not a {t}",
-                step.targets.node.span,
-            )
-            return
-        kind = self.checked.sets.get(id(step.targets.node), "unknown")
-        if step.at is not None:
-            self.formula(step.at, VECTOR, "`at`", Env(it=kind))
-        if kind != "opponents" and kind != "unknown":
-            self.report(
-                "TP105",
-                "`match` matches robots to opponents (filtered with `where` as needed)",
-                step.targets.node.span,
-            )
 
-    def _players(self, step: PlayerStep) -> None:
-        place = step.players_span
-        for number in step.players:
-            if not 0 <= number < self.team_size:
-                self.report(
-                    "TP113",
-                    f"player {number} does not exist: players are 0 to {self.team_size - 1}",
-                    Span(
-                        place.path,
-                        place.line,
-                        place.column,
-                        place.line,
-                        place.column + len(str(number)),
-                    ),
-                )
-
-
-def constant_value(node: ast.Node, params) -> float | None:
+def constant_value(node: ast.Node, params: Mapping[str, Param]) -> float | None:
     """A formula's value when it is a number written out (or a param, or minus one)."""
     if isinstance(node, ast.Number):
         return node.value
     if isinstance(node, ast.Name) and node.name in params:
-        return params[node.name].value
+        value: float = params[node.name].value
+        return value
     if isinstance(node, ast.Unary) and node.op == "-":
         inner = constant_value(node.operand, params)
         return None if inner is None else -inner
     return None
 
 
-def _walk_now(node: ast.Node):
+def _walk_now(node: ast.Node) -> Iterator[ast.Node]:
     """The nodes a formula needs this step: all but the inside of `prev(...)`, which was
     worked out at the last step (so `v: 0.8 * prev(v) + 0.2 * dist(ball)` is no cycle)."""
     if isinstance(node, ast.Call) and node.function == "prev":

@@ -15,7 +15,7 @@ from teamplay.engine.rules import Rules
 
 from .. import ast as tp
 from ..ast import Span
-from ..check import Checked
+from ..check.kinds import Checked
 from ..runtime.auction import CLAIM
 from ..vocabulary import FUNCTIONS, INF, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
 from . import pyast as a
@@ -474,7 +474,3 @@ class ExpressionCompiler:
             return self.capture(node)
         finally:
             self.loop_depth -= 1
-
-
-def robot_sets() -> list[str]:
-    return [name for name, v in VALUES.items() if v.type == ROBOTS]

@@ -12,8 +12,8 @@ from teamplay import compile_file
 from teamplay.apps.scenarios import check_file
 from teamplay.apps.scenarios.formulas import Evaluator, FieldState, ScenarioChecker
 from teamplay.apps.scenarios.runner import run_many
+from teamplay.dsl.compiled import let_function
 from teamplay.dsl.parser import Origin, parse_formula
-from teamplay.dsl.runtime.team import let_function
 from teamplay.dsl.strategy import Formula
 from teamplay.engine.protocol import Percept
 from teamplay.engine.rules import Rules

@@ -11,37 +11,43 @@ from __future__ import annotations
 import traceback
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from teamplay.engine.protocol import Command, Percept
+from teamplay.engine.protocol import Command, Inbox, Percept
 from teamplay.engine.rules import Rules
 from teamplay.learn.qlambda import QLambda, Settings
 from teamplay.learn.tiles import Feature
 from teamplay.util.errors import CompileError, ModelError, Place, StrategyRuntimeError
 
-from ..check import Checked
-from ..check.learn import model_misfit, state_features
-from ..compile import Compiled, compile_step, source
-from ..strategy import (
-    ClosestStep,
-    LearnStep,
-    LowestStep,
-    MatchStep,
-    OptimalStep,
-    step_kind,
-    step_roles,
-)
-from .learner import RobotLearner, probe
-from .state import RobotState
+from .check.kinds import Checked
+from .check.learn import model_misfit, state_features
+from .compile import Compiled, Generator, compile_step, source
+from .kinds.base import kind_of
+from .runtime.learner import RobotLearner, probe
+from .runtime.records import Encoded, StepRecord, decoded
+from .runtime.state import RobotState
+from .shipped import strategies_folder
+from .strategy import LearnStep, PlayerStep
+
+
+class Explanation(NamedTuple):
+    """A robot's decision at one step, as the trace records it (docs/engine.md)."""
+
+    role: int  # index into the team's roles: the role it gave itself
+    why: list[Encoded]  # what each ranked assign step decided, in plan order
+    branch: int  # index into the compiled branches the command came from (-1: none)
+    values: tuple[float, ...]  # the learned action values of the last `learn` decision, or ()
+
+    def records(self) -> tuple[StepRecord, ...]:
+        """`why` as typed records."""
+        return tuple(decoded(entry) for entry in self.why)
 
 
 def shown(path: str) -> str:
     """A file's name as a reader wants it: relative to the working folder when inside it, and
     `strategies/...` for a shipped file."""
-    from ..teams import strategies_folder
-
     full = Path(path).resolve()
     for base, prefix in ((Path.cwd(), ""), (strategies_folder().resolve(), "strategies/")):
         if full.is_relative_to(base):
@@ -62,7 +68,7 @@ class CompiledController:
         compiled: Compiled,
         memory_steps: int,
         attack: float,
-        roles,
+        roles: tuple[str, ...],
         role: int = 0,
         traced: Callable[[], Compiled] | None = None,
     ):
@@ -77,7 +83,8 @@ class CompiledController:
     @property
     def role(self) -> str:
         """The role this robot gave itself at its last step."""
-        return self._roles[self._state.current]
+        role: str = self._roles[self._state.current]
+        return role
 
     def tracing(self, on: bool) -> None:
         """Record decisions from now on (a slower step function with the same commands)."""
@@ -87,25 +94,28 @@ class CompiledController:
             if self._state.learn is not None:
                 self._state.learn.tracing = True
 
-    def explain(self) -> tuple:
-        """(role, what each ranked assign step decided, the branch the command came from, the
-        learned action values of the last decision or ()) at the last step."""
+    def explain(self) -> Explanation:
+        """What this robot decided at its last step (the engine records it in replays)."""
         state = self._state
         learned = state.learn.values if state.learn is not None else ()
-        return (state.current, state.why, state.branch, learned)
+        return Explanation(state.current, state.why, state.branch, learned)
 
-    def step(self, percept: Percept, inbox) -> Command:
+    def step(self, percept: Percept, inbox: Inbox) -> Command:
         try:
-            return self._fn(percept, inbox, self._state, self._attack)
+            command: Command = self._fn(percept, inbox, self._state, self._attack)
+            return command
         except Exception as exc:
             raise StrategyRuntimeError(_where(exc, self._lines)) from exc
 
     @property
     def learner(self) -> RobotLearner | None:
         """This robot's part of the team's `learn` step (None without one)."""
-        return self._state.learn
+        learner: RobotLearner | None = self._state.learn
+        return learner
 
-    def upcoming(self, percept: Percept, inbox) -> tuple[tuple, float, bool] | None:
+    def upcoming(
+        self, percept: Percept, inbox: Inbox
+    ) -> tuple[tuple[float, ...], float, bool] | None:
         """(state vector, shaping reward, whether it begins an episode) of the decision its
         `learn` step would make at a step with this percept and inbox, or None when it would
         make none; nothing of the robot changes (the step is played on a copy of its
@@ -224,21 +234,11 @@ class CompiledTeam:
         its roles, its assign steps, the branches a command can come from, its learn step."""
         steps = []
         for step in self.checked.strategy.assign:
-            roles = [r.name for r in step_roles(step)]
-            entry: dict[str, Any] = {"kind": step_kind(step), "roles": roles}
+            kind = kind_of(step)
+            entry: dict[str, Any] = {"kind": kind.name, "roles": [r.name for r in kind.roles(step)]}
             entry["at"] = f"{shown(step.span.path)}:{step.span.line}"
-            if isinstance(step, LowestStep | ClosestStep):
-                entry["count"] = step.count or 1
-            if isinstance(step, LowestStep):
-                entry["by"] = step.cost.name
-            elif isinstance(step, ClosestStep):
-                entry["by"] = f"dist({step.point.text})"
-            elif isinstance(step, OptimalStep):
-                entry["by"] = [cost.name for _, cost in step.roles]
-            elif isinstance(step, MatchStep):
-                entry["count"] = step.count or rules.team_size
-                entry["by"] = f"dist({step.at.text if step.at else 'it'})"
-                entry["to"] = step.targets.text
+            if kind.describe is not None:
+                entry.update(kind.describe(step, rules))
             steps.append(entry)
         branches = [
             [b.path, shown(b.file), b.line] for b in self.compiled(rules, trace=True).branches
@@ -254,10 +254,9 @@ class CompiledTeam:
             "broadcast": [b.name for b in self.checked.strategy.broadcast],
         }
 
-    def controllers(self, side: str, rules: Rules, rng: np.random.Generator) -> list[Any]:
-        from ..compile import Generator
-        from ..strategy import PlayerStep
-
+    def controllers(
+        self, side: str, rules: Rules, rng: np.random.Generator
+    ) -> list[CompiledController]:
         for step in self.checked.strategy.assign:
             missing = (
                 [q for q in step.players if q >= rules.team_size]
@@ -302,7 +301,9 @@ class CompiledTeam:
         return source(self.checked, rules or Rules())
 
 
-def let_function(team: CompiledTeam, rules: Rules | None = None, side: str | None = None):
+def let_function(
+    team: CompiledTeam, rules: Rules | None = None, side: str | None = None
+) -> Callable[..., dict[str, Any]]:
     """`values(percept, inbox=None) -> {let: value}`: every let of the team for one percept,
     from the side the percept says (`side` overrides it).
 
@@ -314,8 +315,9 @@ def let_function(team: CompiledTeam, rules: Rules | None = None, side: str | Non
     state = RobotState(round(team.checked.strategy.memory / rules.step))
     state.slots = [None] * compiled.slots
 
-    def values(percept, inbox=None):
+    def values(percept: Percept, inbox: dict[int, Any] | None = None) -> dict[str, Any]:
         attack = 1.0 if (side or percept.side) == "west" else -1.0
-        return fn(percept, inbox or {}, state, attack)
+        got: dict[str, Any] = fn(percept, inbox or {}, state, attack)
+        return got
 
     return values
