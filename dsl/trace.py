@@ -12,7 +12,7 @@ versions 1 and 2 wrote the same records as lists, in field order, and read into 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -369,12 +369,12 @@ def text(record: StepRecord, team: TeamInfo, player: int) -> str:
     return "" if phrase is None else phrase(record, step, team.roles, player)
 
 
-def as_version(trace: Trace, version: int = 3) -> bytes:
-    """The replay's lines with its records as version 3 writes them (an older file's `why`
-    lists as objects of named fields, from the records read), for readers that know only the
-    current records (the viewer's page)."""
+def as_version(trace: Trace, version: int = 3) -> Iterator[bytes]:
+    """The replay's lines, one at a time, with its records as version 3 writes them (an older
+    file's `why` lists as objects of named fields, from the records read), for readers that
+    know only the current records (the viewer's page)."""
     replay = trace.replay
-    lines = [orjson.dumps({**_plain_json(replay.header), "version": version})]
+    yield orjson.dumps({**_plain_json(replay.header), "version": version}) + b"\n"
     for typed, records in zip(replay.frames, trace.frames):
         frame = _plain_json(typed)
         changes = frame.get("trace")
@@ -386,10 +386,9 @@ def as_version(trace: Trace, version: int = 3) -> bytes:
                     change = {**change, "why": [encode(r) for r in record.why]}
                 rewritten[key] = change
             frame = {**frame, "trace": rewritten}
-        lines.append(orjson.dumps(frame))
+        yield orjson.dumps(frame) + b"\n"
     if replay.result is not None:
-        lines.append(orjson.dumps({"result": _plain_json(replay.result)}))
-    return b"\n".join(lines) + b"\n"
+        yield orjson.dumps({"result": _plain_json(replay.result)}) + b"\n"
 
 
 def _plain_json(record: Any) -> dict[str, Any]:

@@ -61,12 +61,14 @@ MAX_BYTES = 128 << 20  # what a replay may hold, uncompressed: a traced 10-minut
 MAX_LINE = 4 << 20  # one frame
 # what a replay may hold, read, in cells of about 200 bytes of records each: a robot's pose in
 # a frame is a cell, a frame's own time, ball and score FRAME_COST more, an event one, a trace
-# record one and a cell for each TRACE_BYTES of its JSON. The header's robots x frames is
+# record TRACE_COST (the language's trace reader keeps each as a typed record) and a cell for
+# each TRACE_BYTES of its JSON. The header's robots x frames is
 # checked against it before any frame is read, the events and the trace as they come; with
 # the bytes above, no accepted replay takes a command past 300 MB (docs/engine.md;
 # tests/engine/test_replay_input.py measures it)
 MAX_CELLS = 1_000_000
 FRAME_COST = 3
+TRACE_COST = 2
 TRACE_BYTES = 200
 MAX_SEED = 2**64 - 1  # what the writer (and numpy's SeedSequence) takes
 COMPRESSION = 3  # gzip level: a fifth of level 9's time for a tenth more bytes
@@ -432,7 +434,7 @@ class _Reader:
         frame = _decode(line, self.frame_type, place, f"frame {index}")
         self._check_frame(frame, index, place)
         trace = getattr(frame, "trace", {})
-        self.cells += self.frame_cells + len(frame.events) + len(trace)
+        self.cells += self.frame_cells + len(frame.events) + TRACE_COST * len(trace)
         self.cells += sum(len(raw) for raw in trace.values()) // TRACE_BYTES
         if self.cells > MAX_CELLS:
             raise ReplayError(

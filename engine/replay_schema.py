@@ -13,7 +13,9 @@ Version 1: header (format, version, seed, home, away, rules, robots), one frame 
 it (`step`, `t`, ...), events, the result line. Version 2: frame 0 is the kick-off formation,
 frames lose `step`, the header gains `teams` (each team's description of its decisions) and a
 frame gains `trace`: robot key -> that robot's changed decision record, kept here as raw JSON
-(`msgspec.Raw`) for the language's trace reader to decode (`Replay.decisions()`).
+(`msgspec.Raw`) for the language's trace reader to decode (`Replay.decisions()`). Version 3:
+the same lines; each decision record's `why` entries are objects of named fields (the language's
+record types, `teamplay.dsl.runtime.records`) where version 2 wrote positional lists.
 """
 
 from __future__ import annotations
@@ -216,7 +218,14 @@ class HeaderV2(Record):
     teams: tuple[TeamRecord | None, TeamRecord | None]
 
 
-Header = HeaderV1 | HeaderV2
+class HeaderV3(HeaderV2):
+    """Line 1 of a version 3 file: version 2's; what changes is what its frames' decision
+    records hold (each `why` entry an object of named fields, the language's record types)."""
+
+    version: Literal[3]  # type: ignore[assignment]
+
+
+Header = HeaderV1 | HeaderV2 | HeaderV3
 
 
 # ------------------------------------------------------------------ events
@@ -328,7 +337,7 @@ class ResultLine(Record):
 SCHEMAS: dict[int, tuple[type[Record], type[Record]]] = {
     1: (HeaderV1, FrameV1),
     2: (HeaderV2, FrameV2),
-    3: (HeaderV2, FrameV2),  # (3 changes what the trace's records hold, not the frames)
+    3: (HeaderV3, FrameV2),  # (frames as version 2's: what changes is inside their records)
 }
 
 
@@ -435,6 +444,7 @@ def markdown() -> str:
     records: list[type[msgspec.Struct]] = [
         HeaderV1,
         HeaderV2,
+        HeaderV3,
         RulesRecord,
         RobotEntry,
         TeamRecord,

@@ -87,17 +87,18 @@ def policy(script: str, style: str) -> str:
 
 
 def _write_page(replay_path: Path, out: IO[str]) -> None:
+    packer = zlib.compressobj(COMPRESSION, zlib.DEFLATED, 31)  # gzip, no name, no time
+    packed: list[bytes] = []
     # the decision records checked too, before the page (a ReplayError naming frame and
     # field); an older trace is embedded as this version writes it, the records the page reads
     trace = read_trace(replay_path)
-    older = trace.replay.traced and trace.replay.version != VERSION
-    converted = as_version(trace, VERSION) if older else None
+    converted = trace.replay.traced and trace.replay.version != VERSION
+    if converted:
+        packed.extend(packer.compress(line) for line in as_version(trace, VERSION))
     del trace
-    packer = zlib.compressobj(COMPRESSION, zlib.DEFLATED, 31)  # gzip, no name, no time
-    packed: list[bytes] = []
 
     def pack(line: bytes) -> None:
-        if converted is None:
+        if not converted:
             packed.append(packer.compress(line))
 
     agreement: list[Agreement] = []
@@ -111,8 +112,6 @@ def _write_page(replay_path: Path, out: IO[str]) -> None:
 
     # one pass: the replay checked (frames not kept), the marks found, the lines packed
     replay = scan_replay(replay_path, frame, pack, keep=False)
-    if converted is not None:
-        packed.append(packer.compress(converted))
     packed.append(packer.flush())
     header = replay.header
     step = header.rules.step

@@ -14,7 +14,7 @@ import pytest
 import teamplay
 from teamplay.cli.main import main
 from teamplay.engine.match import Match
-from teamplay.engine.replay import MAX_CELLS, ReplayWriter
+from teamplay.engine.replay import FRAME_COST, MAX_CELLS, TRACE_COST, ReplayWriter
 from teamplay.engine.replay_schema import FrameV2, Goal, HeaderV2, markdown
 from teamplay.engine.rules import Fault, Rules
 from teamplay.util.errors import ReplayError
@@ -215,7 +215,8 @@ def _budget_replay(path: Path, shape: str) -> int:
     per_side = (robots + 1) // 2
     spots = [[0.1 * (k + 1), 0.0] for k in range(per_side)]
     rules = Rules().as_dict() | {"kickoff_positions": spots, "receiving_positions": spots}
-    cells = robots + 3 + {"events": 20, "trace": robots + 1}.get(shape, 0)  # (+1: its bytes)
+    trace = TRACE_COST * robots + 1  # (+1: its bytes)
+    cells = robots + FRAME_COST + {"events": 20, "trace": trace}.get(shape, 0)
     frames = MAX_CELLS // cells - 2
     rules["duration"] = (frames - 1) * rules["step"]
     roster = [
