@@ -34,6 +34,7 @@ from teamplay.util.files import cannot_write, interrupts_deferred, kept_elsewher
 
 from .curve import curve_path, write_curve
 from .results import points
+from .watch import WatchedTeam
 
 CHECKPOINT_MATCHES = 10  # the most matches between two checkpoints, by default
 CHECKPOINT_SECONDS = 60.0  # ... and the longest time
@@ -74,6 +75,8 @@ class Trainer:
         rules: Rules | None = None,
         resume: bool = False,
         checkpoint_every: int | None = None,
+        watch: bool = False,
+        baseline: bool = False,
     ):
         if team.learn_step is None:
             raise TrainingError(f"{team.path} has no `learn` step: there is nothing to train")
@@ -85,6 +88,11 @@ class Trainer:
         self.seed = seed
         self.rules = rules or Rules()
         self.checkpoint_every = checkpoint_every
+        self.baseline = baseline
+        # diagnostics (apps/watch.py): a row per match, and each state value's tile counts
+        self.watched = WatchedTeam(team, self.rules, baseline) if watch or baseline else None
+        self.diagnostics: list[list[float]] = []
+        self.coverage: list[list[int]] = []
         self.history: list[TrainingMatch] = []
         record = self._record()
         if resume:
@@ -99,6 +107,8 @@ class Trainer:
                 TrainingMatch(i, o, side, gf, ga)
                 for i, (o, side, gf, ga) in enumerate(learner.extra["training"]["history"])
             ]
+            if self.watched is not None:
+                self._resume_watch(learner.extra["training"])
         else:
             if self.out.exists():
                 raise TrainingError(
@@ -111,20 +121,39 @@ class Trainer:
             learner = team.new_learner(self.rules)
         self.learner = learner
         team.learner = learner
-        team.training = True
+        team.training = not baseline  # the baseline plays the market's roles and learns nothing
 
     def _record(self) -> dict[str, Any]:
-        return {
+        record: dict[str, Any] = {
             "team": self.team.name,
             "opponents": [o.name for o in self.opponents],
             "seed": self.seed,
             "duration": self.rules.duration,
         }
+        if self.baseline:
+            record["baseline"] = True
+        return record
+
+    def _resume_watch(self, saved: dict[str, Any]) -> None:
+        rows, coverage = saved.get("diagnostics"), saved.get("coverage")
+        if not isinstance(rows, list) or len(rows) != len(self.history):
+            raise TrainingError(
+                "this model's training record has no diagnostics for every match: resume it "
+                "as it was started",
+                Place(str(self.out)),
+            )
+        self.diagnostics = [list(r) for r in rows]
+        self.coverage = [list(c) for c in coverage] if isinstance(coverage, list) else []
 
     def _check_resumable(self, learner: QLambda, record: dict[str, Any]) -> None:
         saved = learner.extra.get("training")
         if not isinstance(saved, dict) or "history" not in saved:
             raise TrainingError("this model has no training record to resume", Place(str(self.out)))
+        if bool(saved.get("baseline", False)) != self.baseline:
+            kind = "an untrained baseline" if self.baseline else "a training run"
+            raise TrainingError(
+                f"this file is not {kind}: resume it as it was started", Place(str(self.out))
+            )
         for key, value in record.items():
             if saved.get(key) != value:
                 raise TrainingError(
@@ -145,14 +174,27 @@ class Trainer:
 
     def play(self, index: int) -> TrainingMatch:
         opponent, side = self.fixture(index)
-        home, away = (self.team, opponent) if side == "west" else (opponent, self.team)
+        ours: Any = self.team
+        if self.watched is not None:
+            watch = self.watched.new_match()
+            ours = self.watched
+        home, away = (ours, opponent) if side == "west" else (opponent, ours)
         result = Match(home, away, rules=self.rules, seed=match_seed(self.seed, index)).run()
-        ours, theirs = (
+        if self.watched is not None:
+            self.diagnostics.append(watch.row())
+            counts = [t.tolist() for t in watch.tiles]
+            if not self.coverage:
+                self.coverage = counts
+            else:
+                self.coverage = [
+                    [a + b for a, b in zip(x, y)] for x, y in zip(self.coverage, counts)
+                ]
+        scored, conceded = (
             (result.home_goals, result.away_goals)
             if side == "west"
             else (result.away_goals, result.home_goals)
         )
-        return TrainingMatch(index, opponent.name, side, ours, theirs)
+        return TrainingMatch(index, opponent.name, side, scored, conceded)
 
     def every(self, matches: int) -> int:
         """Matches between checkpoints: as asked, else a tenth of the run (at most 10)."""
@@ -196,9 +238,11 @@ class Trainer:
         they are written to a folder of their own (`kept_elsewhere`), and the `OutputError`
         says where."""
         with interrupts_deferred():
-            self.learner.extra = {
-                "training": {**self._record(), "history": [p.as_list() for p in self.history]}
-            }
+            record = {**self._record(), "history": [p.as_list() for p in self.history]}
+            if self.watched is not None:
+                record["diagnostics"] = self.diagnostics[: len(self.history)]
+                record["coverage"] = self.coverage
+            self.learner.extra = {"training": record}
             try:
                 self._save(self.out)
             except OSError as exc:

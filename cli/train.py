@@ -6,6 +6,7 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import check_output
@@ -51,6 +52,24 @@ def register(commands) -> None:
         help="matches between checkpoints (default: a tenth of the run, at most 10, and at "
         "least once a minute)",
     )
+    study = train.add_argument_group(
+        "learning study",
+        "--runs N: N independent runs (seeds SEED to SEED+N-1), each beside the same team "
+        "untrained (its learn step choosing the market's role) on the same seeds, all watched; "
+        "--out names a folder that gets every run's model, the learning curves as the mean "
+        "with a 95%% band (study.csv, study.png), the diagnostics (diagnostics.csv and .png, "
+        "per run RUN.diagnostics.csv and RUN.coverage.csv) and study.md",
+    )
+    study.add_argument("--runs", type=positive_int, help="independent training runs")
+    study.add_argument(
+        "--epoch", type=positive_int, default=50, help="matches per epoch (default 50)"
+    )
+    study.add_argument(
+        "--no-baseline", action="store_true", help="skip the untrained baseline runs"
+    )
+    study.add_argument(
+        "--workers", type=positive_int, default=1, help="processes for the runs (default 1)"
+    )
     add_set_option(train, "the trained team's name, or an opponent's")
     train.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -72,6 +91,9 @@ def run(args: argparse.Namespace) -> int:
     sets = overrides(args.set, teams)
     team = resolve_team(args.team, sets["team"])
     opponents = [resolve_team(spec, sets[f"against{i}"]) for i, spec in enumerate(args.against)]
+    if args.runs is not None:
+        folder = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".study")
+        return run_study(args, team.name, folder, sets)
     out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
     check_output(out, "the model")
     check_output(curve_path(out), "the learning curve")
@@ -134,4 +156,54 @@ def run(args: argparse.Namespace) -> int:
         f"model written to {out}; learning curve in {csv_path}"
         + (f" and {png}" if png.exists() else "")
     )
+    return EXIT_OK
+
+
+def run_study(args: argparse.Namespace, name: str, folder: Path, sets: dict[str, Any]) -> int:
+    """`--runs N`: the learning study (apps/study.py)."""
+    from teamplay.apps.study import StudyPlan, run_study, write_study
+    from teamplay.engine.rules import Rules
+
+    rules = Rules() if args.duration is None else Rules(duration=args.duration)
+    plan = StudyPlan(
+        team=args.team,
+        opponents=tuple(args.against),
+        runs=args.runs,
+        matches=args.matches,
+        seed=args.seed,
+        out=folder,
+        rules=rules,
+        epoch=args.epoch,
+        baseline=not args.no_baseline,
+        workers=args.workers,
+        sets=sets,
+    )
+    total = args.matches * len(plan.jobs())
+    bar = None if args.quiet else progress_bar(total=total, unit="match", desc=f"{name} study")
+    started = time.perf_counter()
+
+    def progress(done: int) -> None:
+        if bar is not None:
+            bar.update(done - bar.n)
+
+    try:
+        run_study(plan, args.resume, progress)
+    except KeyboardInterrupt as stop:
+        if bar is not None:
+            bar.close()
+        print(
+            f"teamplay: {stop_word(stop)}; every finished match is kept in {folder} "
+            "(continue with --resume)",
+            file=sys.stderr,
+        )
+        return exit_status(stop)
+    finally:
+        if bar is not None:
+            bar.close()
+    lines = write_study(plan)
+    wall = time.perf_counter() - started
+    print(f"{name}: {count(args.runs, 'run')} of {count(args.matches, 'match')} in {wall:.0f} s")
+    for line in lines:
+        print(line)
+    print(f"study written to {folder}: study.md, study.csv, study.png, diagnostics.csv")
     return EXIT_OK
