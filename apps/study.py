@@ -282,11 +282,15 @@ def diagnostics_rows(plan: StudyPlan, runs: Sequence[Run], header: list[str]) ->
         shortest = min(len(r.diagnostics) for r in mine)
         for e, span in enumerate(epoch_slices(shortest, plan.epoch), 1):
             values = []
-            for k in range(len(header)):
-                per = [sum(r.diagnostics[i][k] for i in span) / len(span) for r in mine]
+            for k in range(len(header)):  # (a run written before a column was added: nan)
+                per = [sum(_at(r.diagnostics[i], k) for i in span) / len(span) for r in mine]
                 values.append(sum(per) / len(per))
             rows.append([kind, e, len(mine), *values])
     return rows
+
+
+def _at(row: Sequence[float], k: int) -> float:
+    return row[k] if k < len(row) else math.nan
 
 
 def coverage_rows(plan: StudyPlan, run: Run) -> list[list[Any]]:
@@ -384,7 +388,10 @@ def plot_diagnostics(rows: list[list[Any]], path: Path) -> Path | None:
         return None
     head, body = rows[0], rows[1:]
     panels = [
-        ("choices", ["differs", "explored", "ties", *[h for h in head if h.startswith("chose_")]]),
+        (
+            "choices",
+            ["differs", "explored", "switched", *[h for h in head if h.startswith("chose_")]],
+        ),
         ("values", ["best_value", "chosen_value"]),
         ("reward a match", ["goal_reward", "shaping_reward"]),
     ]

@@ -46,9 +46,11 @@ DIAGNOSTICS = [
 
 
 def diagnostics_header(team: CompiledTeam) -> list[str]:
-    """The columns of a watched match's row: DIAGNOSTICS, then `chose_ROLE` per action."""
+    """The columns of a watched match's row: DIAGNOSTICS, `chose_ROLE` per action, then
+    `switched` (the share of decisions that changed the robot's role)."""
     step = team.learn_step
-    return DIAGNOSTICS + ([f"chose_{a.name}" for a in step.actions] if step is not None else [])
+    chose = [f"chose_{a.name}" for a in step.actions] if step is not None else []
+    return [*DIAGNOSTICS, *chose, "switched"]
 
 
 def value_names(team: CompiledTeam, rules: Rules) -> list[str]:
@@ -79,6 +81,7 @@ class MatchWatch:
     def __init__(self, tiles: Sequence[int], actions: int):
         self.counts = [0, 0, 0, 0]  # decisions, differs, explored, ties
         self.chosen = [0] * actions  # how often each action was taken
+        self.switched = 0  # decisions that changed the robot's role from its last decision
         self.sums = [0.0, 0.0, 0.0, 0.0]  # best value, chosen value, goal and shaping reward
         self.tiles = [np.zeros(n, dtype=np.int64) for n in tiles]
 
@@ -97,6 +100,7 @@ class MatchWatch:
             self.sums[2],
             self.sums[3],
             *(c * per for c in self.chosen),
+            self.switched * per,
         ]
 
 
@@ -132,9 +136,10 @@ class MarketChoice:
 class Watched:
     """A decider passed through unchanged, counting into a `MatchWatch`."""
 
-    __slots__ = ("inner", "watch", "market", "features")
+    __slots__ = ("inner", "watch", "market", "features", "previous")
 
     def __init__(self, inner: Any, watch: MatchWatch, market: int | None, features: Sequence[Any]):
+        self.previous = -1  # the action of this robot's last decision
         self.inner = inner
         self.watch = watch
         self.market = market
@@ -172,6 +177,9 @@ class Watched:
         greedy = [a for a, v in enumerate(values) if v == best]
         w.counts[0] += 1
         w.chosen[action] += 1
+        if self.previous not in (-1, action):
+            w.switched += 1
+        self.previous = action
         if self.market is not None and action != int(state[self.market]):
             w.counts[1] += 1
         if action not in greedy:
