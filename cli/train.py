@@ -91,22 +91,14 @@ def run(args: argparse.Namespace) -> int:
     sets = overrides(args.set, teams)
     team = resolve_team(args.team, sets["team"])
     opponents = [resolve_team(spec, sets[f"against{i}"]) for i, spec in enumerate(args.against)]
+    stem = find_strategy(args.team).stem
     if args.runs is not None:
-        folder = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".study")
-        return run_study(args, team.name, folder, sets)
-    out = Path(args.out) if args.out else Path(find_strategy(args.team).stem + ".npz")
+        return run_study(args, team.name, Path(args.out or stem + ".study"), sets)
+    out = Path(args.out or stem + ".npz")
     check_output(out, "the model")
     check_output(curve_path(out), "the learning curve")
     rules = Rules() if args.duration is None else Rules(duration=args.duration)
-    trainer = Trainer(
-        team,
-        opponents,
-        out,
-        seed=args.seed,
-        rules=rules,
-        resume=args.resume,
-        checkpoint_every=args.checkpoint_every,
-    )
+    trainer = Trainer(team, opponents, out, args.seed, rules, args.resume, args.checkpoint_every)
     done = len(trainer.history)
     if done >= args.matches:
         print(f"{out} has {count(done, 'match')} already; ask for more with --matches")
