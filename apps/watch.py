@@ -136,13 +136,13 @@ class MarketChoice:
 class Watched:
     """A decider passed through unchanged, counting into a `MatchWatch`."""
 
-    __slots__ = ("inner", "watch", "market", "features", "previous")
+    __slots__ = ("inner", "watch", "market_action", "features", "previous")
 
     def __init__(self, inner: Any, watch: MatchWatch, market: int | None, features: Sequence[Any]):
         self.previous = -1  # the action of this robot's last decision
         self.inner = inner
         self.watch = watch
-        self.market = market
+        self.market_action = market
         self.features = features
 
     @property
@@ -180,7 +180,7 @@ class Watched:
         if self.previous not in (-1, action):
             w.switched += 1
         self.previous = action
-        if self.market is not None and action != int(state[self.market]):
+        if self.market_action is not None and action != int(state[self.market_action]):
             w.counts[1] += 1
         if action not in greedy:
             w.counts[2] += 1
@@ -202,8 +202,8 @@ class WatchedTeam:
         self.team = team
         self.name = team.name
         self.baseline = baseline
-        self.market = market_position(team, rules)
-        if baseline and self.market is None:
+        self.market_action = market_position(team, rules)
+        if baseline and self.market_action is None:
             raise TrainingError(
                 f"{team.path}: its `learn` step's state has no `{MARKET_VALUE}` value naming "
                 "the market's role, so the untrained baseline cannot be played"
@@ -224,7 +224,7 @@ class WatchedTeam:
                 continue
             inner = robot.agent
             if self.baseline:
-                assert self.market is not None
-                inner = MarketChoice(inner.learner, self.market)
-            robot.agent = Watched(inner, self.watch, self.market, self.features)
+                assert self.market_action is not None
+                inner = MarketChoice(inner.learner, self.market_action)
+            robot.agent = Watched(inner, self.watch, self.market_action, self.features)
         return made

@@ -250,17 +250,7 @@ def _assign(
             VALUES_PER_STEP * index : VALUES_PER_STEP * (index + 1)
         ]
         if step.kind == "optimal":
-            costs = [
-                _keys(name, mine_value, mates, state, robots)
-                for name, mine_value in zip(step.costs, key)
-            ]
-            claimed = memory.get(index, ()) if memory is not None and margin else ()
-            held = _held_pairs(claimed, free)
-            chosen = _optimal(step.roles, costs, everyone, free, held, margin)
-            if why is not None:
-                given = tuple((chosen[q], q) for q in sorted(chosen))
-                costed = tuple(milli(c[0]) for c in costs)
-                why.append(encoded(OptimalRecord, (index, given, costed)))
+            chosen = _optimal_step(step, index, key, margin, context, free, memory, why)
             if me in chosen and mine is None:
                 mine = chosen[me]
             free.difference_update(chosen)
@@ -300,6 +290,31 @@ def _assign(
             mine = step.role
         free.difference_update(winners)
     return last if mine is None else mine
+
+
+def _optimal_step(
+    step: PlanStep,
+    index: int,
+    key: Any,
+    margin: float,
+    context: tuple[int, Sequence[int], tuple[int, ...], Any, Sequence[complex]],
+    free: set[int],
+    memory: dict[int, Any] | None,
+    why: list[Encoded] | None,
+) -> dict[int, int]:
+    """An "optimal" step of `_assign`: robot -> role index, for the robots it assigns."""
+    _, mates, everyone, state, robots = context
+    costs = [
+        _keys(name, mine_value, mates, state, robots) for name, mine_value in zip(step.costs, key)
+    ]
+    claimed = memory.get(index, ()) if memory is not None and margin else ()
+    held = _held_pairs(claimed, free)
+    chosen = _optimal(step.roles, costs, everyone, free, held, margin)
+    if why is not None:
+        given = tuple((chosen[q], q) for q in sorted(chosen))
+        costed = tuple(milli(c[0]) for c in costs)
+        why.append(encoded(OptimalRecord, (index, given, costed)))
+    return chosen
 
 
 def _held_pairs(claimed: Iterable[tuple[int, int]], free: set[int]) -> set[tuple[int, int]]:

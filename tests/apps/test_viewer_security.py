@@ -42,7 +42,7 @@ def _hostile(lines: list[str]) -> list[str]:
         "roles": roles,
         "steps": [
             {"kind": "lowest", "roles": [roles[1]], "at": p, "count": 1, "by": p},
-            {"kind": p, "roles": [roles[0]], "at": p, "to": p},
+            {"kind": "rest", "roles": [roles[0]], "at": p},
         ],
         "branches": [[p, p, 1]],
         "learn": [p + "L", p + "M"],  # (action names: a role learned is not single)
@@ -51,7 +51,9 @@ def _hostile(lines: list[str]) -> list[str]:
     header.update(home=p, away=p, teams=[team, team])
     for robot in header["robots"]:
         robot["team"] = p
-    why = [[0, [p], [p], p, p, p, [p], 300, False], [1, [p], [p]]]
+    # (an auction's record is numbers alone since format 3: the reader refuses text there)
+    ranked = {"step": 0, "winners": [0], "keys": [100], "rival": 1, "rival_key": 200}
+    why = [ranked | {"mine": 100, "held": [], "margin": 300, "sensed": False}]
     record = {"role": 1, "why": why, "branch": 0, "values": [1000, None], "sent": {p: p}}
     for k, frame in enumerate(frames):
         frame.pop("trace", None)
@@ -128,7 +130,8 @@ def test_a_hostile_replay_runs_no_script_in_the_viewer_and_the_viewer_plays(
         shown = PAYLOAD.replace("\u2028", "")
         assert shown in tab.inner_text("#legend").replace("\u2028", "")
         assert all(shown in text.replace("\u2028", "") for text in texts[:10])
-        assert "#" + shown + " won at" in texts[0].replace("\u2028", "")  # the winners
+        # the auction's step, its cost's name and its role, as text
+        assert f"lowest {shown} for {shown}1 (" in texts[0].replace("\u2028", "")
         assert tab.locator("#marks li.warn").count() == 2  # each side's role held by five
         assert tab.evaluate("window.teamplayViewer.frame()") > 0
     finally:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import json
 
+import msgspec
 import orjson
 import pytest
 
@@ -132,7 +133,8 @@ def test_each_kind_s_records_survive_the_replay(kind, played, capsys):
     frame, robot, record = _where(trace, kind)
     current = None
     for f in trace.replay.frames[: frame + 1]:
-        change = f.get("trace", {}).get(str(robot), {})
+        raw = f.get("trace", {}).get(str(robot))  # (the reader keeps records raw)
+        change = {} if raw is None else msgspec.json.decode(raw)
         current = change.get("why", current)
     assert [orjson.loads(orjson.dumps(encode(r))) for r in record.why] == current
     old = path.with_name(f"old-{kind}.jsonl")

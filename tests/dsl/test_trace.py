@@ -82,12 +82,14 @@ def _roles(trace):
 
 def test_the_typed_records_are_the_records_the_replay_holds(market_v_riy):
     """The reader's records, written back as the replay writes them, are the file's `why`."""
+    import msgspec
     import orjson
 
     _, _, trace = market_v_riy
     current: list = [None] * 10
     for frame, records in zip(trace.replay.frames, trace.frames):
-        for key, change in frame.get("trace", {}).items():
+        for key, raw in frame.get("trace", {}).items():
+            change = msgspec.json.decode(raw)  # (the reader keeps each record raw)
             if "why" in change:
                 current[int(key)] = change["why"]
         for i, record in enumerate(records):

@@ -19,6 +19,8 @@ FAST = {
     "replay-view": 30,
     "replay-render": 30,
     "model": 80,
+    "scenario-play": 12,
+    "env": 30,
 }
 
 
