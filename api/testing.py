@@ -27,7 +27,7 @@ from teamplay.apps.scenarios.formulas import FieldState
 from teamplay.apps.scenarios.load import IDLE, team_spec
 from teamplay.apps.scenarios.model import Placement, Scenario
 from teamplay.apps.scenarios.run import Watcher, _fault_for, place
-from teamplay.dsl.ast import Span
+from teamplay.dsl.nodes import Span
 from teamplay.dsl.teams import resolve_team
 from teamplay.engine.match import Match, MatchResult, Note
 from teamplay.engine.protocol import Event

@@ -127,8 +127,8 @@ MATCH_SUFFIXES = (".rules.yaml", ".rules.yml")  # match files: rules and faults 
 def _check_match_file(path: Path) -> _Checked:
     """A match file checked as `match --rules` reads it: TP001 when it cannot be read, TP002
     when it is not a mapping, and TP113 at each rule or fault it cannot take."""
-    from teamplay.dsl.ast import Span
     from teamplay.dsl.diagnostics import diagnostic
+    from teamplay.dsl.nodes import Span
     from teamplay.engine.rules import match_setup
     from teamplay.util.yamlsource import YamlMap, load_yaml, read_text
 

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .ast import Span
+from .nodes import Span
 
 ERROR, WARNING = "error", "warning"
 SHOWN = 160  # characters of a source line shown under a diagnostic

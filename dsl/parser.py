@@ -20,8 +20,8 @@ from lark.tree import Meta
 
 from teamplay.util.numbers import too_large
 
-from . import ast
-from .ast import Span
+from . import nodes
+from .nodes import Span
 
 MAX_FORMULA = 4000  # characters; a formula is one line of arithmetic, not a program
 MAX_NESTING = 40  # brackets deep; LALR itself is iterative, the AST passes are not
@@ -104,7 +104,7 @@ def _span(origin: Origin, line: int, column: int, end_line: int, end_column: int
 
 
 @v_args(meta=True)
-class _ToAst(Transformer[Token, ast.Node]):
+class _ToAst(Transformer[Token, nodes.Node]):
     """Turns lark's tree into AST nodes, and does nothing else."""
 
     def __init__(self, origin: Origin):
@@ -114,86 +114,86 @@ class _ToAst(Transformer[Token, ast.Node]):
     def _s(self, meta: Meta) -> Span:
         return _span(self.origin, meta.line, meta.column, meta.end_line, meta.end_column)
 
-    def number(self, meta: Meta, children: list[Any]) -> ast.Node:
+    def number(self, meta: Meta, children: list[Any]) -> nodes.Node:
         value = float(children[0])
         problem = too_large(str(children[0]), value)
         if problem is not None:
             raise FormulaSyntaxError(problem, self._s(meta))
-        return ast.Number(self._s(meta), value)
+        return nodes.Number(self._s(meta), value)
 
-    def true(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Boolean(self._s(meta), True)
+    def true(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Boolean(self._s(meta), True)
 
-    def false(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Boolean(self._s(meta), False)
+    def false(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Boolean(self._s(meta), False)
 
-    def name(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Name(self._s(meta), str(children[0]))
+    def name(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Name(self._s(meta), str(children[0]))
 
-    def vector(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Vector(self._s(meta), children[0], children[1])
+    def vector(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Vector(self._s(meta), children[0], children[1])
 
-    def attribute(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Attribute(self._s(meta), children[0], str(children[1]))
+    def attribute(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Attribute(self._s(meta), children[0], str(children[1]))
 
-    def keyword(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Keyword(self._s(meta), str(children[0]), children[1])
+    def keyword(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Keyword(self._s(meta), str(children[0]), children[1])
 
     def arguments(self, meta: Meta, children: list[Any]) -> list[Any]:
         return list(children)
 
-    def call(self, meta: Meta, children: list[Any]) -> ast.Node:
+    def call(self, meta: Meta, children: list[Any]) -> nodes.Node:
         target = children[0]
         args = children[1] if len(children) > 1 else []
-        if not isinstance(target, ast.Name):
+        if not isinstance(target, nodes.Name):
             raise FormulaSyntaxError("only a function name can be called", target.span)
-        positional = tuple(a for a in args if not isinstance(a, ast.Keyword))
-        keywords = tuple(a for a in args if isinstance(a, ast.Keyword))
+        positional = tuple(a for a in args if not isinstance(a, nodes.Keyword))
+        keywords = tuple(a for a in args if isinstance(a, nodes.Keyword))
         seen_keyword = False
         for a in args:
-            if isinstance(a, ast.Keyword):
+            if isinstance(a, nodes.Keyword):
                 seen_keyword = True
             elif seen_keyword:
                 raise FormulaSyntaxError(
                     "a positional argument cannot follow a keyword argument", a.span
                 )
-        return ast.Call(self._s(meta), target.name, target.span, positional, keywords)
+        return nodes.Call(self._s(meta), target.name, target.span, positional, keywords)
 
-    def negate(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Unary(self._s(meta), "-", children[0])
+    def negate(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Unary(self._s(meta), "-", children[0])
 
-    def plus(self, meta: Meta, children: list[Any]) -> ast.Node:
-        first: ast.Node = children[0]
+    def plus(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        first: nodes.Node = children[0]
         return first
 
-    def not_op(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Unary(self._s(meta), "not", children[0])
+    def not_op(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Unary(self._s(meta), "not", children[0])
 
-    def binary(self, meta: Meta, children: list[Any]) -> ast.Node:
+    def binary(self, meta: Meta, children: list[Any]) -> nodes.Node:
         left, op, right = children
-        return ast.Binary(self._s(meta), str(op), left, right)
+        return nodes.Binary(self._s(meta), str(op), left, right)
 
-    def power(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Binary(self._s(meta), "^", children[0], children[1])
+    def power(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Binary(self._s(meta), "^", children[0], children[1])
 
-    def compare(self, meta: Meta, children: list[Any]) -> ast.Node:
+    def compare(self, meta: Meta, children: list[Any]) -> nodes.Node:
         left, op, right = children
-        return ast.Binary(self._s(meta), str(op), left, right)
+        return nodes.Binary(self._s(meta), str(op), left, right)
 
-    def and_op(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Binary(self._s(meta), "and", children[0], children[1])
+    def and_op(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Binary(self._s(meta), "and", children[0], children[1])
 
-    def or_op(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Binary(self._s(meta), "or", children[0], children[1])
+    def or_op(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Binary(self._s(meta), "or", children[0], children[1])
 
-    def if_expr(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.IfElse(self._s(meta), children[0], children[1], children[2])
+    def if_expr(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.IfElse(self._s(meta), children[0], children[1], children[2])
 
-    def where(self, meta: Meta, children: list[Any]) -> ast.Node:
-        return ast.Where(self._s(meta), children[0], children[1])
+    def where(self, meta: Meta, children: list[Any]) -> nodes.Node:
+        return nodes.Where(self._s(meta), children[0], children[1])
 
 
-def parse_formula(text: str, origin: Origin) -> ast.Node:
+def parse_formula(text: str, origin: Origin) -> nodes.Node:
     """Parse `text`; raise `FormulaSyntaxError` with a message in the language's terms."""
     if not isinstance(text, str):
         raise FormulaSyntaxError("expected a formula", _span(origin, 1, 1, 1, 2))
@@ -211,7 +211,7 @@ def parse_formula(text: str, origin: Origin) -> ast.Node:
         raise _translate(exc, text, origin) from None
     _check_depth(tree, origin)
     try:
-        node: ast.Node = _ToAst(origin).transform(tree)
+        node: nodes.Node = _ToAst(origin).transform(tree)
         return node
     except VisitError as exc:
         if isinstance(exc.orig_exc, FormulaSyntaxError):

@@ -1,9 +1,9 @@
 """The strategy model: a team file's sections as frozen nodes with spans, beside the expression
-AST (`dsl/ast.py`) that their formulas hold.
+AST (`dsl/nodes.py`) that their formulas hold.
 
 The loader builds it, the checker reads it, the compiler lowers it. Nothing here changes after
 loading; a node that could not be read is reported by the loader and left out, or (a formula
-that does not parse) holds an `ast.Invalid` node that the checker gives no type.
+that does not parse) holds an `nodes.Invalid` node that the checker gives no type.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 
-from . import ast
-from .ast import Span
+from . import nodes
+from .nodes import Span
 
 
 @dataclass(frozen=True, slots=True)
@@ -20,7 +20,7 @@ class Formula:
     """A formula as written: its text, its parsed expression and where the text starts."""
 
     text: str
-    node: ast.Node
+    node: nodes.Node
     span: Span
 
     @property

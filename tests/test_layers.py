@@ -112,7 +112,7 @@ DSL = "teamplay.dsl"
 # the order inside dsl/, lowest first: a part imports only the parts listed before it (and
 # itself); `runtime` is what generated code calls, so it sits below everything that compiles
 DSL_ORDER = [
-    {"native", "ast", "shipped"},
+    {"native", "nodes", "shipped"},
     {"diagnostics"},
     {"vocabulary"},
     {"runtime"},

@@ -8,9 +8,9 @@ import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from teamplay.dsl.ast import Span
 from teamplay.dsl.compiled import CompiledTeam
 from teamplay.dsl.diagnostics import ERROR, Diagnostic, diagnostic
+from teamplay.dsl.nodes import Span
 from teamplay.dsl.pipeline import Overrides
 from teamplay.dsl.vocabulary import BOOLEAN
 from teamplay.engine.rules import SIDES

@@ -12,12 +12,12 @@ called at each step.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import sys
 from collections.abc import Callable
 from typing import Any, cast
 
-from teamplay.dsl import ast
+from teamplay.dsl import nodes
 from teamplay.dsl.check.expressions import ExpressionChecker
 from teamplay.dsl.check.kinds import ANY, Checked, Env, Typed
 from teamplay.dsl.compile import namespace
@@ -59,7 +59,7 @@ class ScenarioChecker(ExpressionChecker):
     def __init__(self, path: str, roles: tuple[str, ...]):
         super().__init__(_strategy(path, roles))
 
-    def _name(self, node: ast.Name, env: Env) -> Typed:
+    def _name(self, node: nodes.Name, env: Env) -> Typed:
         name = node.name
         if name in SCENARIO_VALUES:
             known = SCENARIO_VALUES[name]
@@ -78,7 +78,7 @@ class ScenarioChecker(ExpressionChecker):
         self.report("TP101", f"unknown name `{name}` in a scenario's formula", node.span, hint)
         return ANY, None
 
-    def _call(self, node: ast.Call, env: Env) -> Typed:
+    def _call(self, node: nodes.Call, env: Env) -> Typed:
         if node.function in SCENARIO_FUNCTIONS:
             return self._scenario_call(node, env)
         if _pure(node.function):
@@ -97,7 +97,7 @@ class ScenarioChecker(ExpressionChecker):
         self.report("TP102", message, node.function_span, hint)
         return ANY, None
 
-    def _scenario_call(self, node: ast.Call, env: Env) -> Typed:
+    def _scenario_call(self, node: nodes.Call, env: Env) -> Typed:
         fn = SCENARIO_FUNCTIONS[node.function]
         params = [p.type for p in fn.params]
         if node.keywords or len(node.args) != len(params):
@@ -130,38 +130,38 @@ class _Compiler(ExpressionCompiler):
         self.rules_values = rules_values
         self.noting = noting
 
-    def expr(self, node: ast.Node) -> py.expr:
+    def expr(self, node: nodes.Node) -> ast.expr:
         out = super().expr(node)
-        if self.noting and isinstance(node, ast.Name | ast.Call):
-            out = py.Call(
-                func=py.Name(id="_note", ctx=py.Load()),
-                args=[py.Constant(value=ast.unparse(node)), out],
+        if self.noting and isinstance(node, nodes.Name | nodes.Call):
+            out = ast.Call(
+                func=ast.Name(id="_note", ctx=ast.Load()),
+                args=[ast.Constant(value=nodes.unparse(node)), out],
                 keywords=[],
             )
         return out
 
-    def _name(self, node: ast.Name) -> py.expr:
+    def _name(self, node: nodes.Name) -> ast.expr:
         if node.name in SCENARIO_VALUES:
             return self.value(node.name)
         if node.name in self.s.roles:  # (the checker's order: a role's name before a built-in)
-            return py.Constant(value=self.roles.index(node.name))
+            return ast.Constant(value=self.roles.index(node.name))
         return super()._name(node)
 
-    def value(self, name: str) -> py.expr:
-        state = py.Name(id="p", ctx=py.Load())
+    def value(self, name: str) -> ast.expr:
+        state = ast.Name(id="p", ctx=ast.Load())
         if name == FIELD:  # what a scenario function needs
             return state
         known = SCENARIO_VALUES.get(name)
         if known is not None and known.source.kind == "count":
-            counts = py.Attribute(value=state, attr="counts", ctx=py.Load())
-            return py.Subscript(value=counts, slice=py.Constant(value=name), ctx=py.Load())
+            counts = ast.Attribute(value=state, attr="counts", ctx=ast.Load())
+            return ast.Subscript(value=counts, slice=ast.Constant(value=name), ctx=ast.Load())
         if known is not None:
-            return py.Attribute(value=state, attr=known.source.detail, ctx=py.Load())
+            return ast.Attribute(value=state, attr=known.source.detail, ctx=ast.Load())
         if VALUES[name].source.kind == "rule":
-            return py.Constant(value=self.rules_values[name])
+            return ast.Constant(value=self.rules_values[name])
         return super().value(name)
 
-    def _call(self, node: ast.Call) -> py.expr:
+    def _call(self, node: nodes.Call) -> ast.expr:
         fn = SCENARIO_FUNCTIONS.get(node.function)
         if fn is None:
             return super()._call(node)
@@ -181,14 +181,14 @@ class Evaluator:
         self.rules_values = rules_values
         self.seen: list[tuple[str, Any]] | None = None
         self._checked = Checked(_strategy("", roles), [])
-        self._compiled: dict[tuple[int, bool], tuple[ast.Node, Compiled]] = {}
+        self._compiled: dict[tuple[int, bool], tuple[nodes.Node, Compiled]] = {}
         self._names: dict[str, Any] = {
             **namespace(),
             **{f"F_{name}": fn.impl for name, fn in SCENARIO_FUNCTIONS.items()},
             "_note": self._note,
         }
 
-    def value(self, node: ast.Node, s: FieldState) -> Any:
+    def value(self, node: nodes.Node, s: FieldState) -> Any:
         noting = self.seen is not None
         kept = self._compiled.get((id(node), noting))
         if kept is None or kept[0] is not node:
@@ -200,45 +200,45 @@ class Evaluator:
             self.seen.append((text, value))
         return value
 
-    def _compile(self, node: ast.Node, noting: bool) -> Compiled:
+    def _compile(self, node: nodes.Node, noting: bool) -> Compiled:
         compiler = _Compiler(self._checked, self.rules_values, noting)
         before, value = compiler.capture(node)
         since_312: dict[str, Any] = {"type_params": []} if sys.version_info >= (3, 12) else {}
-        function = py.FunctionDef(
+        function = ast.FunctionDef(
             name="formula",
-            args=py.arguments(
+            args=ast.arguments(
                 posonlyargs=[],
-                args=[py.arg(arg="p")],
+                args=[ast.arg(arg="p")],
                 kwonlyargs=[],
                 kw_defaults=[],
                 defaults=[],
             ),
-            body=[*before, py.Return(value=value)],
+            body=[*before, ast.Return(value=value)],
             decorator_list=[],
             returns=None,
             **since_312,
         )
-        module = py.Module(body=[function], type_ignores=[])
-        for part in py.walk(module):  # one line: the formula's own place is in the scenario
-            if isinstance(part, py.stmt | py.expr):
+        module = ast.Module(body=[function], type_ignores=[])
+        for part in ast.walk(module):  # one line: the formula's own place is in the scenario
+            if isinstance(part, ast.stmt | ast.expr):
                 part.lineno = part.end_lineno = 1
                 part.col_offset = part.end_col_offset = 0
-        py.fix_missing_locations(module)
+        ast.fix_missing_locations(module)
         code = compile(module, filename=node.span.path or "<scenario>", mode="exec")
         names = dict(self._names)
         exec(code, names)  # the code object was built from the language's AST, never from text
         return cast(Compiled, names["formula"])
 
-    def margin(self, node: ast.Node, s: FieldState) -> float:
+    def margin(self, node: nodes.Node, s: FieldState) -> float:
         """How far a condition is from holding (> 0: it holds by that much; < 0: it fails by
         that much), for the "closest it came" of a failure."""
-        if isinstance(node, ast.Binary) and node.op in ("<", "<=", ">", ">="):
+        if isinstance(node, nodes.Binary) and node.op in ("<", "<=", ">", ">="):
             a, b = self.value(node.left, s), self.value(node.right, s)
             d = (b - a) if node.op in ("<", "<=") else (a - b)
             return float(d) if d == d else -float("inf")
-        if isinstance(node, ast.Binary) and node.op in ("and", "or"):
+        if isinstance(node, nodes.Binary) and node.op in ("and", "or"):
             left, right = self.margin(node.left, s), self.margin(node.right, s)
             return min(left, right) if node.op == "and" else max(left, right)
-        if isinstance(node, ast.Unary) and node.op == "not":
+        if isinstance(node, nodes.Unary) and node.op == "not":
             return -self.margin(node.operand, s)
         return 1.0 if self.value(node, s) else -1.0

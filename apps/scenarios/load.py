@@ -9,9 +9,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from teamplay.dsl.ast import Span
 from teamplay.dsl.diagnostics import Diagnostic
 from teamplay.dsl.load.reader import Reader, is_number, is_whole
+from teamplay.dsl.nodes import Span
 from teamplay.engine.rules import OPTION_RANGES, Fault, Rules, match_setup
 from teamplay.util.errors import MatchFileError, Place, SourceError
 from teamplay.util.names import closest_name

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from teamplay.dsl.ast import Span
+from teamplay.dsl.nodes import Span
 from teamplay.dsl.strategy import Formula
 from teamplay.engine.rules import Fault, Rules
 

@@ -8,13 +8,13 @@ from typing import TYPE_CHECKING
 
 from teamplay.util.names import did_you_mean
 
-from .. import ast
+from .. import nodes
 from ..vocabulary import FUNCTIONS, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
 from .expand import free_nodes, substitute
 from .kinds import ANY, Env, Typed, signature
 
 if TYPE_CHECKING:
-    from ..ast import Span
+    from ..nodes import Span
     from ..strategy import Strategy
     from .kinds import Checked
 from .units import WEIGHTED
@@ -31,11 +31,11 @@ class CallChecker:
         calls: int
         call_site: Span | None
 
-        def expr(self, node: ast.Node, env: Env) -> Typed: ...
+        def expr(self, node: nodes.Node, env: Env) -> Typed: ...
 
         def report(self, code: str, message: str, span: Span, hint: str | None = None) -> None: ...
 
-    def _call(self, node: ast.Call, env: Env) -> Typed:
+    def _call(self, node: nodes.Call, env: Env) -> Typed:
         if node.function in self.s.functions and not env.lookup(node.function):
             return self._let_call(node, env)
         fn = FUNCTIONS.get(node.function)
@@ -50,7 +50,7 @@ class CallChecker:
             self._memory(fn, bound, env)
         return self._arguments(fn, bound, env)
 
-    def _let_call(self, node: ast.Call, env: Env) -> Typed:
+    def _let_call(self, node: nodes.Call, env: Env) -> Typed:
         """A let-function's call: its formula with each parameter bound to its argument (the
         expansion the compiler compiles), typed where it is called."""
         fn = self.s.functions[node.function]
@@ -94,7 +94,7 @@ class CallChecker:
             self.expanding.pop()
         expanded = body
         for param, arg in reversed(list(zip(fn.params, node.args))):
-            expanded = ast.Bound(node.span, names[param], arg, expanded)
+            expanded = nodes.Bound(node.span, names[param], arg, expanded)
             self.checked.types[id(expanded)] = typed[0]
         self.checked.expanded[id(node)] = expanded
         if typed[0] == ROBOTS and id(body) in self.checked.sets:  # a set: what kind of robots
@@ -102,11 +102,11 @@ class CallChecker:
             self.checked.sets[id(node)] = self.checked.sets[id(expanded)] = kind
         return typed
 
-    def _memory(self, fn: Function, bound: dict[str, ast.Node], env: Env) -> None:
+    def _memory(self, fn: Function, bound: dict[str, nodes.Node], env: Env) -> None:
         """TP122: a memory formula must have one value per robot and step."""
         arg = next(iter(bound.values()))
         for node in free_nodes(arg):
-            name = node.name if isinstance(node, ast.Name) else None
+            name = node.name if isinstance(node, nodes.Name) else None
             if name == "it" or (name is not None and env.lookup(name) is not None):
                 what = "`it`" if name == "it" else "a parameter"
                 self.report(
@@ -118,7 +118,7 @@ class CallChecker:
                 )
                 return
 
-    def _unknown_call(self, node: ast.Call, env: Env) -> Typed:
+    def _unknown_call(self, node: nodes.Call, env: Env) -> Typed:
         s = self.s
         if (
             node.function in VALUES
@@ -141,7 +141,7 @@ class CallChecker:
             self.expr(a, quiet)
         return ANY, None
 
-    def _variadic(self, fn: Function, node: ast.Call, env: Env) -> Typed:
+    def _variadic(self, fn: Function, node: nodes.Call, env: Env) -> Typed:
         if node.keywords:
             self.report("TP104", f"{fn.name}() takes no keyword arguments", node.keywords[0].span)
         if len(node.args) < 2:
@@ -161,7 +161,7 @@ class CallChecker:
             self.report("TP106", f"{fn.name}() of {' and '.join(sorted(known))}", node.span)
         return NUMBER, known.pop() if len(known) == 1 else None
 
-    def _bind(self, fn: Function, node: ast.Call, env: Env) -> dict[str, ast.Node] | None:
+    def _bind(self, fn: Function, node: nodes.Call, env: Env) -> dict[str, nodes.Node] | None:
         """The arguments by parameter name; None (reported) when they do not fit."""
         ok = True
         if len(node.args) > len(fn.params):
@@ -174,7 +174,7 @@ class CallChecker:
                 f"{fn.name}({signature(fn)})",
             )
             ok = False
-        bound: dict[str, ast.Node] = dict(zip((p.name for p in fn.params), node.args))
+        bound: dict[str, nodes.Node] = dict(zip((p.name for p in fn.params), node.args))
         names = [p.name for p in fn.params]
         for kw in node.keywords:
             if kw.name not in names:
@@ -202,7 +202,7 @@ class CallChecker:
             ok = False
         return bound if ok else None
 
-    def _arguments(self, fn: Function, bound: dict[str, ast.Node], env: Env) -> Typed:
+    def _arguments(self, fn: Function, bound: dict[str, nodes.Node], env: Env) -> Typed:
         """Each argument against its parameter's type; the call's type and unit."""
         ok = True
         robot_set = None

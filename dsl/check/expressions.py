@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from teamplay.util.names import did_you_mean
 
-from .. import ast
-from ..ast import Span
+from .. import nodes
 from ..diagnostics import Diagnostic, diagnostic
+from ..nodes import Span
 from ..strategy import Formula, Strategy
 from ..vocabulary import BOOLEAN, FUNCTIONS, NUMBER, ROBOT, ROBOTS, ROLE, VALUES, VECTOR
 from .calls import CallChecker
@@ -54,7 +54,7 @@ class ExpressionChecker(CallChecker):
             self.report("TP105", f"{what} must be a {want}, but this is a {t}", f.node.span)
         return t, unit
 
-    def expr(self, node: ast.Node, env: Env) -> Typed:
+    def expr(self, node: nodes.Node, env: Env) -> Typed:
         self.nodes += 1
         if self.depth >= MAX_EXPANDED_DEPTH or self.nodes > MAX_EXPANDED_NODES:
             self._too_big(node)
@@ -67,7 +67,7 @@ class ExpressionChecker(CallChecker):
         self.checked.types[id(node)] = t
         return t, unit
 
-    def _too_big(self, node: ast.Node) -> None:
+    def _too_big(self, node: nodes.Node) -> None:
         """TP125, once: the formulas, with let-functions written out where they are called, nest
         too deep or are too many for the compiler (and for the checker's time)."""
         if self.too_big:
@@ -86,34 +86,34 @@ class ExpressionChecker(CallChecker):
             "compute a part once in a plain let (lets are not written out where they are used)",
         )
 
-    def _expr(self, node: ast.Node, env: Env) -> Typed:
-        if isinstance(node, ast.Invalid):
+    def _expr(self, node: nodes.Node, env: Env) -> Typed:
+        if isinstance(node, nodes.Invalid):
             return ANY, None
-        if isinstance(node, ast.Number):
+        if isinstance(node, nodes.Number):
             return NUMBER, None
-        if isinstance(node, ast.Boolean):
+        if isinstance(node, nodes.Boolean):
             return BOOLEAN, None
-        if isinstance(node, ast.Name):
+        if isinstance(node, nodes.Name):
             return self._name(node, env)
-        if isinstance(node, ast.Attribute):
+        if isinstance(node, nodes.Attribute):
             return self._attribute(node, env)
-        if isinstance(node, ast.Vector):
+        if isinstance(node, nodes.Vector):
             return self._vector(node, env)
-        if isinstance(node, ast.Unary):
+        if isinstance(node, nodes.Unary):
             return self._unary(node, env)
-        if isinstance(node, ast.Binary):
+        if isinstance(node, nodes.Binary):
             return self._binary(node, env)
-        if isinstance(node, ast.IfElse):
+        if isinstance(node, nodes.IfElse):
             return self._if(node, env)
-        if isinstance(node, ast.Call):
+        if isinstance(node, nodes.Call):
             return self._call(node, env)
-        if isinstance(node, ast.Where):
+        if isinstance(node, nodes.Where):
             return self._where(node, env)
-        if isinstance(node, ast.Bound):
+        if isinstance(node, nodes.Bound):
             return self._bound(node, env)
         raise TypeError(node)  # pragma: no cover
 
-    def _where(self, node: ast.Where, env: Env) -> Typed:
+    def _where(self, node: nodes.Where, env: Env) -> Typed:
         """`robots where condition`: a robot set, `it` each robot in the condition."""
         t, unit = self.expr(node.robots, env)
         if t == ANY:
@@ -137,12 +137,12 @@ class ExpressionChecker(CallChecker):
         self.checked.sets[id(node)] = kind
         return ROBOTS, unit
 
-    def _bound(self, node: ast.Bound, env: Env) -> Typed:
+    def _bound(self, node: nodes.Bound, env: Env) -> Typed:
         typed = self.expr(node.value, env)
         kind = self.checked.sets.get(id(node.value))
         return self.expr(node.body, env.binding(node.name, typed, kind))
 
-    def _vector(self, node: ast.Vector, env: Env) -> Typed:
+    def _vector(self, node: nodes.Vector, env: Env) -> Typed:
         tx, ux = self.expr(node.x, env)
         ty, uy = self.expr(node.y, env)
         for part, t in ((node.x, tx), (node.y, ty)):
@@ -151,7 +151,7 @@ class ExpressionChecker(CallChecker):
                 return ANY, None
         return VECTOR, ux if ux == uy else (ux or uy)
 
-    def _unary(self, node: ast.Unary, env: Env) -> Typed:
+    def _unary(self, node: nodes.Unary, env: Env) -> Typed:
         t, unit = self.expr(node.operand, env)
         if t == ANY:
             return ANY, None
@@ -165,7 +165,7 @@ class ExpressionChecker(CallChecker):
             return ANY, None
         return (VECTOR if t == ROBOT else t), unit
 
-    def _if(self, node: ast.IfElse, env: Env) -> Typed:
+    def _if(self, node: nodes.IfElse, env: Env) -> Typed:
         tc, _ = self.expr(node.condition, env)
         if tc not in (BOOLEAN, ANY):
             self.report(
@@ -190,7 +190,7 @@ class ExpressionChecker(CallChecker):
 
     # ------------------------------------------------------------------ names
 
-    def _name(self, node: ast.Name, env: Env) -> Typed:
+    def _name(self, node: nodes.Name, env: Env) -> Typed:
         name = node.name
         bound = env.lookup(name)
         if bound is not None:
@@ -231,7 +231,7 @@ class ExpressionChecker(CallChecker):
         self.report("TP101", f"unknown name `{name}`", node.span, did_you_mean(name, pool))
         return ANY, None
 
-    def _attribute(self, node: ast.Attribute, env: Env) -> Typed:
+    def _attribute(self, node: nodes.Attribute, env: Env) -> Typed:
         t, unit = self.expr(node.target, env)
         if t == ANY:
             return ANY, None
@@ -258,7 +258,7 @@ class ExpressionChecker(CallChecker):
         )
         return ANY, None
 
-    def _broadcast_value(self, node: ast.Attribute, env: Env) -> Typed:
+    def _broadcast_value(self, node: nodes.Attribute, env: Env) -> Typed:
         """`it.<let>`: a teammate's last broadcast of a let."""
         if env.it == "unknown":
             return ANY, None
@@ -290,7 +290,7 @@ class ExpressionChecker(CallChecker):
 
     # ------------------------------------------------------------------ operators
 
-    def _binary(self, node: ast.Binary, env: Env) -> Typed:
+    def _binary(self, node: nodes.Binary, env: Env) -> Typed:
         op = node.op
         ta, ua = self.expr(node.left, env)
         tb, ub = self.expr(node.right, env)
@@ -340,11 +340,11 @@ class ExpressionChecker(CallChecker):
             return NUMBER, ua
         return NUMBER, None if ua is None else WEIGHTED
 
-    def _bad(self, node: ast.Node, message: str) -> Typed:
+    def _bad(self, node: nodes.Node, message: str) -> Typed:
         self.report("TP105", message, node.span)
         return ANY, None
 
-    def _same_units(self, node: ast.Binary, ua: str | None, ub: str | None) -> str | None:
+    def _same_units(self, node: nodes.Binary, ua: str | None, ub: str | None) -> str | None:
         """The unit of a sum or comparison of two units; TP106 when they are different."""
         if WEIGHTED in (ua, ub):
             return WEIGHTED

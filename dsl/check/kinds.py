@@ -7,9 +7,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from .. import ast
-from ..ast import Span
+from .. import nodes
 from ..diagnostics import ERROR, Diagnostic
+from ..nodes import Span
 from ..strategy import Formula, Ref, Strategy
 from ..vocabulary import ROBOT, VECTOR, Function
 
@@ -57,7 +57,7 @@ class Checked:
     let_order: list[str] = field(default_factory=list)
     let_types: dict[str, str] = field(default_factory=dict)
     # id(call of a let-function) -> its expansion: the function's formula, arguments bound
-    expanded: dict[int, ast.Node] = field(default_factory=dict)
+    expanded: dict[int, nodes.Node] = field(default_factory=dict)
     # a behaviour's parameters: name -> (type, unit), as its uses give them
     behaviour_params: dict[str, dict[str, Typed]] = field(default_factory=dict)
 
@@ -84,7 +84,7 @@ class Checks(Protocol):
         self, f: Formula | None, want: str | None, what: str = "", env: Env | None = None
     ) -> Typed: ...
 
-    def expr(self, node: ast.Node, env: Env) -> Typed: ...
+    def expr(self, node: nodes.Node, env: Env) -> Typed: ...
 
     def broadcast_let(self, ref: Ref, step: str) -> None:
         """The let a step ranks by must be broadcast."""

@@ -8,10 +8,10 @@ from pathlib import Path
 
 from teamplay.util.names import did_you_mean
 
-from .. import ast
-from ..ast import Span
+from .. import nodes
 from ..diagnostics import Diagnostic
 from ..kinds.base import kind_of
+from ..nodes import Span
 from ..parser import KEYWORDS
 from ..strategy import (
     Behaviour,
@@ -93,9 +93,9 @@ class TeamChecker(ExpressionChecker):
         functions = self.s.functions
         direct = {}
         for name, fn in functions.items():
-            nodes = list(_walk_now(fn.formula.node))
-            names = {n.name for n in nodes if isinstance(n, ast.Name)} - set(fn.params)
-            calls = {n.function for n in nodes if isinstance(n, ast.Call)} & set(functions)
+            walked = list(_walk_now(fn.formula.node))
+            names = {n.name for n in walked if isinstance(n, nodes.Name)} - set(fn.params)
+            calls = {n.function for n in walked if isinstance(n, nodes.Call)} & set(functions)
             direct[name] = (names & set(self.s.lets), calls)
         out: dict[str, set[str]] = {}
         for name in functions:
@@ -114,9 +114,9 @@ class TeamChecker(ExpressionChecker):
         through = self._function_lets()
         deps = {}
         for name, let in lets.items():
-            nodes = list(_walk_now(let.formula.node))
-            names = {n.name for n in nodes if isinstance(n, ast.Name)}
-            for call in (n.function for n in nodes if isinstance(n, ast.Call)):
+            walked = list(_walk_now(let.formula.node))
+            names = {n.name for n in walked if isinstance(n, nodes.Name)}
+            for call in (n.function for n in walked if isinstance(n, nodes.Call)):
                 names |= through.get(call, set())
             deps[name] = sorted(d for d in names if d in lets)
         order: list[str] = []
@@ -404,25 +404,25 @@ class TeamChecker(ExpressionChecker):
             )
 
 
-def constant_value(node: ast.Node, params: Mapping[str, Param]) -> float | None:
+def constant_value(node: nodes.Node, params: Mapping[str, Param]) -> float | None:
     """A formula's value when it is a number written out (or a param, or minus one)."""
-    if isinstance(node, ast.Number):
+    if isinstance(node, nodes.Number):
         return node.value
-    if isinstance(node, ast.Name) and node.name in params:
+    if isinstance(node, nodes.Name) and node.name in params:
         value: float = params[node.name].value
         return value
-    if isinstance(node, ast.Unary) and node.op == "-":
+    if isinstance(node, nodes.Unary) and node.op == "-":
         inner = constant_value(node.operand, params)
         return None if inner is None else -inner
     return None
 
 
-def _walk_now(node: ast.Node) -> Iterator[ast.Node]:
+def _walk_now(node: nodes.Node) -> Iterator[nodes.Node]:
     """The nodes a formula needs this step: all but the inside of `prev(...)`, which was
     worked out at the last step (so `v: 0.8 * prev(v) + 0.2 * dist(ball)` is no cycle)."""
-    if isinstance(node, ast.Call) and node.function == "prev":
+    if isinstance(node, nodes.Call) and node.function == "prev":
         yield node
         return
     yield node
-    for child in ast.children(node):
+    for child in nodes.children(node):
         yield from _walk_now(child)

@@ -11,7 +11,7 @@ result). The code's namespace is built from the vocabulary and the runtime.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import builtins
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -90,4 +90,4 @@ def compile_step(
 
 def source(checked: Checked, rules: Rules) -> str:
     """The generated function as Python source, for reading (never executed)."""
-    return py.unparse(Generator(checked, rules).function())
+    return ast.unparse(Generator(checked, rules).function())

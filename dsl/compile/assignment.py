@@ -3,11 +3,11 @@ values it ranks by, from this robot's view; a `learn` step's decisions after it.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 
 from teamplay.engine.rules import Rules
 
-from .. import ast
+from .. import nodes
 from ..check.kinds import Checked
 from ..kinds.base import kind_of
 from ..runtime.auction import LEARN, Plan, static_values
@@ -20,7 +20,7 @@ from .behaviours import BehaviourCompiler
 class AssignmentCompiler(BehaviourCompiler):
     def __init__(self, checked: Checked, rules: Rules, trace: bool = False) -> None:
         super().__init__(checked, rules, trace)
-        self.sent: dict[str, py.expr] = {}  # what the assignment broadcasts beside the lets
+        self.sent: dict[str, ast.expr] = {}  # what the assignment broadcasts beside the lets
         self.reads_sent = False  # the assignment ranks my own keys as I broadcast them
 
     def plan(self) -> Plan:
@@ -56,7 +56,7 @@ class AssignmentCompiler(BehaviourCompiler):
         role: int = _assign(player, mates, plan, static_values(plan))
         return role
 
-    def assignment(self) -> list[py.stmt]:
+    def assignment(self) -> list[ast.stmt]:
         """`ROLE = ...`: this robot's role this step."""
         line = self.line(self.s.assign[0].span)
         if len(self.s.roles) == 1:
@@ -64,8 +64,8 @@ class AssignmentCompiler(BehaviourCompiler):
         if self.is_static():  # fixed by player number: decided once, at start
             return [a.assign("ROLE", a.part(a.name("S"), "role"), line)]
         self.needs_player = True
-        body: list[py.stmt] = []
-        values: list[py.expr] = []
+        body: list[ast.stmt] = []
+        values: list[ast.expr] = []
         for index, step in enumerate(self.s.assign):
             values += self._values(index, step, body)
         if self.reads_sent:
@@ -81,8 +81,8 @@ class AssignmentCompiler(BehaviourCompiler):
                 a.name("P_teammates"),
                 a.const(claimed),
             )
-            winners = py.Attribute(value=a.name("S"), attr="winners", ctx=py.Store())
-            body.append(py.Assign(targets=[winners], value=claims))
+            winners = ast.Attribute(value=a.name("S"), attr="winners", ctx=ast.Store())
+            body.append(ast.Assign(targets=[winners], value=claims))
         args = [
             a.name("V_player_int"),
             a.name("P_teammates"),
@@ -93,8 +93,8 @@ class AssignmentCompiler(BehaviourCompiler):
             a.name("T_teammates"),
         ]
         if self.trace:  # what each ranked step decided, into S.why
-            why = py.Attribute(value=a.name("S"), attr="why", ctx=py.Store())
-            body.append(py.Assign(targets=[why], value=py.List(elts=[], ctx=py.Load())))
+            why = ast.Attribute(value=a.name("S"), attr="why", ctx=ast.Store())
+            body.append(ast.Assign(targets=[why], value=ast.List(elts=[], ctx=ast.Load())))
             args.append(a.part(a.name("S"), "why"))
         body.append(a.assign("ROLE", a.call("_assign", *args), line))
         learn = self.s.learn_step
@@ -102,7 +102,7 @@ class AssignmentCompiler(BehaviourCompiler):
             body.append(self._learn(learn))
         return body
 
-    def _values(self, index: int, step: AssignStep, body: list[py.stmt]) -> list[py.expr]:
+    def _values(self, index: int, step: AssignStep, body: list[ast.stmt]) -> list[ast.expr]:
         """(key, below, margin, fallback point) of a step, from this robot's view (its kind's
         `values`). A robot ranks its own key as it broadcast it at its last step, as its
         teammates heard it, so with every message delivered every robot runs the same auction
@@ -114,30 +114,30 @@ class AssignmentCompiler(BehaviourCompiler):
 
     # ---------------------------------------------------------- what a kind's values ask for
 
-    def captured(self, node: ast.Node, body: list[py.stmt]) -> py.expr:
+    def captured(self, node: nodes.Node, body: list[ast.stmt]) -> ast.expr:
         pre, value = self.capture(node)
         body += pre
         return value
 
-    def as_sent(self, key: str, now: py.expr) -> py.expr:
+    def as_sent(self, key: str, now: ast.expr) -> ast.expr:
         """`SENT.get(key, now)`: what I broadcast of `key` at my last step."""
         self.reads_sent = True
         get = a.part(a.name("SENT"), "get")
-        return py.Call(func=get, args=[a.const(key), now], keywords=[])
+        return ast.Call(func=get, args=[a.const(key), now], keywords=[])
 
-    def broadcasts(self, key: str, value: py.expr) -> None:
+    def broadcasts(self, key: str, value: ast.expr) -> None:
         self.sent[key] = value
 
     def listen(self) -> None:
         self.listens = True
 
-    def _learn(self, learn: LearnStep) -> py.stmt:
+    def _learn(self, learn: LearnStep) -> ast.stmt:
         """`if ROLE == -1`: the learner's role, decided anew when a decision is due."""
         line = self.line(learn.span)
         robot = a.part(a.name("S"), "learn")
         now = a.part(a.name("p"), "step")
-        decide: list[py.stmt] = []
-        values: list[py.expr] = []
+        decide: list[ast.stmt] = []
+        values: list[ast.expr] = []
         for k, feature in enumerate(learn.state):
             if feature.each is None:
                 pre, value = self.capture(feature.formula.node)
@@ -149,13 +149,13 @@ class AssignmentCompiler(BehaviourCompiler):
             depth = self.loop_depth
             inner_pre, inner = self.per_robot(feature.formula.node)
             items = f"_each{k}"
-            decide.append(a.assign(items, py.List(elts=[], ctx=py.Load()), line))
-            append = py.Expr(
-                value=py.Call(func=a.part(a.name(items), "append"), args=[inner], keywords=[])
+            decide.append(a.assign(items, ast.List(elts=[], ctx=ast.Load()), line))
+            append = ast.Expr(
+                value=ast.Call(func=a.part(a.name(items), "append"), args=[inner], keywords=[])
             )
             decide.append(a.robot_loop(set_name, depth, [*inner_pre, append]))
-            values.append(py.Starred(value=a.name(items), ctx=py.Load()))
-        shaping: py.expr = a.const(0.0)
+            values.append(ast.Starred(value=a.name(items), ctx=ast.Load()))
+        shaping: ast.expr = a.const(0.0)
         if learn.reward.shaping is not None:
             pre, formula = self.capture(learn.reward.shaping.node)
             # on a line of its own, so that a reward that is not a number names its formula
@@ -168,23 +168,23 @@ class AssignmentCompiler(BehaviourCompiler):
                 ),
             ]
             shaping = a.name("REWARD")
-        chosen = py.Call(
+        chosen = ast.Call(
             func=a.part(robot, "decide"),
             args=[now, a.tuple_of(values), a.call("float", shaping)],
             keywords=[],
         )
         decide.append(a.assign("ROLE", chosen, line))
-        due = py.Call(func=a.part(robot, "due"), args=[now], keywords=[])
+        due = ast.Call(func=a.part(robot, "due"), args=[now], keywords=[])
         keep = a.assign("ROLE", a.part(robot, "role"), line)
-        test = a.compare(a.name("ROLE"), py.Eq(), a.const(LEARN))
-        return py.If(test=test, body=[py.If(test=due, body=decide, orelse=[keep])], orelse=[])
+        test = a.compare(a.name("ROLE"), ast.Eq(), a.const(LEARN))
+        return ast.If(test=test, body=[ast.If(test=due, body=decide, orelse=[keep])], orelse=[])
 
-    def goals(self) -> list[py.stmt]:
+    def goals(self) -> list[ast.stmt]:
         """With a `learn` step: a goal ends this robot's episode (`p.just_scored` is ±1)."""
         if self.s.learn_step is None:
             return []
         scored = a.part(a.name("p"), "just_scored")
-        call = py.Call(
+        call = ast.Call(
             func=a.part(a.part(a.name("S"), "learn"), "goal"), args=[scored], keywords=[]
         )
-        return [py.If(test=scored, body=[py.Expr(value=call)], orelse=[])]
+        return [ast.If(test=scored, body=[ast.Expr(value=call)], orelse=[])]

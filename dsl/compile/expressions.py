@@ -9,20 +9,20 @@ resolved them, numbers only as constants.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 
 from teamplay.engine.rules import Rules
 
-from .. import ast as tp
-from ..ast import Span
+from .. import nodes as tp
 from ..check.kinds import Checked
+from ..nodes import Span
 from ..runtime.auction import CLAIM
 from ..vocabulary import FUNCTIONS, INF, NUMBER, ROBOT, ROBOTS, VALUES, VECTOR, Function
 from . import pyast as a
 from .optimise import fold, is_one, nonzero_constant
 
-_COMPARE = {"<": py.Lt, "<=": py.LtE, ">": py.Gt, ">=": py.GtE, "==": py.Eq, "!=": py.NotEq}
-_ARITHMETIC = {"+": py.Add, "-": py.Sub, "*": py.Mult}
+_COMPARE = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE, "==": ast.Eq, "!=": ast.NotEq}
+_ARITHMETIC = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult}
 
 
 class ExpressionCompiler:
@@ -33,7 +33,7 @@ class ExpressionCompiler:
         self.used_values: set[str] = set()
         self.used_sets: set[str] = set()
         self.loop_depth = 0
-        self.pending: list[py.stmt] = []  # where hoisted aggregate loops go
+        self.pending: list[ast.stmt] = []  # where hoisted aggregate loops go
         self.loops = 0
         self.inlined = 0  # small functions written out in place, each with its own temporaries
         self.listens = False  # whether the code reads teammates' broadcasts
@@ -44,7 +44,7 @@ class ExpressionCompiler:
         self.sets = 0  # filtered robot sets (`where`) so far
         # memory formulas (prev, held_for, since): (slot, kind, statements, value, prev's
         # first value), inner ones first
-        self.memory: list[tuple[int, str, list[py.stmt], py.expr, py.expr]] = []
+        self.memory: list[tuple[int, str, list[ast.stmt], ast.expr, ast.expr]] = []
         self.roles = list(self.s.roles)
         # generated line numbers index this table of (file, line) of the formula, so a failure
         # at run time names the file the formula came from, base files included
@@ -62,7 +62,7 @@ class ExpressionCompiler:
 
     # -------------------------------------------------------------- statements around formulas
 
-    def capture(self, node: tp.Node) -> tuple[list[py.stmt], py.expr]:
+    def capture(self, node: tp.Node) -> tuple[list[ast.stmt], ast.expr]:
         """An expression, and the statements that must run before it (hoisted aggregates)."""
         saved, self.pending = self.pending, []
         try:
@@ -71,19 +71,19 @@ class ExpressionCompiler:
         finally:
             self.pending = saved
 
-    def assign_to(self, target: str, node: tp.Node) -> list[py.stmt]:
+    def assign_to(self, target: str, node: tp.Node) -> list[ast.stmt]:
         pre, value = self.capture(node)
         return [*pre, a.assign(target, value, self.line(node.span))]
 
     # -------------------------------------------------------------- expressions
 
-    def expr(self, node: tp.Node) -> py.expr:
+    def expr(self, node: tp.Node) -> ast.expr:
         out = self._expr(node)
         out.lineno = self.line(node.span)
         out.col_offset = max(0, node.span.column - 1)
         return out
 
-    def _expr(self, node: tp.Node) -> py.expr:
+    def _expr(self, node: tp.Node) -> ast.expr:
         if isinstance(node, tp.Number):
             return a.const(float(node.value))
         if isinstance(node, tp.Boolean):
@@ -95,12 +95,12 @@ class ExpressionCompiler:
         if isinstance(node, tp.Vector):
             return a.call("complex", self.expr(node.x), self.expr(node.y))
         if isinstance(node, tp.Unary):
-            op = py.Not() if node.op == "not" else py.USub()
-            return py.UnaryOp(op=op, operand=self.expr(node.operand))
+            op = ast.Not() if node.op == "not" else ast.USub()
+            return ast.UnaryOp(op=op, operand=self.expr(node.operand))
         if isinstance(node, tp.Binary):
             return self._binary(node)
         if isinstance(node, tp.IfElse):
-            return py.IfExp(
+            return ast.IfExp(
                 test=self.expr(node.condition),
                 body=self.expr(node.then),
                 orelse=self.expr(node.otherwise),
@@ -123,7 +123,7 @@ class ExpressionCompiler:
                 return scope[name]
         return None
 
-    def _bound(self, node: tp.Bound) -> py.expr:
+    def _bound(self, node: tp.Bound) -> ast.expr:
         """A let-function's argument, computed once into a local, then its body. A robot (`it`,
         or a parameter holding one) is bound with its player number, which `.player`, `.role`
         and its broadcasts read."""
@@ -188,34 +188,34 @@ class ExpressionCompiler:
         depth = self.loop_depth
         pre, test = self.per_robot(node.condition)
         keep = [
-            py.Expr(
-                value=py.Call(
+            ast.Expr(
+                value=ast.Call(
                     func=a.part(a.name(f"T_{suffix}"), "append"),
                     args=[a.name(f"it{depth}")],
                     keywords=[],
                 )
             ),
-            py.Expr(
-                value=py.Call(
+            ast.Expr(
+                value=ast.Call(
                     func=a.part(a.name(f"P_{suffix}"), "append"),
                     args=[a.name(f"it_pl{depth}")],
                     keywords=[],
                 )
             ),
         ]
-        body: list[py.stmt] = [*pre, py.If(test=test, body=list(keep), orelse=[])]
+        body: list[ast.stmt] = [*pre, ast.If(test=test, body=list(keep), orelse=[])]
         line = self.line(node.span)
-        empty = py.List(elts=[], ctx=py.Load())
+        empty = ast.List(elts=[], ctx=ast.Load())
         self.pending.extend(
             [
                 a.assign(f"T_{suffix}", empty, line),
-                a.assign(f"P_{suffix}", py.List(elts=[], ctx=py.Load()), line),
+                a.assign(f"P_{suffix}", ast.List(elts=[], ctx=ast.Load()), line),
                 a.robot_loop(base, depth, body, numbered=True),
             ]
         )
         return suffix
 
-    def _name(self, node: tp.Name) -> py.expr:
+    def _name(self, node: tp.Name) -> ast.expr:
         name = node.name
         held = self.lookup(name)
         if held is not None:
@@ -230,7 +230,7 @@ class ExpressionCompiler:
             return a.const(self.roles.index(name))
         return self.value(name)
 
-    def value(self, name: str) -> py.expr:
+    def value(self, name: str) -> ast.expr:
         """A built-in value, from where its vocabulary entry says it comes."""
         source = VALUES[name].source
         if source.kind == "const":
@@ -247,21 +247,21 @@ class ExpressionCompiler:
         self.used_values.add(name)
         return a.name(f"V_{name}")
 
-    def _state_value(self, detail: str) -> py.expr:
+    def _state_value(self, detail: str) -> ast.expr:
         """A value from the robot's memory (`dsl/runtime/state.py`)."""
         state = a.name("S")
         if detail == "current":
             return a.part(state, "current")
         if detail == "role_time":
-            held = a.binop(a.part(a.name("p"), "step"), py.Sub(), a.part(state, "since"))
-            return a.binop(a.call("float", held), py.Mult(), a.const(float(self.rules.step)))
+            held = a.binop(a.part(a.name("p"), "step"), ast.Sub(), a.part(state, "since"))
+            return a.binop(a.call("float", held), ast.Mult(), a.const(float(self.rules.step)))
         self.used_sets.add("opponents")
         if detail == "marked":
             return a.call("_marked", state, a.name("T_opponents"))
         assert detail == "marked_player"
         return a.call("float", a.part(state, "marked"))
 
-    def _attribute(self, node: tp.Attribute) -> py.expr:
+    def _attribute(self, node: tp.Attribute) -> ast.expr:
         target = self.expr(node.target)
         if node.name == "x":
             return a.part(target, "real")
@@ -275,22 +275,22 @@ class ExpressionCompiler:
         key = CLAIM if node.name == "role" else node.name
         return a.call("_heard", a.name("S"), player, a.const(key))
 
-    def _binary(self, node: tp.Binary) -> py.expr:
+    def _binary(self, node: tp.Binary) -> ast.expr:
         left, right = self.expr(node.left), self.expr(node.right)
         op = node.op
         if op in ("and", "or"):
-            return py.BoolOp(op=py.And() if op == "and" else py.Or(), values=[left, right])
+            return ast.BoolOp(op=ast.And() if op == "and" else ast.Or(), values=[left, right])
         if op in _COMPARE:
             return a.compare(left, _COMPARE[op](), right)
         if op == "/":
             if nonzero_constant(right):  # a literal, a param or a rule: no zero to guard
-                return a.binop(left, py.Div(), right)
+                return a.binop(left, ast.Div(), right)
             return a.call("_divide", left, right)
         if op == "%":
             return a.call("_modulo", left, right)
         if op == "^":
             if isinstance(node.right, tp.Number) and node.right.value == 2:
-                return a.binop(left, py.Mult(), self.expr(node.left))
+                return a.binop(left, ast.Mult(), self.expr(node.left))
             return a.call("_power", left, right)
         if op == "*" and self.checked.types.get(id(node)) == NUMBER:
             # a weight of 1 (a param at its default): x * 1.0 is x exactly for every float
@@ -302,7 +302,7 @@ class ExpressionCompiler:
 
     # -------------------------------------------------------------- calls
 
-    def _call(self, node: tp.Call) -> py.expr:
+    def _call(self, node: tp.Call) -> ast.expr:
         expanded = self.checked.expanded.get(id(node))
         if expanded is not None:  # a let-function: its formula, arguments bound
             return self.expr(expanded)
@@ -317,17 +317,17 @@ class ExpressionCompiler:
             return self._aggregate(fn, bound)
         return self.lower(fn, bound)
 
-    def lower(self, fn: Function, bound: dict[str, tp.Node]) -> py.expr:
+    def lower(self, fn: Function, bound: dict[str, tp.Node]) -> ast.expr:
         """A call as the function's entry says: arguments (field points made absolute), then
         the inputs it needs; folded when constant, written out when it has a template."""
-        args: list[py.expr] = []
+        args: list[ast.expr] = []
         for param in fn.params:
             if param.name in bound:
                 arg = self.expr(bound[param.name])
             else:
                 arg = self._default(param.default)
             if param.frame == "field":
-                arg = a.binop(self.value("position"), py.Add(), arg)
+                arg = a.binop(self.value("position"), ast.Add(), arg)
             args.append(arg)
         for need in fn.needs:
             kind, _, detail = need.partition(":")
@@ -336,20 +336,20 @@ class ExpressionCompiler:
                 if kind == "value"
                 else a.const(float(getattr(self.rules, detail)))
             )
-        result: py.expr | None = None
-        if fn.foldable and all(isinstance(arg, py.Constant) for arg in args):
+        result: ast.expr | None = None
+        if fn.foldable and all(isinstance(arg, ast.Constant) for arg in args):
             assert fn.impl is not None
-            result = fold(fn.impl, [arg.value for arg in args if isinstance(arg, py.Constant)])
+            result = fold(fn.impl, [arg.value for arg in args if isinstance(arg, ast.Constant)])
         if result is None and fn.inline is not None:
             self.inlined += 1
             result = fn.inline(f"_i{self.inlined}", *args)
         if result is None:
             result = a.call(f"F_{fn.name}", *args)
         if fn.frame == "field":
-            result = a.binop(result, py.Sub(), self.value("position"))
+            result = a.binop(result, ast.Sub(), self.value("position"))
         return result
 
-    def _memory(self, fn: Function, node: tp.Call) -> py.expr:
+    def _memory(self, fn: Function, node: tp.Call) -> ast.expr:
         """prev / held_for / since: a slot of the robot's memory. `held_for` and `since` are
         worked out at the top of every step (`memory_reads`); `prev` reads its slot there and
         the step's value is kept at the end (`memory_writes`), whatever branch ran."""
@@ -364,16 +364,16 @@ class ExpressionCompiler:
         self.memory.append((slot, fn.memory or "", pre, value, self._zero(node.args[0])))
         return a.name(f"M{slot}")
 
-    def _zero(self, node: tp.Node) -> py.expr:
+    def _zero(self, node: tp.Node) -> ast.expr:
         """What `prev` gives at the first step: 0, the zero vector, or false."""
         kind = self.checked.types.get(id(node))
         if kind == "boolean":
             return a.const(False)
         return a.const(0j if kind in (VECTOR, ROBOT) else 0.0)
 
-    def memory_reads(self) -> list[py.stmt]:
+    def memory_reads(self) -> list[ast.stmt]:
         """The top of the step: each memory formula's value (`M<k>`), inner ones first."""
-        out: list[py.stmt] = []
+        out: list[ast.stmt] = []
         step, dt = a.part(a.name("p"), "step"), a.const(float(self.rules.step))
         for slot, kind, pre, value, zero in self.memory:
             if kind == "prev":
@@ -384,16 +384,16 @@ class ExpressionCompiler:
                 out += [*pre, a.assign(f"M{slot}", call, 1)]
         return out
 
-    def memory_writes(self) -> list[py.stmt]:
+    def memory_writes(self) -> list[ast.stmt]:
         """The end of the step: what each `prev` keeps for the next."""
-        out: list[py.stmt] = []
+        out: list[ast.stmt] = []
         for slot, kind, pre, value, _ in self.memory:
             if kind == "prev":
                 keep = a.call("_keep", a.name("S"), a.const(slot), value)
-                out += [*pre, py.Expr(value=keep)]
+                out += [*pre, ast.Expr(value=keep)]
         return out
 
-    def _default(self, default: object) -> py.expr:
+    def _default(self, default: object) -> ast.expr:
         if default == "me":
             return a.const(0j)
         if default == "none":
@@ -405,7 +405,7 @@ class ExpressionCompiler:
 
     # -------------------------------------------------------------- aggregates
 
-    def _aggregate(self, fn: Function, bound: dict[str, tp.Node]) -> py.expr:
+    def _aggregate(self, fn: Function, bound: dict[str, tp.Node]) -> ast.expr:
         """An aggregate, hoisted into a plain loop before the statement that needs it.
 
         A loop costs a third of a generator expression. The loops reproduce the built-ins
@@ -423,51 +423,53 @@ class ExpressionCompiler:
         self.loops += 1
         acc, value, best = f"_a{self.loops}", f"_v{self.loops}", f"_b{self.loops}"
         kind = fn.aggregate
-        before: list[py.stmt] = []
-        body: list[py.stmt] = list(inner_pre)
-        after: list[py.stmt] = []
+        before: list[ast.stmt] = []
+        body: list[ast.stmt] = list(inner_pre)
+        after: list[ast.stmt] = []
 
-        def set_to(target: str, expr: py.expr) -> py.Assign:
-            return py.Assign(targets=[a.store(target)], value=expr)
+        def set_to(target: str, expr: ast.expr) -> ast.Assign:
+            return ast.Assign(targets=[a.store(target)], value=expr)
 
-        def is_none(target: str) -> py.Compare:
-            return a.compare(a.name(target), py.Is(), a.const(None))
+        def is_none(target: str) -> ast.Compare:
+            return a.compare(a.name(target), ast.Is(), a.const(None))
 
         if kind == "count":
             before.append(set_to(acc, a.const(0.0)))
-            add = py.AugAssign(target=a.store(acc), op=py.Add(), value=a.const(1.0))
-            body.append(py.If(test=inner, body=[add], orelse=[]))
+            add = ast.AugAssign(target=a.store(acc), op=ast.Add(), value=a.const(1.0))
+            body.append(ast.If(test=inner, body=[add], orelse=[]))
         elif kind in ("any", "all"):
             found = kind == "any"
             before.append(set_to(acc, a.const(not found)))
-            test = inner if found else py.UnaryOp(op=py.Not(), operand=inner)
-            body.append(py.If(test=test, body=[set_to(acc, a.const(found)), py.Break()], orelse=[]))
+            test = inner if found else ast.UnaryOp(op=ast.Not(), operand=inner)
+            body.append(
+                ast.If(test=test, body=[set_to(acc, a.const(found)), ast.Break()], orelse=[])
+            )
         elif kind in ("min", "max", "argmin", "argmax"):
-            better = py.Lt() if kind in ("min", "argmin") else py.Gt()
+            better = ast.Lt() if kind in ("min", "argmin") else ast.Gt()
             arg = kind.startswith("arg")
             keep = best if arg else acc
             before.append(set_to(keep, a.const(None)))
             if arg:
                 before.append(set_to(acc, a.const(0j)))
             body.append(set_to(value, inner))
-            update: list[py.stmt] = [set_to(keep, a.name(value))]
+            update: list[ast.stmt] = [set_to(keep, a.name(value))]
             if arg:
                 update.append(set_to(acc, a.name(f"it{depth}")))
-            test = py.BoolOp(
-                op=py.Or(), values=[is_none(keep), a.compare(a.name(value), better, a.name(keep))]
+            test = ast.BoolOp(
+                op=ast.Or(), values=[is_none(keep), a.compare(a.name(value), better, a.name(keep))]
             )
-            body.append(py.If(test=test, body=update, orelse=[]))
+            body.append(ast.If(test=test, body=update, orelse=[]))
             if not arg:
                 empty = a.const(INF if kind == "min" else -INF)
-                after.append(py.If(test=is_none(acc), body=[set_to(acc, empty)], orelse=[]))
+                after.append(ast.If(test=is_none(acc), body=[set_to(acc, empty)], orelse=[]))
         else:  # sum
             vector = self.checked.types.get(id(bound[per_robot.name])) in (VECTOR, ROBOT)
             before.append(set_to(acc, a.const(0j if vector else 0.0)))
-            body.append(py.AugAssign(target=a.store(acc), op=py.Add(), value=inner))
+            body.append(ast.AugAssign(target=a.store(acc), op=ast.Add(), value=inner))
         self.pending.extend([*before, a.robot_loop(set_name, depth, body), *after])
         return a.name(acc)
 
-    def per_robot(self, node: tp.Node) -> tuple[list[py.stmt], py.expr]:
+    def per_robot(self, node: tp.Node) -> tuple[list[ast.stmt], ast.expr]:
         """`node` with `it` bound to the robot of a loop one level deeper (see robot_loop)."""
         self.loop_depth += 1
         try:

@@ -8,7 +8,7 @@ first needed.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import sys
 from typing import Any
 
@@ -27,54 +27,54 @@ class Generator(AssignmentCompiler):
         super().__init__(checked, rules, trace)
         self.needs_player = False  # the auction ranks by player number
 
-    def function(self, lets_only: bool = False) -> py.Module:
+    def function(self, lets_only: bool = False) -> ast.Module:
         """The module defining `step`; with `lets_only`, a `step` returning a dict of every let."""
         s = self.s
         order = self.checked.let_order
         lets = [self.assign_to(f"L_{name}", s.lets[name].formula.node) for name in order]
         if lets_only:
-            values = py.Dict(
+            values = ast.Dict(
                 keys=[a.const(n) for n in order], values=[a.name(f"L_{n}") for n in order]
             )
-            steps = [*self.memory_reads(), *self.memory_writes(), py.Return(value=values)]
+            steps = [*self.memory_reads(), *self.memory_writes(), ast.Return(value=values)]
             body = place_lets(steps, dict(zip(order, lets)), set())
             return self._module(prune(self._prologue(), body), body)
         assign = self.assignment()
         roles = list(s.roles.values())
-        dispatch: list[py.stmt] = self.behaviour(roles[-1])
+        dispatch: list[ast.stmt] = self.behaviour(roles[-1])
         for i in range(len(roles) - 2, -1, -1):
-            test = a.compare(a.name("ROLE"), py.Eq(), a.const(i))
-            dispatch = [py.If(test=test, body=self.behaviour(roles[i]), orelse=dispatch)]
+            test = a.compare(a.name("ROLE"), ast.Eq(), a.const(i))
+            dispatch = [ast.If(test=test, body=self.behaviour(roles[i]), orelse=dispatch)]
         record = self._record(len(roles) > 1)
-        ret = py.Return(value=a.tuple_of([a.name("H"), a.name("SP"), a.name("K"), a.name("MSG")]))
+        ret = ast.Return(value=a.tuple_of([a.name("H"), a.name("SP"), a.name("K"), a.name("MSG")]))
         placed = dict(zip(order, lets))
         reads, writes = self.memory_reads(), self.memory_writes()  # (formulas known by now)
         steps = [*reads, *self.goals(), *assign, *dispatch, *record, *writes, ret]
         body = place_lets(steps, placed, set())
         return self._module(prune(self._prologue(), body), body)
 
-    def _record(self, several_roles: bool) -> list[py.stmt]:
+    def _record(self, several_roles: bool) -> list[ast.stmt]:
         """What the robot remembers of this step, and its broadcast (`MSG`): the broadcast
         lets, and with a moving assignment its claim (`@role`, and what the assign steps
         broadcast of their own: distances for `closest` and `match` steps)."""
         s = self.s
         state = a.name("S")
-        out: list[py.stmt] = []
-        role: py.expr = a.name("ROLE") if several_roles else a.const(0)
+        out: list[ast.stmt] = []
+        role: ast.expr = a.name("ROLE") if several_roles else a.const(0)
         if several_roles and not self.is_static():
-            changed = a.compare(role, py.NotEq(), a.part(state, "current"))
-            since = py.Attribute(value=state, attr="since", ctx=py.Store())
+            changed = a.compare(role, ast.NotEq(), a.part(state, "current"))
+            since = ast.Attribute(value=state, attr="since", ctx=ast.Store())
             step = a.part(a.name("p"), "step")
             out.append(
-                py.If(test=changed, body=[py.Assign(targets=[since], value=step)], orelse=[])
+                ast.If(test=changed, body=[ast.Assign(targets=[since], value=step)], orelse=[])
             )
         out.append(
-            py.Assign(
-                targets=[py.Attribute(value=state, attr="current", ctx=py.Store())], value=role
+            ast.Assign(
+                targets=[ast.Attribute(value=state, attr="current", ctx=ast.Store())], value=role
             )
         )
-        keys: list[py.expr | None] = [a.const(b.name) for b in s.broadcast]
-        values: list[py.expr] = [a.name(f"L_{b.name}") for b in s.broadcast]
+        keys: list[ast.expr | None] = [a.const(b.name) for b in s.broadcast]
+        values: list[ast.expr] = [a.name(f"L_{b.name}") for b in s.broadcast]
         if several_roles and not self.is_static():
             keys.append(a.const(CLAIM))
             values.append(role)
@@ -84,20 +84,20 @@ class Generator(AssignmentCompiler):
         if not keys:
             out.append(a.assign("MSG", a.const(None), 1))
             return out
-        out.append(a.assign("MSG", py.Dict(keys=keys, values=values), 1))
-        sent = py.Attribute(value=state, attr="sent", ctx=py.Store())
-        out.append(py.Assign(targets=[sent], value=a.name("MSG")))
+        out.append(a.assign("MSG", ast.Dict(keys=keys, values=values), 1))
+        sent = ast.Attribute(value=state, attr="sent", ctx=ast.Store())
+        out.append(ast.Assign(targets=[sent], value=a.name("MSG")))
         return out
 
-    def _prologue(self) -> list[py.stmt]:
+    def _prologue(self) -> list[ast.stmt]:
         """Fetch from the percept what the generated body uses (known once it is built)."""
-        prologue: list[py.stmt] = []
+        prologue: list[ast.stmt] = []
         if self.listens:
             listen = a.call("_listen", a.name("S"), a.name("p"), a.name("inbox"))
             prologue.append(a.assign("_", listen, 1))
         for name in sorted(self.used_values):
             source = VALUES[name].source
-            fetched: py.expr = a.part(a.name("p"), source.detail)
+            fetched: ast.expr = a.part(a.name("p"), source.detail)
             if source.convert == "float":
                 fetched = a.call("float", fetched)
             prologue.append(a.assign(f"V_{name}", fetched, 1))
@@ -105,22 +105,22 @@ class Generator(AssignmentCompiler):
             prologue.append(a.assign("V_player_int", a.part(a.name("p"), "player"), 1))
         return prologue + self._sets()
 
-    def _sets(self) -> list[py.stmt]:
+    def _sets(self) -> list[ast.stmt]:
         """`T_<set>` (the vectors) and `P_<set>` (the player numbers) of every robot set."""
         used = set(self.used_sets)
         for name in list(used):
             used.update(VALUES[name].source.parts)
-        out: list[py.stmt] = []
+        out: list[ast.stmt] = []
         for name, value in VALUES.items():
             source = value.source
             if source.kind != "set" or (name not in used and name != "teammates"):
                 continue
             if source.parts:
-                vectors: py.expr = a.name(f"T_{source.parts[0]}")
-                players: py.expr = a.call("tuple", a.name(f"P_{source.parts[0]}"))
+                vectors: ast.expr = a.name(f"T_{source.parts[0]}")
+                players: ast.expr = a.call("tuple", a.name(f"P_{source.parts[0]}"))
                 for part in source.parts[1:]:
-                    vectors = a.binop(vectors, py.Add(), a.name(f"T_{part}"))
-                    players = a.binop(players, py.Add(), a.name(f"P_{part}"))
+                    vectors = a.binop(vectors, ast.Add(), a.name(f"T_{part}"))
+                    players = a.binop(players, ast.Add(), a.name(f"P_{part}"))
             else:
                 vectors = a.part(a.name("p"), source.detail)
                 if source.players == "range":
@@ -133,13 +133,13 @@ class Generator(AssignmentCompiler):
                 out.append(a.assign(f"T_{name}", vectors, 1))
         return out
 
-    def _module(self, prologue: list[py.stmt], body: list[py.stmt]) -> py.Module:
+    def _module(self, prologue: list[ast.stmt], body: list[ast.stmt]) -> ast.Module:
         since_312: dict[str, Any] = {"type_params": []} if sys.version_info >= (3, 12) else {}
-        fn = py.FunctionDef(
+        fn = ast.FunctionDef(
             name="step",
-            args=py.arguments(
+            args=ast.arguments(
                 posonlyargs=[],
-                args=[py.arg(arg=n) for n in ("p", "inbox", "S", "C_attack")],
+                args=[ast.arg(arg=n) for n in ("p", "inbox", "S", "C_attack")],
                 kwonlyargs=[],
                 kw_defaults=[],
                 defaults=[],
@@ -150,9 +150,9 @@ class Generator(AssignmentCompiler):
             **since_312,
         )
         fn.lineno = 1
-        module = py.fix_missing_locations(py.Module(body=[fn], type_ignores=[]))
-        for node in py.walk(module):  # children placed after their parent's start line
-            if not isinstance(node, py.stmt | py.expr):
+        module = ast.fix_missing_locations(ast.Module(body=[fn], type_ignores=[]))
+        for node in ast.walk(module):  # children placed after their parent's start line
+            if not isinstance(node, ast.stmt | ast.expr):
                 continue
             if node.end_lineno is None or node.end_lineno < node.lineno:
                 node.end_lineno = node.lineno

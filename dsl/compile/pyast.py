@@ -3,7 +3,7 @@ templates build theirs with the same blocks, `dsl/vocabulary/inline.py`)."""
 
 from __future__ import annotations
 
-import ast as py
+import ast
 
 from ..vocabulary.inline import bind, binop, call, const, name, part, store
 
@@ -22,30 +22,30 @@ __all__ = [
 ]
 
 
-def assign(target: str, value: py.expr, line: int) -> py.Assign:
-    node = py.Assign(targets=[store(target)], value=value)
+def assign(target: str, value: ast.expr, line: int) -> ast.Assign:
+    node = ast.Assign(targets=[store(target)], value=value)
     node.lineno = line
     return node
 
 
-def compare(left: py.expr, op: py.cmpop, right: py.expr) -> py.Compare:
-    return py.Compare(left=left, ops=[op], comparators=[right])
+def compare(left: ast.expr, op: ast.cmpop, right: ast.expr) -> ast.Compare:
+    return ast.Compare(left=left, ops=[op], comparators=[right])
 
 
-def tuple_of(elements: list[py.expr]) -> py.Tuple:
-    return py.Tuple(elts=elements, ctx=py.Load())
+def tuple_of(elements: list[ast.expr]) -> ast.Tuple:
+    return ast.Tuple(elts=elements, ctx=ast.Load())
 
 
-def robot_loop(set_name: str, depth: int, body: list[py.stmt], numbered: bool = False) -> py.For:
+def robot_loop(set_name: str, depth: int, body: list[ast.stmt], numbered: bool = False) -> ast.For:
     """`for it<depth>, it_pl<depth> in zip(T_<set>, P_<set>): body`: each robot of a set, with
     its player number (what `it` and `it.<let>` read at that depth); `for it<depth> in T_<set>`
     when the body never reads the number (and `numbered` is not asked for)."""
     number = f"it_pl{depth}"
-    reads = any(isinstance(n, py.Name) and n.id == number for b in body for n in py.walk(b))
+    reads = any(isinstance(n, ast.Name) and n.id == number for b in body for n in ast.walk(b))
     if not numbered and not reads:
-        return py.For(target=store(f"it{depth}"), iter=name(f"T_{set_name}"), body=body, orelse=[])
-    return py.For(
-        target=py.Tuple(elts=[store(f"it{depth}"), store(number)], ctx=py.Store()),
+        return ast.For(target=store(f"it{depth}"), iter=name(f"T_{set_name}"), body=body, orelse=[])
+    return ast.For(
+        target=ast.Tuple(elts=[store(f"it{depth}"), store(number)], ctx=ast.Store()),
         iter=call("zip", name(f"T_{set_name}"), name(f"P_{set_name}")),
         body=body,
         orelse=[],

@@ -14,15 +14,15 @@ entry depends on none of them.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 from teamplay.engine.rules import Rules
 
-from .. import ast
-from ..ast import Span
+from .. import nodes
+from ..nodes import Span
 from ..runtime.auction import PlanStep
 from ..runtime.records import StepRecord
 from ..strategy import AssignStep, Formula, Ref
@@ -59,19 +59,19 @@ class Lowering(Protocol):
 
     rules: Rules
     loop_depth: int
-    pending: list[py.stmt]
+    pending: list[ast.stmt]
 
     def line(self, span: Span) -> int: ...
 
-    def captured(self, node: ast.Node, body: list[py.stmt]) -> py.expr:
+    def captured(self, node: nodes.Node, body: list[ast.stmt]) -> ast.expr:
         """The value of a formula, its hoisted statements added to `body`."""
         ...
 
-    def as_sent(self, key: str, now: py.expr) -> py.expr:
+    def as_sent(self, key: str, now: ast.expr) -> ast.expr:
         """What I broadcast of `key` at my last step (`now` at the first)."""
         ...
 
-    def broadcasts(self, key: str, value: py.expr) -> None:
+    def broadcasts(self, key: str, value: ast.expr) -> None:
         """Send `value` under `key` beside the broadcast lets (the assignment's own)."""
         ...
 
@@ -79,16 +79,16 @@ class Lowering(Protocol):
         """The assignment reads what teammates broadcast."""
         ...
 
-    def robot_set(self, node: ast.Node) -> str: ...
+    def robot_set(self, node: nodes.Node) -> str: ...
 
-    def per_robot(self, node: ast.Node) -> tuple[list[py.stmt], py.expr]: ...
+    def per_robot(self, node: nodes.Node) -> tuple[list[ast.stmt], ast.expr]: ...
 
 
 # (step index, the step, the team's role names, the number of robots a side) -> its plan step
 Planner = Callable[[int, Any, tuple[str, ...], int], PlanStep]
 # (the compiler, the step's index, the step, the statements before the auction) -> the step's
 # values (key, below, margin, fallback point), from this robot's view
-Valuer = Callable[[Lowering, int, Any, list[py.stmt]], list[py.expr]]
+Valuer = Callable[[Lowering, int, Any, list[ast.stmt]], list[ast.expr]]
 # (the record, the step as the header describes it, the team's role names, the robot's
 # player number) -> a short phrase
 Texter = Callable[[Any, StepInfo, tuple[str, ...], int], str]

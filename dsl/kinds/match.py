@@ -4,16 +4,16 @@ gives (`it` the target; default the target itself)."""
 
 from __future__ import annotations
 
-import ast as py
+import ast
 from typing import Any
 
 from teamplay.engine.rules import Rules
 from teamplay.util.yamlsource import YamlMap
 
-from ..ast import Span
 from ..check.kinds import ANY, Checks, Env
 from ..compile import pyast as a
 from ..load.reader import Reader
+from ..nodes import Span
 from ..runtime.auction import MARK, PlanStep
 from ..runtime.records import MatchRecord
 from ..strategy import MatchStep, Ref
@@ -64,7 +64,7 @@ def _plan(index: int, step: MatchStep, roles: tuple[str, ...], team_size: int) -
     return PlanStep("match", roles.index(step.role.name), winners=count, heard=rows_key(index))
 
 
-def _values(c: Lowering, index: int, step: MatchStep, body: list[py.stmt]) -> list[py.expr]:
+def _values(c: Lowering, index: int, step: MatchStep, body: list[ast.stmt]) -> list[ast.expr]:
     """My distance to each target's point, by player number (inf: not a target), which I
     broadcast, and the points, to sense an unheard teammate's."""
     held = margin(c, step.hysteresis, body)
@@ -73,7 +73,7 @@ def _values(c: Lowering, index: int, step: MatchStep, body: list[py.stmt]) -> li
     rows, points = f"R{index}", f"Q{index}"
     line = c.line(step.targets.span)
     for name, empty in ((rows, INF), (points, None)):
-        filled = a.binop(py.List(elts=[a.const(empty)], ctx=py.Load()), py.Mult(), a.const(n))
+        filled = a.binop(ast.List(elts=[a.const(empty)], ctx=ast.Load()), ast.Mult(), a.const(n))
         body.append(a.assign(name, filled, line))
     saved, c.pending = c.pending, []
     try:
@@ -88,12 +88,12 @@ def _values(c: Lowering, index: int, step: MatchStep, body: list[py.stmt]) -> li
         loop = [
             *at_pre,
             a.assign(f"_pt{index}", at, line),
-            py.Assign(
-                targets=[py.Subscript(value=a.name(points), slice=target, ctx=py.Store())],
+            ast.Assign(
+                targets=[ast.Subscript(value=a.name(points), slice=target, ctx=ast.Store())],
                 value=point,
             ),
-            py.Assign(
-                targets=[py.Subscript(value=a.name(rows), slice=target, ctx=py.Store())],
+            ast.Assign(
+                targets=[ast.Subscript(value=a.name(rows), slice=target, ctx=ast.Store())],
                 value=a.call("abs", point),
             ),
         ]

@@ -3,17 +3,17 @@ to the least (the paper's team profit)."""
 
 from __future__ import annotations
 
-import ast as py
+import ast
 from typing import Any
 
 from teamplay.engine.rules import Rules
 from teamplay.util.errors import Place
 from teamplay.util.yamlsource import YamlMap
 
-from ..ast import Span
 from ..check.kinds import Checks
 from ..compile import pyast as a
 from ..load.reader import Reader
+from ..nodes import Span
 from ..runtime.auction import PlanStep
 from ..runtime.records import OptimalRecord
 from ..strategy import OptimalStep
@@ -62,7 +62,7 @@ def _plan(index: int, step: OptimalStep, roles: tuple[str, ...], team_size: int)
     return PlanStep("optimal", roles=indexes, costs=costs)
 
 
-def _values(c: Lowering, index: int, step: OptimalStep, body: list[py.stmt]) -> list[py.expr]:
+def _values(c: Lowering, index: int, step: OptimalStep, body: list[ast.stmt]) -> list[ast.expr]:
     """(my costs as I broadcast them, -, margin, -)."""
     held = margin(c, step.hysteresis, body)
     c.listen()

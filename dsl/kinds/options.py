@@ -3,7 +3,7 @@ with its meaning and schema, how it is read, and what the compiled code makes of
 
 from __future__ import annotations
 
-import ast as py
+import ast
 
 from teamplay.util.yamlsource import YamlMap
 
@@ -37,7 +37,7 @@ def read_optional(read: Reader, how: YamlMap, key: str) -> Formula | None:
     return read.formula(how, key, f"`{key}`") if key in how else None
 
 
-def margin(c: Lowering, f: Formula | None, body: list[py.stmt]) -> py.expr:
+def margin(c: Lowering, f: Formula | None, body: list[ast.stmt]) -> ast.expr:
     """A step's hysteresis margin this step (0 without one)."""
     return a.const(0.0) if f is None else c.captured(f.node, body)
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from teamplay.util.yamlsource import YamlList, YamlMap
 
-from ..ast import Span
 from ..check.kinds import Checks
 from ..load.reader import Reader, is_whole
+from ..nodes import Span
 from ..runtime.auction import PlanStep
 from ..strategy import PlayerStep, Ref
 from .base import Field, Kind, register

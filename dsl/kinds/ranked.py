@@ -4,16 +4,16 @@ run as the auction's "keys" step and write a `RankedRecord`."""
 
 from __future__ import annotations
 
-import ast as py
+import ast
 from typing import Any
 
 from teamplay.engine.rules import Rules
 from teamplay.util.yamlsource import YamlMap
 
-from ..ast import Span
 from ..check.kinds import Checks
 from ..compile import pyast as a
 from ..load.reader import Reader
+from ..nodes import Span
 from ..runtime.auction import PlanStep
 from ..runtime.records import RankedRecord
 from ..strategy import ClosestStep, LowestStep, Ref
@@ -86,14 +86,14 @@ def _plan(
 
 
 def _values(
-    c: Lowering, index: int, step: ClosestStep | LowestStep, body: list[py.stmt]
-) -> list[py.expr]:
+    c: Lowering, index: int, step: ClosestStep | LowestStep, body: list[ast.stmt]
+) -> list[ast.expr]:
     """(key, below, margin, fallback point): my key as I broadcast it at my last step."""
     held = margin(c, step.hysteresis, body)
     c.listen()
-    fallback: py.expr = a.const(None)
+    fallback: ast.expr = a.const(None)
     if isinstance(step, LowestStep):
-        key: py.expr = c.as_sent(step.cost.name, a.name(f"L_{step.cost.name}"))
+        key: ast.expr = c.as_sent(step.cost.name, a.name(f"L_{step.cost.name}"))
         if step.fallback is not None:
             fallback = c.captured(step.fallback.node, body)
     else:

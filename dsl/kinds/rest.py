@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from teamplay.util.yamlsource import YamlMap
 
-from ..ast import Span
 from ..check.kinds import Checks
 from ..load.reader import Reader
+from ..nodes import Span
 from ..runtime.auction import PlanStep
 from ..strategy import Ref, RestStep
 from .base import Field, Kind, register

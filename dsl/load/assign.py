@@ -8,9 +8,9 @@ from typing import Any
 from teamplay.util.errors import Place
 from teamplay.util.yamlsource import YamlList, YamlMap
 
-from ..ast import Span
 from ..kinds.base import KINDS, step_keys
 from ..kinds.base import modes as step_modes
+from ..nodes import Span
 from ..strategy import AssignStep, Ref, step_roles
 from .reader import Reader
 

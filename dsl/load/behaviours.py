@@ -9,8 +9,8 @@ from typing import Any
 from teamplay.util.errors import Place
 from teamplay.util.yamlsource import YamlList, YamlMap
 
-from .. import ast
-from ..ast import Span
+from .. import nodes
+from ..nodes import Span
 from ..strategy import Action, Behaviour, Case, Formula, Idle, Move, Ref, Select, Steer, Table, Use
 from .fields import BEHAVIOUR_KEYS
 from .reader import Reader, place_in
@@ -107,13 +107,13 @@ def _used(read: Reader, container: YamlMap | YamlList, key: Any) -> Use | None:
     if text.isidentifier():
         return Use(read.ref(text, place))
     formula = read.formula(container, key, "`use`")
-    if formula is None or isinstance(formula.node, ast.Invalid):
+    if formula is None or isinstance(formula.node, nodes.Invalid):
         return None
     node = formula.node
-    if isinstance(node, ast.Name):
+    if isinstance(node, nodes.Name):
         return Use(Ref(node.name, node.span))
-    if isinstance(node, ast.Call) and not node.keywords:
-        args = tuple(Formula(ast.unparse(a), a, a.span) for a in node.args)
+    if isinstance(node, nodes.Call) and not node.keywords:
+        args = tuple(Formula(nodes.unparse(a), a, a.span) for a in node.args)
         return Use(Ref(node.function, node.function_span), args)
     read.report(
         "TP002",

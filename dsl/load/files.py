@@ -9,7 +9,7 @@ from teamplay.util.errors import Place, SourceError
 from teamplay.util.names import closest_name, did_you_mean
 from teamplay.util.yamlsource import YamlList, YamlMap, load_yaml, read_text
 
-from ..ast import Span
+from ..nodes import Span
 from ..strategy import AssignStep, Behaviour, Let, LetFunction, Param, Ref, Strategy, step_roles
 from .assign import edit_assign, read_assign
 from .behaviours import read_behaviours

@@ -8,7 +8,7 @@ from typing import Any
 from teamplay.util.errors import Place
 from teamplay.util.yamlsource import YamlList, YamlMap
 
-from ..ast import Span
+from ..nodes import Span
 from ..strategy import Feature, LearnStep, Ref, Reward, Setting
 from .fields import EVERY, FEATURE_KEYS, GOAL_REWARD, LEARN_KEYS, REWARD_KEYS
 from .reader import Reader, is_number, is_whole

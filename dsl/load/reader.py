@@ -12,9 +12,9 @@ from teamplay.util.errors import Place
 from teamplay.util.names import did_you_mean
 from teamplay.util.yamlsource import YamlList, YamlMap
 
-from .. import ast
-from ..ast import Span
+from .. import nodes
 from ..diagnostics import Diagnostic, diagnostic
+from ..nodes import Span
 from ..parser import FormulaSyntaxError, Origin, parse_formula
 from ..strategy import Formula, Ref
 
@@ -156,5 +156,5 @@ class Reader:
             node = parse_formula(text, origin)
         except FormulaSyntaxError as exc:
             self.diagnostics.append(diagnostic("TP100", exc.message, exc.span, exc.hint))
-            node = ast.Invalid(span)
+            node = nodes.Invalid(span)
         return Formula(text, node, span)

@@ -8,7 +8,7 @@ from typing import Any
 from teamplay.util.errors import Place
 from teamplay.util.yamlsource import YamlList, YamlMap
 
-from ..ast import Span
+from ..nodes import Span
 from ..strategy import Let, LetFunction, Param, Ref
 from .fields import MEMORY, PARAM_KEYS, UNITS
 from .reader import Reader, is_number

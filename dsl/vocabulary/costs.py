@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import cmath
 
 from teamplay.util.angles import wrap_angle
@@ -16,9 +16,9 @@ def _t_dist(v: complex, speed: float) -> float:
     return length(v) / speed
 
 
-def _inline_t_dist(t: str, v: py.expr, speed: py.expr) -> py.expr:
+def _inline_t_dist(t: str, v: ast.expr, speed: ast.expr) -> ast.expr:
     """`abs(v) / speed`."""
-    return binop(call("abs", v), py.Div(), speed)
+    return binop(call("abs", v), ast.Div(), speed)
 
 
 def _t_align(v: complex, then: complex | None, heading: float, turn_rate: float) -> float:

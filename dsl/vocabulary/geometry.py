@@ -7,7 +7,7 @@ points; the compiler converts with the robot's position.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import cmath
 import math
 
@@ -25,13 +25,13 @@ def unit_vector(v: complex) -> complex:
     return v / d if d > 0.0 else 0j
 
 
-def _inline_unit(t: str, v: py.expr) -> py.expr:
+def _inline_unit(t: str, v: ast.expr) -> ast.expr:
     """`u / d if (d := abs(u)) > 0.0 else 0j`: unit_vector written out."""
     first, u = bind(f"{t}u", v)
-    length = py.NamedExpr(target=py.Name(id=f"{t}d", ctx=py.Store()), value=call("abs", first))
-    return py.IfExp(
-        test=py.Compare(left=length, ops=[py.Gt()], comparators=[const(0.0)]),
-        body=binop(u, py.Div(), name(f"{t}d")),
+    length = ast.NamedExpr(target=ast.Name(id=f"{t}d", ctx=ast.Store()), value=call("abs", first))
+    return ast.IfExp(
+        test=ast.Compare(left=length, ops=[ast.Gt()], comparators=[const(0.0)]),
+        body=binop(u, ast.Div(), name(f"{t}d")),
         orelse=const(0j),
     )
 
@@ -40,14 +40,14 @@ def _dot(a: complex, b: complex) -> float:
     return a.real * b.real + a.imag * b.imag
 
 
-def _inline_dot(t: str, a: py.expr, b: py.expr) -> py.expr:
+def _inline_dot(t: str, a: ast.expr, b: ast.expr) -> ast.expr:
     """`a.real * b.real + a.imag * b.imag`."""
     a_first, a_later = bind(f"{t}a", a)
     b_first, b_later = bind(f"{t}b", b)
     return binop(
-        binop(part(a_first, "real"), py.Mult(), part(b_first, "real")),
-        py.Add(),
-        binop(part(a_later, "imag"), py.Mult(), part(b_later, "imag")),
+        binop(part(a_first, "real"), ast.Mult(), part(b_first, "real")),
+        ast.Add(),
+        binop(part(a_later, "imag"), ast.Mult(), part(b_later, "imag")),
     )
 
 
@@ -55,9 +55,9 @@ def _angle_between(a: complex, b: complex) -> float:
     return abs(wrap_angle(cmath.phase(b) - cmath.phase(a)))
 
 
-def _inline_angle_between(t: str, a: py.expr, b: py.expr) -> py.expr:
+def _inline_angle_between(t: str, a: ast.expr, b: ast.expr) -> ast.expr:
     """`abs(wrap(phase(b) - phase(a)))`."""
-    difference = binop(call("_phase", b), py.Sub(), call("_phase", a))
+    difference = binop(call("_phase", b), ast.Sub(), call("_phase", a))
     return call("abs", call("_wrap", difference))
 
 
@@ -65,20 +65,20 @@ def _behind(point: complex, target: complex, distance: float) -> complex:
     return point + distance * unit_vector(point - target)
 
 
-def _inline_behind(t: str, point: py.expr, target: py.expr, distance: py.expr) -> py.expr:
+def _inline_behind(t: str, point: ast.expr, target: ast.expr, distance: ast.expr) -> ast.expr:
     """`point + distance * unit(point - target)`."""
     first, later = bind(f"{t}p", point)
-    away = binop(later, py.Sub(), target)
-    return binop(first, py.Add(), binop(distance, py.Mult(), _inline_unit(t, away)))
+    away = binop(later, ast.Sub(), target)
+    return binop(first, ast.Add(), binop(distance, ast.Mult(), _inline_unit(t, away)))
 
 
 def _spot(x: float, y: float, attack: float) -> complex:
     return complex(attack * x, attack * y)
 
 
-def _inline_spot(t: str, x: py.expr, y: py.expr, attack: py.expr) -> py.expr:
+def _inline_spot(t: str, x: ast.expr, y: ast.expr, attack: ast.expr) -> ast.expr:
     """`complex(attack * x, attack * y)`."""
-    return call("complex", binop(attack, py.Mult(), x), binop(attack, py.Mult(), y))
+    return call("complex", binop(attack, ast.Mult(), x), binop(attack, ast.Mult(), y))
 
 
 def _spot_of(point: complex, attack: float) -> complex:
@@ -89,7 +89,7 @@ def _field_point(point: complex) -> complex:
     return point
 
 
-def _inline_field_point(t: str, point: py.expr) -> py.expr:
+def _inline_field_point(t: str, point: ast.expr) -> ast.expr:
     return point
 
 

@@ -8,7 +8,7 @@ namespace.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import cmath
 import math
 from typing import Any
@@ -18,33 +18,33 @@ from teamplay.util.angles import wrap_angle
 HELPERS = {"_phase": cmath.phase, "_sqrt": math.sqrt, "_wrap": wrap_angle}
 
 
-def name(id_: str) -> py.Name:
-    return py.Name(id=id_, ctx=py.Load())
+def name(id_: str) -> ast.Name:
+    return ast.Name(id=id_, ctx=ast.Load())
 
 
-def store(id_: str) -> py.Name:
-    return py.Name(id=id_, ctx=py.Store())
+def store(id_: str) -> ast.Name:
+    return ast.Name(id=id_, ctx=ast.Store())
 
 
-def const(value: Any) -> py.Constant:
-    return py.Constant(value=value)
+def const(value: Any) -> ast.Constant:
+    return ast.Constant(value=value)
 
 
-def call(func: str, *args: py.expr) -> py.Call:
-    return py.Call(func=name(func), args=list(args), keywords=[])
+def call(func: str, *args: ast.expr) -> ast.Call:
+    return ast.Call(func=name(func), args=list(args), keywords=[])
 
 
-def part(value: py.expr, attribute: str) -> py.Attribute:
-    return py.Attribute(value=value, attr=attribute, ctx=py.Load())
+def part(value: ast.expr, attribute: str) -> ast.Attribute:
+    return ast.Attribute(value=value, attr=attribute, ctx=ast.Load())
 
 
-def binop(left: py.expr, op: py.operator, right: py.expr) -> py.BinOp:
-    return py.BinOp(left=left, op=op, right=right)
+def binop(left: ast.expr, op: ast.operator, right: ast.expr) -> ast.BinOp:
+    return ast.BinOp(left=left, op=op, right=right)
 
 
-def bind(temp: str, value: py.expr) -> tuple[py.expr, py.expr]:
+def bind(temp: str, value: ast.expr) -> tuple[ast.expr, ast.expr]:
     """(the first use of a value, each later use): `(temp := value)`, then `temp`; a plain
     name or constant is used as it is."""
-    if isinstance(value, py.Name | py.Constant):
+    if isinstance(value, ast.Name | ast.Constant):
         return value, value
-    return py.NamedExpr(target=store(temp), value=value), name(temp)
+    return ast.NamedExpr(target=store(temp), value=value), name(temp)

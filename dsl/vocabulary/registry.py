@@ -10,7 +10,7 @@ docs and the tests all read these entries; registering a name twice fails.
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -24,7 +24,7 @@ TYPES = (NUMBER, VECTOR, BOOLEAN, ROBOTS, ROBOT, ROLE)
 
 # an inline template: (prefix for its temporaries, argument expressions) -> an expression that
 # does exactly the operations of the implementation
-Template = Callable[..., py.expr]
+Template = Callable[..., ast.expr]
 
 
 @dataclass(frozen=True, slots=True)

@@ -3,7 +3,7 @@ the direction is the heading, the length the speed, at most 1)."""
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import cmath
 import math
 
@@ -67,23 +67,23 @@ def _inverse_square(v: complex, strength: float) -> complex:
     return v / math.sqrt(d2) * (strength / d2)
 
 
-def _inline_inverse_square(t: str, v: py.expr, strength: py.expr) -> py.expr:
+def _inline_inverse_square(t: str, v: ast.expr, strength: ast.expr) -> ast.expr:
     """`0j if (d2 := u.real * u.real + u.imag * u.imag) == 0.0 else u / sqrt(d2) *
     (strength / d2)`, as the built-in."""
     first, u = bind(f"{t}u", v)
     squares = binop(
-        binop(part(first, "real"), py.Mult(), part(u, "real")),
-        py.Add(),
-        binop(part(u, "imag"), py.Mult(), part(u, "imag")),
+        binop(part(first, "real"), ast.Mult(), part(u, "real")),
+        ast.Add(),
+        binop(part(u, "imag"), ast.Mult(), part(u, "imag")),
     )
-    d2 = py.NamedExpr(target=py.Name(id=f"{t}d", ctx=py.Store()), value=squares)
+    d2 = ast.NamedExpr(target=ast.Name(id=f"{t}d", ctx=ast.Store()), value=squares)
     scaled = binop(
-        binop(u, py.Div(), call("_sqrt", name(f"{t}d"))),
-        py.Mult(),
-        binop(strength, py.Div(), name(f"{t}d")),
+        binop(u, ast.Div(), call("_sqrt", name(f"{t}d"))),
+        ast.Mult(),
+        binop(strength, ast.Div(), name(f"{t}d")),
     )
-    return py.IfExp(
-        test=py.Compare(left=d2, ops=[py.Eq()], comparators=[const(0.0)]),
+    return ast.IfExp(
+        test=ast.Compare(left=d2, ops=[ast.Eq()], comparators=[const(0.0)]),
         body=const(0j),
         orelse=scaled,
     )

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from teamplay.dsl import ast
+from teamplay.dsl import nodes
 from teamplay.dsl.parser import KEYWORDS, FormulaSyntaxError, Origin, parse_formula
 
 ORIGIN = Origin("t.yaml", 1, 1)
@@ -16,7 +16,7 @@ ORIGIN = Origin("t.yaml", 1, 1)
 
 def shape(node):
     """A node without its spans, for comparing trees."""
-    if isinstance(node, ast.Node):
+    if isinstance(node, nodes.Node):
         return (type(node).__name__,) + tuple(
             shape(getattr(node, f.name))
             for f in dataclasses.fields(node)
@@ -27,13 +27,13 @@ def shape(node):
     return node
 
 
-SPAN = ast.Span("t.yaml", 1, 1, 1, 2)
+SPAN = nodes.Span("t.yaml", 1, 1, 1, 2)
 names = st.from_regex(r"[a-z_][a-z0-9_]{0,6}", fullmatch=True).filter(lambda n: n not in KEYWORDS)
 numbers = st.floats(min_value=0, max_value=1e6, allow_nan=False, allow_infinity=False)
 leaves = st.one_of(
-    numbers.map(lambda v: ast.Number(SPAN, v)),
-    st.booleans().map(lambda v: ast.Boolean(SPAN, v)),
-    names.map(lambda n: ast.Name(SPAN, n)),
+    numbers.map(lambda v: nodes.Number(SPAN, v)),
+    st.booleans().map(lambda v: nodes.Boolean(SPAN, v)),
+    names.map(lambda n: nodes.Name(SPAN, n)),
 )
 
 
@@ -42,16 +42,16 @@ def _extend(children):
         ["+", "-", "*", "/", "%", "^", "and", "or", "<", "<=", ">", ">=", "==", "!="]
     )
     return st.one_of(
-        st.tuples(binary_ops, children, children).map(lambda t: ast.Binary(SPAN, *t)),
-        st.tuples(st.sampled_from(["-", "not"]), children).map(lambda t: ast.Unary(SPAN, *t)),
-        st.tuples(children, children, children).map(lambda t: ast.IfElse(SPAN, *t)),
-        st.tuples(children, children).map(lambda t: ast.Vector(SPAN, *t)),
-        st.tuples(children, names).map(lambda t: ast.Attribute(SPAN, *t)),
+        st.tuples(binary_ops, children, children).map(lambda t: nodes.Binary(SPAN, *t)),
+        st.tuples(st.sampled_from(["-", "not"]), children).map(lambda t: nodes.Unary(SPAN, *t)),
+        st.tuples(children, children, children).map(lambda t: nodes.IfElse(SPAN, *t)),
+        st.tuples(children, children).map(lambda t: nodes.Vector(SPAN, *t)),
+        st.tuples(children, names).map(lambda t: nodes.Attribute(SPAN, *t)),
         st.tuples(
             names, st.lists(children, max_size=3), st.lists(st.tuples(names, children), max_size=2)
         ).map(
-            lambda t: ast.Call(
-                SPAN, t[0], SPAN, tuple(t[1]), tuple(ast.Keyword(SPAN, k, v) for k, v in t[2])
+            lambda t: nodes.Call(
+                SPAN, t[0], SPAN, tuple(t[1]), tuple(nodes.Keyword(SPAN, k, v) for k, v in t[2])
             )
         ),
     )
@@ -63,10 +63,10 @@ expressions = st.recursive(leaves, _extend, max_leaves=12)
 @settings(max_examples=400, deadline=None)
 @given(expressions)
 def test_random_expressions_round_trip_through_print_and_parse(node):
-    text = ast.unparse(node)
+    text = nodes.unparse(node)
     reparsed = parse_formula(text, ORIGIN)
     assert shape(reparsed) == shape(node), text
-    assert ast.unparse(reparsed) == text
+    assert nodes.unparse(reparsed) == text
 
 
 @settings(max_examples=300, deadline=None)
@@ -93,15 +93,15 @@ def test_any_text_parses_or_gives_a_syntax_error(text):
     ],
 )
 def test_precedence(text, expected):
-    assert ast.unparse(parse_formula(text, ORIGIN)) == expected
+    assert nodes.unparse(parse_formula(text, ORIGIN)) == expected
 
 
 def test_power_binds_tighter_than_negation_and_is_right_associative():
     node = parse_formula("-2 ^ 3 ^ 2", ORIGIN)
-    assert isinstance(node, ast.Unary)
+    assert isinstance(node, nodes.Unary)
     power = node.operand
-    assert isinstance(power, ast.Binary) and power.op == "^"
-    assert isinstance(power.right, ast.Binary) and power.right.op == "^"
+    assert isinstance(power, nodes.Binary) and power.op == "^"
+    assert isinstance(power.right, nodes.Binary) and power.right.op == "^"
 
 
 @pytest.mark.parametrize(

@@ -3,7 +3,7 @@ implementation computes, bit for bit, on any input, and every entry can be lower
 
 from __future__ import annotations
 
-import ast as py
+import ast
 import builtins
 import math
 
@@ -25,18 +25,18 @@ _COMPLEX = st.builds(complex, _FLOAT, _FLOAT)
 def _template_function(fn):
     """The template of `fn` made a Python function of the arguments and inputs it takes."""
     names = [f"a{k}" for k in range(len(fn.params) + len(fn.needs))]
-    body = fn.inline("_t", *[py.Name(id=n, ctx=py.Load()) for n in names])
-    lam = py.Lambda(
-        args=py.arguments(
+    body = fn.inline("_t", *[ast.Name(id=n, ctx=ast.Load()) for n in names])
+    lam = ast.Lambda(
+        args=ast.arguments(
             posonlyargs=[],
-            args=[py.arg(arg=n) for n in names],
+            args=[ast.arg(arg=n) for n in names],
             kwonlyargs=[],
             kw_defaults=[],
             defaults=[],
         ),
         body=body,
     )
-    tree = py.fix_missing_locations(py.Expression(body=lam))
+    tree = ast.fix_missing_locations(ast.Expression(body=lam))
     # the generated code's `abs` is the one that does not overflow
     scope = {**HELPERS, "__builtins__": {"abs": length, "complex": complex, "float": float}}
     return eval(compile(tree, "<template>", "eval"), scope)  # our own AST, no user text

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from hypothesis import strategies as st
 
-from teamplay.dsl import ast
+from teamplay.dsl import nodes
 from teamplay.dsl.vocabulary import FUNCTIONS, VALUES
 from teamplay.engine.rules import RANGES, Rules
 
@@ -23,7 +23,7 @@ SHIPPED_TEAMS = sorted((ROOT / "strategies").glob("*.yaml")) + sorted(
 )
 SHIPPED_SCENARIOS = sorted((ROOT / "tests" / "scenarios").glob("*.scenario.yaml"))
 SHIPPED_MODEL = ROOT / "strategies" / "models" / "market-ql.npz"
-SPAN = ast.Span("f.yaml", 1, 1, 1, 2)
+SPAN = nodes.Span("f.yaml", 1, 1, 1, 2)
 
 # numbers at the edges, as a formula or a YAML file writes them
 EDGE_TEXT = [
@@ -64,9 +64,9 @@ EDGE_NUMBERS = [0.0, -0.0, 1.0, -1.0, 1e-3, 1e300, -1e300, 1e-320, 5e-324, 3.0, 
 names = st.sampled_from(sorted(VALUES) + ["it", "me", "x", "nope", "ball_field", "c_es"])
 numbers = st.one_of(st.sampled_from(EDGE_NUMBERS), st.floats(0, 10, allow_nan=False))
 leaves = st.one_of(
-    numbers.map(lambda v: ast.Number(SPAN, v)),
-    st.booleans().map(lambda v: ast.Boolean(SPAN, v)),
-    names.map(lambda n: ast.Name(SPAN, n)),
+    numbers.map(lambda v: nodes.Number(SPAN, v)),
+    st.booleans().map(lambda v: nodes.Boolean(SPAN, v)),
+    names.map(lambda n: nodes.Name(SPAN, n)),
 )
 
 
@@ -79,9 +79,9 @@ def _call(children):
         args = (list(args) * 3)[:wanted] if args else []
         keywords = ()
         if keyword is not None and params:
-            keywords = (ast.Keyword(SPAN, params[-1].name, keyword),)
+            keywords = (nodes.Keyword(SPAN, params[-1].name, keyword),)
             args = args[:-1]
-        return ast.Call(SPAN, name, SPAN, tuple(args), keywords)
+        return nodes.Call(SPAN, name, SPAN, tuple(args), keywords)
 
     return st.tuples(
         st.sampled_from(sorted(FUNCTIONS) + ["nofunc"]),
@@ -95,12 +95,12 @@ def _extend(children):
         ["+", "-", "*", "/", "%", "^", "and", "or", "<", "<=", ">", ">=", "==", "!="]
     )
     return st.one_of(
-        st.tuples(binary, children, children).map(lambda t: ast.Binary(SPAN, *t)),
-        st.tuples(st.sampled_from(["-", "not"]), children).map(lambda t: ast.Unary(SPAN, *t)),
-        st.tuples(children, children, children).map(lambda t: ast.IfElse(SPAN, *t)),
-        st.tuples(children, children).map(lambda t: ast.Vector(SPAN, *t)),
+        st.tuples(binary, children, children).map(lambda t: nodes.Binary(SPAN, *t)),
+        st.tuples(st.sampled_from(["-", "not"]), children).map(lambda t: nodes.Unary(SPAN, *t)),
+        st.tuples(children, children, children).map(lambda t: nodes.IfElse(SPAN, *t)),
+        st.tuples(children, children).map(lambda t: nodes.Vector(SPAN, *t)),
         st.tuples(children, st.sampled_from(["x", "y", "c_es", "player"])).map(
-            lambda t: ast.Attribute(SPAN, *t)
+            lambda t: nodes.Attribute(SPAN, *t)
         ),
         _call(children),
         _call(children),
@@ -110,9 +110,9 @@ def _extend(children):
 formula_trees = st.recursive(leaves, _extend, max_leaves=16)
 # a formula's text: from the grammar, sometimes with a deep chain (the depth limit's edge)
 formulas = st.one_of(
-    formula_trees.map(ast.unparse),
-    formula_trees.map(ast.unparse),
-    formula_trees.map(ast.unparse),
+    formula_trees.map(nodes.unparse),
+    formula_trees.map(nodes.unparse),
+    formula_trees.map(nodes.unparse),
     st.tuples(st.sampled_from(["+1", "-", "not ", "abs("]), st.integers(90, 400)).map(
         lambda t: (
             "1" + t[0] * t[1] if t[0] == "+1" else t[0] * t[1] + "1" + ")" * t[1] * (t[0] == "abs(")
