@@ -12,13 +12,13 @@ from teamplay.util.errors import TeamplayError
 from teamplay.util.files import (
     atomic_output,
     cannot_write,
+    check_not_inputs,
     check_output,
     check_output_folder,
     no_temporaries_left,
 )
 
 from .common import EXIT_OK, count, positive_int, progress_bar
-from .view import refuse_overwriting
 
 # pixels per metre at most: a 2.74 m field at 1000 is a frame 3,000 pixels wide; any field is
 # also held to engine/render.py's MAX_SIDE and MAX_PIXELS, once the replay is read
@@ -78,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     kind, out = next((k, getattr(args, k)) for k in ("gif", "png", "mp4") if getattr(args, k))
     target = Path(out)
     what = {"gif": "the GIF", "png": "the PNG frames", "mp4": "the MP4 video"}[kind]
-    refuse_overwriting([Path(args.replay)], target, f"{what} {target}")
+    check_not_inputs([(target, what)], [(args.replay, "the replay")])
     if args.scale > MAX_SCALE:
         raise TeamplayError(
             f"--scale {args.scale}: at most {MAX_SCALE} pixels per metre (a frame is at most "

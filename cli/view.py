@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import os
 import webbrowser
 from pathlib import Path
 
-from teamplay.util.errors import TeamplayError
-from teamplay.util.files import cannot_write, check_output
+from teamplay.util.files import cannot_write, check_not_inputs, check_output
 
 from .common import EXIT_OK
 
@@ -34,27 +32,10 @@ def default_page(replay: Path) -> Path:
     return replay.with_name(stem + ".html")
 
 
-def same_file(a: Path, b: Path) -> bool:
-    """Whether two paths name one file (the same name, or links to one file)."""
-    try:
-        return os.path.samefile(a, b)
-    except OSError:  # (one of them does not exist: the same name, then)
-        return a.resolve() == b.resolve()
-
-
-def refuse_overwriting(inputs: list[Path], out: Path, what: str) -> None:
-    """An output that is one of the command's inputs is refused before any work."""
-    for given in inputs:
-        if same_file(given, out):
-            raise TeamplayError(
-                f"{what} would be written over its input {given}: choose another name"
-            )
-
-
 def write(replay: Path, out: Path, open_it: bool) -> Path:
     from teamplay.apps.viewer import write_viewer
 
-    refuse_overwriting([replay], out, f"the viewer page {out}")
+    check_not_inputs([(out, "the viewer page")], [(replay, "the replay")])
     check_output(out, "the viewer page")
     try:
         write_viewer(replay, out)

@@ -284,7 +284,7 @@ def test_an_output_over_the_commands_own_replay_is_refused_before_any_work(
     before = replay_file.read_bytes()
     assert main([a.format(r=replay_file, link=link) for a in argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "would be written over its input" in err[0], err
+    assert len(err) == 1 and "it is the replay of the same command" in err[0], err
     assert replay_file.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["link.jsonl", "r.jsonl"]
 
