@@ -8,6 +8,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
+from teamplay.engine.rules import OPTION_RANGES
 from teamplay.util.errors import TeamplayError
 from teamplay.util.files import (
     atomic_output,
@@ -18,11 +19,11 @@ from teamplay.util.files import (
     no_temporaries_left,
 )
 
-from .common import EXIT_OK, count, positive_int, progress_bar
+from .common import EXIT_OK, bounded, count, positive_int, progress_bar
 
 # pixels per metre at most: a 2.74 m field at 1000 is a frame 3,000 pixels wide; any field is
 # also held to engine/render.py's MAX_SIDE and MAX_PIXELS, once the replay is read
-MAX_SCALE = 1000
+MAX_SCALE = int(OPTION_RANGES["scale"].high)  # (one bound, in the ranges table)
 
 if TYPE_CHECKING:
     from tqdm import tqdm
@@ -41,8 +42,8 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
     out.add_argument("--gif", metavar="OUT", help="write an animated GIF")
     out.add_argument("--png", metavar="FOLDER", help="write one PNG per frame into FOLDER")
     out.add_argument("--mp4", metavar="OUT", help="write an MP4 video (needs teamplay[video])")
-    render.add_argument("--every", type=positive_int, default=10, help="keep every Nth step")
-    render.add_argument("--fps", type=positive_int, default=20, help="frames per second")
+    render.add_argument("--every", type=bounded("every"), default=10, help="keep every Nth step")
+    render.add_argument("--fps", type=bounded("fps"), default=20, help="frames per second")
     render.add_argument(
         "--scale", type=positive_int, default=200, help=f"pixels per metre (at most {MAX_SCALE})"
     )

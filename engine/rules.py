@@ -178,7 +178,7 @@ OPTION_RANGES = {
     "matches": Range(1, 1_000_000, "matches", whole=True),  # `train`, `reproduce`
     "checkpoint_every": Range(1, 1_000_000, "matches", whole=True),
     "workers": Range(1, 256, "processes", whole=True),
-    "scale": Range(1, 2_000, "pixels per metre", whole=True),  # `render --scale`
+    "scale": Range(1, 1_000, "pixels per metre", whole=True),  # `render --scale`
     "every": Range(1, MAX_STEPS, "steps", whole=True),  # `render --every`
     "fps": Range(1, 100, "frames per second", whole=True),  # `render --fps`
 }
